@@ -1,0 +1,434 @@
+//! From fields as read (file units, positions) to a validated, normalised [`Motor`].
+//!
+//! Both readers end here, so `.eng` and `.rse` follow one set of rules.
+
+use crate::error::{Error, ErrorKind, Result, Span, Warning, WarningKind};
+use crate::limits::{MAX_DIMENSION_MM, MAX_MOTOR_MASS_KG, MAX_POINTS_PER_MOTOR, MAX_THRUST_N, MAX_TIME_S};
+use crate::motor::{CurvePoint, Delays, Motor, MotorType, SourceFormat};
+
+/// A number read from a file with its position.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct At<T> {
+    pub value: T,
+    /// `None` for values that came from somewhere other than the file (command-line flags).
+    pub span: Option<Span>,
+}
+
+/// A curve point as read, in SI units, with its position.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct RawPoint {
+    pub point: CurvePoint,
+    pub span: Span,
+}
+
+/// Everything a reader found for one motor, before validation.
+pub(crate) struct RawMotor {
+    pub designation: At<String>,
+    pub manufacturer: String,
+    pub diameter_mm: At<f64>,
+    pub length_mm: At<f64>,
+    pub delays: Delays,
+    pub propellant_kg: At<f64>,
+    pub total_kg: At<f64>,
+    pub points: Vec<RawPoint>,
+    pub comments: String,
+    pub motor_type: MotorType,
+    pub source_format: SourceFormat,
+}
+
+/// Densest plausible loaded motor, kg/m³ (lead is 11,340; real motors are 1,000–2,500).
+const MAX_DENSITY_KG_M3: f64 = 20_000.0;
+
+impl RawMotor {
+    /// Validates and normalises; fix-ups are appended to `warnings`.
+    pub fn build(self, warnings: &mut Vec<Warning>) -> Result<Motor> {
+        check_dimension("diameter", self.diameter_mm, warnings)?;
+        check_dimension("length", self.length_mm, warnings)?;
+        check_mass("propellant mass", self.propellant_kg, warnings)?;
+        check_mass("total mass", self.total_kg, warnings)?;
+        if self.propellant_kg.value > self.total_kg.value {
+            return Err(Error::new(
+                ErrorKind::PropellantAboveTotal {
+                    propellant_kg: self.propellant_kg.value,
+                    total_kg: self.total_kg.value,
+                },
+                self.propellant_kg.span,
+            ));
+        }
+        let volume_m3 = std::f64::consts::FRAC_PI_4
+            * (self.diameter_mm.value / 1000.0).powi(2)
+            * (self.length_mm.value / 1000.0);
+        // Below 1 kg a dense motor is a placeholder casing (`Dart 1 1 ...`), not grams typed in.
+        if volume_m3 > 0.0 && self.total_kg.value > 1.0 && self.total_kg.value / volume_m3 > MAX_DENSITY_KG_M3 {
+            return Err(Error::new(
+                ErrorKind::OutOfRange {
+                    field: "total mass",
+                    value: self.total_kg.value,
+                    reason: format!(
+                        "{} kg in a {} x {} mm casing is denser than lead; masses are in \
+                         kilograms (grams typed in?)",
+                        self.total_kg.value, self.diameter_mm.value, self.length_mm.value
+                    ),
+                },
+                self.total_kg.span,
+            ));
+        }
+        let (designation, delay_in_name) = split_designation_delay(&self.designation.value);
+        let mut delays = self.delays;
+        if delays.is_empty() {
+            if let Some(token) = delay_in_name {
+                let (from_name, _) = crate::delays::parse_delays(token, None);
+                if !from_name.is_empty() {
+                    warnings.push(Warning::new(
+                        WarningKind::DelayFromDesignation,
+                        self.designation.span,
+                        format!(
+                            "no delays listed; the delay \"{token}\" of designation \"{}\" was used",
+                            self.designation.value
+                        ),
+                    ));
+                    delays = from_name;
+                }
+            }
+        }
+        let points = normalise_curve(self.points, designation, self.designation.span, warnings)?;
+        Ok(Motor {
+            designation: designation.to_string(),
+            common_name: common_name(designation),
+            manufacturer: self.manufacturer,
+            diameter_m: self.diameter_mm.value / 1000.0,
+            length_m: self.length_mm.value / 1000.0,
+            delays,
+            propellant_mass_kg: self.propellant_kg.value,
+            total_mass_kg: self.total_kg.value,
+            points,
+            comments: tidy_comments(&self.comments),
+            motor_type: self.motor_type,
+            source_format: self.source_format,
+        })
+    }
+}
+
+fn check_dimension(field: &'static str, value: At<f64>, warnings: &mut Vec<Warning>) -> Result<()> {
+    if value.value < 0.0 || value.value > MAX_DIMENSION_MM {
+        return Err(Error::new(
+            ErrorKind::OutOfRange {
+                field,
+                value: value.value,
+                reason: format!("a {field} in millimetres lies between 0 and {MAX_DIMENSION_MM}"),
+            },
+            value.span,
+        ));
+    }
+    if value.value == 0.0 {
+        warnings.push(Warning::new(
+            WarningKind::ZeroValue,
+            value.span,
+            format!("{field} is 0"),
+        ));
+    }
+    Ok(())
+}
+
+fn check_mass(field: &'static str, value: At<f64>, warnings: &mut Vec<Warning>) -> Result<()> {
+    if value.value < 0.0 || value.value > MAX_MOTOR_MASS_KG {
+        return Err(Error::new(
+            ErrorKind::OutOfRange {
+                field,
+                value: value.value,
+                reason: format!("a {field} in kilograms lies between 0 and {MAX_MOTOR_MASS_KG}"),
+            },
+            value.span,
+        ));
+    }
+    if value.value == 0.0 {
+        warnings.push(Warning::new(
+            WarningKind::ZeroValue,
+            value.span,
+            format!("{field} is 0"),
+        ));
+    }
+    Ok(())
+}
+
+/// Comment text with `\n` line ends, no trailing spaces and no blank lines at either end.
+fn tidy_comments(text: &str) -> String {
+    let lines: Vec<&str> = text.lines().map(str::trim_end).collect();
+    lines.join("\n").trim_matches('\n').to_string()
+}
+
+/// Splits a trailing delay (`-4`, `-P`) off a designation: `B4-4` → (`B4`, `4`).
+///
+/// ```
+/// use thrust_parser::split_designation_delay;
+/// assert_eq!(split_designation_delay("K1000T-P"), ("K1000T", Some("P")));
+/// assert_eq!(split_designation_delay("M1670-BS"), ("M1670-BS", None));
+/// assert_eq!(split_designation_delay("H120-14A"), ("H120-14A", None));
+/// ```
+pub fn split_designation_delay(designation: &str) -> (&str, Option<&str>) {
+    if let Some((base, tail)) = designation.rsplit_once('-') {
+        let is_delay = tail.eq_ignore_ascii_case("p")
+            || (!tail.is_empty() && tail.bytes().all(|b| b.is_ascii_digit()));
+        if is_delay && !base.is_empty() {
+            return (base, Some(tail));
+        }
+    }
+    (designation, None)
+}
+
+/// The common name of a designation: class letter and average thrust, after an optional
+/// leading total impulse (`1281-K360-WH-13A` → `K360`, `L850W` → `L850`, `C3.4` → `C3.4`);
+/// a designation without that shape is returned without whitespace (`1/2A3T`).
+///
+/// ```
+/// use thrust_parser::common_name;
+/// assert_eq!(common_name("1281-K360-WH-13A"), "K360");
+/// assert_eq!(common_name("A10T"), "A10");
+/// assert_eq!(common_name("1/2A3T"), "1/2A3T");
+/// ```
+pub fn common_name(designation: &str) -> String {
+    let mut rest = designation;
+    if let Some((lead, tail)) = rest.split_once('-') {
+        if !lead.is_empty() && lead.bytes().all(|b| b.is_ascii_digit()) {
+            rest = tail;
+        }
+    }
+    let bytes = rest.as_bytes();
+    if bytes.first().is_some_and(u8::is_ascii_uppercase) {
+        let digits = bytes[1..].iter().take_while(|b| b.is_ascii_digit()).count();
+        if digits > 0 {
+            let mut end = 1 + digits;
+            if bytes.get(end) == Some(&b'.') {
+                let decimals = bytes[end + 1..].iter().take_while(|b| b.is_ascii_digit()).count();
+                if decimals > 0 {
+                    end += 1 + decimals;
+                }
+            }
+            return rest[..end].to_string();
+        }
+    }
+    designation.split_whitespace().collect()
+}
+
+fn point_span(points: &[RawPoint], index: usize, fallback: Option<Span>) -> Option<Span> {
+    points.get(index).map(|p| p.span).or(fallback)
+}
+
+/// Applies the curve conventions: reject negatives, sort (stable), drop exact duplicates,
+/// keep equal times as a step (first and last of a run), put (0, 0) first when the curve
+/// starts later, warn about a missing final zero and zero thrust inside the burn.
+fn normalise_curve(
+    mut points: Vec<RawPoint>,
+    designation: &str,
+    header: Option<Span>,
+    warnings: &mut Vec<Warning>,
+) -> Result<Vec<CurvePoint>> {
+    if points.len() > MAX_POINTS_PER_MOTOR {
+        return Err(Error::new(
+            ErrorKind::TooLarge { what: "points in one motor", limit: MAX_POINTS_PER_MOTOR },
+            header,
+        ));
+    }
+    for raw in &points {
+        let CurvePoint { time_s, thrust_n, .. } = raw.point;
+        if time_s < 0.0 {
+            return Err(Error::new(ErrorKind::Negative { field: "time", value: time_s }, Some(raw.span)));
+        }
+        if thrust_n < 0.0 {
+            return Err(Error::new(
+                ErrorKind::Negative { field: "thrust", value: thrust_n },
+                Some(raw.span),
+            ));
+        }
+        if time_s > MAX_TIME_S || thrust_n > MAX_THRUST_N {
+            let (field, value, limit) = if time_s > MAX_TIME_S {
+                ("time", time_s, MAX_TIME_S)
+            } else {
+                ("thrust", thrust_n, MAX_THRUST_N)
+            };
+            return Err(Error::new(
+                ErrorKind::OutOfRange {
+                    field,
+                    value,
+                    reason: format!("{field} above {limit} is not a motor's"),
+                },
+                Some(raw.span),
+            ));
+        }
+    }
+    if let Some(index) = points.windows(2).position(|w| w[1].point.time_s < w[0].point.time_s) {
+        warnings.push(Warning::new(
+            WarningKind::Sorted,
+            point_span(&points, index + 1, header),
+            format!(
+                "time {} comes after {}; the points were sorted by time",
+                points[index + 1].point.time_s,
+                points[index].point.time_s
+            ),
+        ));
+        points.sort_by(|a, b| a.point.time_s.total_cmp(&b.point.time_s));
+    }
+    let mut kept: Vec<RawPoint> = Vec::with_capacity(points.len() + 1);
+    // Index in `kept` where the current run of equal times starts.
+    let mut run_start = 0;
+    for raw in points {
+        let Some(last) = kept.last().copied() else {
+            kept.push(raw);
+            continue;
+        };
+        if raw.point.time_s != last.point.time_s {
+            run_start = kept.len();
+            kept.push(raw);
+            continue;
+        }
+        if raw.point.thrust_n == last.point.thrust_n {
+            warnings.push(Warning::new(
+                WarningKind::DuplicatePoint,
+                Some(raw.span),
+                format!(
+                    "duplicate point ({}, {}) was dropped",
+                    raw.point.time_s, raw.point.thrust_n
+                ),
+            ));
+            continue;
+        }
+        if kept.len() - run_start >= 2 {
+            warnings.push(Warning::new(
+                WarningKind::StepPointsDropped,
+                Some(last.span),
+                format!(
+                    "a third thrust at time {}: only the first and last of the run are kept",
+                    raw.point.time_s
+                ),
+            ));
+            kept.pop();
+        } else {
+            warnings.push(Warning::new(
+                WarningKind::StepInCurve,
+                Some(raw.span),
+                format!(
+                    "two thrusts at time {} ({} and {}): kept as a step, the later one holds",
+                    raw.point.time_s, last.point.thrust_n, raw.point.thrust_n
+                ),
+            ));
+        }
+        kept.push(raw);
+    }
+    if let Some(first) = kept.first().copied() {
+        if first.point.time_s > 0.0 {
+            warnings.push(Warning::new(
+                WarningKind::InsertedZeroPoint,
+                Some(first.span),
+                format!("the curve starts at {} s; a (0, 0) point was put first", first.point.time_s),
+            ));
+            let zero = CurvePoint {
+                time_s: 0.0,
+                thrust_n: 0.0,
+                propellant_mass_kg: first.point.propellant_mass_kg,
+                cg_m: first.point.cg_m,
+            };
+            kept.insert(0, RawPoint { point: zero, span: first.span });
+        }
+    }
+    if kept.len() < 2 {
+        return Err(Error::new(
+            ErrorKind::TooFewPoints { designation: designation.into(), found: kept.len() },
+            header,
+        ));
+    }
+    if kept.iter().all(|p| p.point.thrust_n == 0.0) {
+        return Err(Error::new(ErrorKind::ZeroImpulse { designation: designation.into() }, header));
+    }
+    if let Some(last) = kept.last() {
+        if last.point.thrust_n != 0.0 {
+            warnings.push(Warning::new(
+                WarningKind::NoFinalZero,
+                Some(last.span),
+                format!(
+                    "the curve ends at {} N, not 0; thrust is taken as zero after {} s",
+                    last.point.thrust_n, last.point.time_s
+                ),
+            ));
+        }
+    }
+    let first_thrust = kept.iter().position(|p| p.point.thrust_n > 0.0).unwrap_or(0);
+    let last_thrust = kept.iter().rposition(|p| p.point.thrust_n > 0.0).unwrap_or(0);
+    if let Some(inner_zero) = kept[first_thrust..last_thrust].iter().find(|p| p.point.thrust_n == 0.0)
+    {
+        warnings.push(Warning::new(
+            WarningKind::ZeroThrustInside,
+            Some(inner_zero.span),
+            format!("thrust is zero at {} s, before the end of the burn", inner_zero.point.time_s),
+        ));
+    }
+    Ok(kept.into_iter().map(|raw| raw.point).collect())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn raw(points: &[(f64, f64)]) -> Vec<RawPoint> {
+        points
+            .iter()
+            .enumerate()
+            .map(|(i, &(t, f))| RawPoint {
+                point: CurvePoint::new(t, f),
+                span: Span::new(u32::try_from(i).unwrap() + 2, 1),
+            })
+            .collect()
+    }
+
+    fn times_thrusts(points: &[CurvePoint]) -> Vec<(f64, f64)> {
+        points.iter().map(|p| (p.time_s, p.thrust_n)).collect()
+    }
+
+    #[test]
+    fn conventions_table() {
+        let mut warnings = Vec::new();
+        let curve = raw(&[(0.2, 5.0), (0.1, 4.0), (0.1, 4.0), (0.3, 2.0), (0.3, 6.0), (0.4, 0.0)]);
+        let points = normalise_curve(curve, "X1", Some(Span::new(1, 1)), &mut warnings).unwrap();
+        assert_eq!(
+            times_thrusts(&points),
+            [(0.0, 0.0), (0.1, 4.0), (0.2, 5.0), (0.3, 2.0), (0.3, 6.0), (0.4, 0.0)]
+        );
+        let kinds: Vec<_> = warnings.iter().map(|w| w.kind).collect();
+        assert_eq!(
+            kinds,
+            [
+                WarningKind::Sorted,
+                WarningKind::DuplicatePoint,
+                WarningKind::StepInCurve,
+                WarningKind::InsertedZeroPoint
+            ]
+        );
+    }
+
+    #[test]
+    fn nonzero_start_is_kept_and_missing_zero_not_appended() {
+        let mut warnings = Vec::new();
+        let points =
+            normalise_curve(raw(&[(0.0, 3.0), (1.0, 2.0)]), "X1", Some(Span::new(1, 1)), &mut warnings)
+                .unwrap();
+        assert_eq!(times_thrusts(&points), [(0.0, 3.0), (1.0, 2.0)]);
+        assert_eq!(warnings[0].kind, WarningKind::NoFinalZero);
+    }
+
+    #[test]
+    fn third_value_of_a_step_keeps_first_and_last() {
+        let mut warnings = Vec::new();
+        let curve = raw(&[(0.0, 0.0), (0.0, 1.0), (0.0, 2.0), (1.0, 0.0)]);
+        let points = normalise_curve(curve, "X1", Some(Span::new(1, 1)), &mut warnings).unwrap();
+        assert_eq!(times_thrusts(&points), [(0.0, 0.0), (0.0, 2.0), (1.0, 0.0)]);
+    }
+
+    #[test]
+    fn negatives_and_empty_curves_fail() {
+        let mut w = Vec::new();
+        let span = Some(Span::new(1, 1));
+        assert!(normalise_curve(raw(&[(0.1, -1.0)]), "X", span, &mut w).is_err());
+        assert!(normalise_curve(raw(&[(-0.1, 1.0)]), "X", span, &mut w).is_err());
+        assert!(normalise_curve(raw(&[]), "X", span, &mut w).is_err());
+        assert!(normalise_curve(raw(&[(0.5, 0.0)]), "X", span, &mut w).is_err());
+    }
+}

@@ -1,0 +1,192 @@
+//! Every real motor file of `../shared/corpus`: it parses (warnings allowed) or fails with a
+//! positioned error listed in `corpus_failures.txt`; every motor that parses round-trips
+//! through both writers; CRLF and LF copies of one curve give the same motors.
+
+use std::collections::{BTreeMap, BTreeSet};
+use std::path::{Path, PathBuf};
+use thrust_parser::{Motor, SourceFormat, read_eng, read_motor_entries, read_rse, write_eng, write_rse};
+
+fn corpus_dir() -> PathBuf {
+    match std::env::var_os("THRUST_CORPUS") {
+        Some(dir) => PathBuf::from(dir),
+        None => Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/corpus"),
+    }
+}
+
+fn corpus_files() -> Vec<(String, PathBuf)> {
+    let root = corpus_dir();
+    let mut files = Vec::new();
+    for folder in ["eng", "rse"] {
+        let entries = std::fs::read_dir(root.join(folder))
+            .unwrap_or_else(|e| panic!("corpus folder {}: {e}", root.join(folder).display()));
+        for entry in entries {
+            let path = entry.unwrap().path();
+            let name = format!("{folder}/{}", path.file_name().unwrap().to_string_lossy());
+            files.push((name, path));
+        }
+    }
+    files.sort();
+    files
+}
+
+fn close(a: f64, b: f64) -> bool {
+    (a - b).abs() <= 1e-6 * a.abs().max(b.abs()).max(1e-9)
+}
+
+/// `.eng` fields cannot hold spaces: the writer puts `_` for them (and says so).
+fn same_motor_via(writer: &str, a: &Motor, b: &Motor) -> Result<(), String> {
+    if writer == "eng" {
+        let mut a = a.clone();
+        a.designation = a.designation.split_whitespace().collect::<Vec<_>>().join("_");
+        a.manufacturer = a.manufacturer.split_whitespace().collect::<Vec<_>>().join("_");
+        return same_motor(&a, b);
+    }
+    same_motor(a, b)
+}
+
+fn same_motor(a: &Motor, b: &Motor) -> Result<(), String> {
+    let fields = [
+        ("diameter", a.diameter_m, b.diameter_m),
+        ("length", a.length_m, b.length_m),
+        ("propellant", a.propellant_mass_kg, b.propellant_mass_kg),
+        ("total", a.total_mass_kg, b.total_mass_kg),
+    ];
+    for (name, x, y) in fields {
+        if !close(x, y) {
+            return Err(format!("{name}: {x} vs {y}"));
+        }
+    }
+    if a.designation != b.designation || a.manufacturer != b.manufacturer {
+        return Err(format!("names: {} {} vs {} {}", a.designation, a.manufacturer, b.designation, b.manufacturer));
+    }
+    if a.delays.plugged != b.delays.plugged
+        || a.delays.seconds.len() != b.delays.seconds.len()
+        || a.delays.seconds.iter().zip(&b.delays.seconds).any(|(x, y)| !close(*x, *y))
+    {
+        return Err(format!("delays: {:?} vs {:?}", a.delays, b.delays));
+    }
+    if a.points.len() != b.points.len() {
+        return Err(format!("points: {} vs {}", a.points.len(), b.points.len()));
+    }
+    for (p, q) in a.points.iter().zip(&b.points) {
+        if !close(p.time_s, q.time_s) || !close(p.thrust_n, q.thrust_n) {
+            return Err(format!("point ({}, {}) vs ({}, {})", p.time_s, p.thrust_n, q.time_s, q.thrust_n));
+        }
+    }
+    Ok(())
+}
+
+fn expected_failures() -> BTreeMap<String, String> {
+    let text = include_str!("corpus_failures.txt");
+    text.lines()
+        .filter(|l| !l.trim().is_empty() && !l.starts_with('#'))
+        .map(|l| {
+            let (file, reason) = l.split_once('\t').unwrap_or((l, ""));
+            (file.to_string(), reason.to_string())
+        })
+        .collect()
+}
+
+#[test]
+fn every_corpus_file_parses_or_fails_as_expected_and_round_trips() {
+    let files = corpus_files();
+    assert!(files.len() > 3000, "corpus holds {} files", files.len());
+    let mut failures = BTreeMap::new();
+    let mut motors_read = 0;
+    let mut round_trip_problems = Vec::new();
+    for (name, path) in &files {
+        let bytes = std::fs::read(path).unwrap();
+        let format = SourceFormat::from_path(name).unwrap();
+        match read_motor_entries(&bytes, format) {
+            Ok(entries) => {
+                let mut motors: Vec<Motor> = Vec::new();
+                for entry in entries {
+                    match entry {
+                        Ok(parsed) => motors.push(parsed.value),
+                        Err(error) => {
+                            assert!(error.span().is_some(), "{name}: no position: {error}");
+                            failures.entry(name.clone()).or_insert_with(|| error.to_string());
+                        }
+                    }
+                }
+                motors_read += motors.len();
+                if motors.is_empty() {
+                    continue;
+                }
+                let eng = read_eng(&write_eng(&motors).text);
+                let rse = read_rse(&write_rse(&motors).text);
+                for (writer, again) in [("eng", eng), ("rse", rse)] {
+                    match again {
+                        Ok(again) if again.len() == motors.len() => {
+                            for (a, b) in motors.iter().zip(&again) {
+                                if let Err(why) = same_motor_via(writer, a, &b.value) {
+                                    round_trip_problems.push(format!("{name} via {writer}: {why}"));
+                                }
+                            }
+                        }
+                        Ok(again) => round_trip_problems
+                            .push(format!("{name} via {writer}: {} motors", again.len())),
+                        Err(e) => round_trip_problems.push(format!("{name} via {writer}: {e}")),
+                    }
+                }
+            }
+            Err(error) => {
+                assert!(error.span().is_some(), "{name}: error without a position: {error}");
+                failures.insert(name.clone(), error.to_string());
+            }
+        }
+    }
+    assert!(round_trip_problems.is_empty(), "{}", round_trip_problems.join("\n"));
+    let expected = expected_failures();
+    let got: BTreeSet<_> = failures.keys().collect();
+    let want: BTreeSet<_> = expected.keys().collect();
+    let listing: Vec<String> = failures.iter().map(|(f, e)| format!("{f}\t{e}")).collect();
+    assert_eq!(got, want, "failures now:\n{}", listing.join("\n"));
+    for (file, message) in &failures {
+        let reason = &expected[file];
+        assert!(message.starts_with(reason.as_str()), "{file}: {message} (expected {reason})");
+    }
+    assert!(failures.len() * 100 < files.len(), "{} of {} files fail", failures.len(), files.len());
+    assert!(motors_read > files.len() + 800, "{motors_read} motors read");
+}
+
+/// The 889-motor RASAero file: one entry has grams in a kilogram field; the other 888 read.
+#[test]
+fn one_bad_entry_does_not_hide_the_other_motors() {
+    let bytes = std::fs::read(corpus_dir().join("eng/RASAero_Motors.eng")).unwrap();
+    let entries = read_motor_entries(&bytes, SourceFormat::Eng).unwrap();
+    assert_eq!(entries.len(), 889);
+    let bad: Vec<_> = entries.iter().filter_map(|e| e.as_ref().err()).collect();
+    assert_eq!(bad.len(), 1, "{bad:?}");
+    assert_eq!(bad[0].span(), Some(thrust_parser::Span::new(9585, 24)));
+}
+
+/// Files with the same `norm_group` in MANIFEST.csv differ only in line endings and trailing
+/// whitespace: they must give the same motors.
+#[test]
+fn crlf_and_lf_copies_give_the_same_motors() {
+    let manifest = std::fs::read_to_string(corpus_dir().join("MANIFEST.csv")).unwrap();
+    let mut groups: BTreeMap<String, Vec<String>> = BTreeMap::new();
+    let mut lines = manifest.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let file_column = header.iter().position(|c| *c == "file").unwrap();
+    let group_column = header.iter().position(|c| *c == "norm_group").unwrap();
+    for line in lines {
+        let columns: Vec<&str> = line.split(',').collect();
+        groups.entry(columns[group_column].to_string()).or_default().push(columns[file_column].to_string());
+    }
+    let mut compared = 0;
+    for files in groups.values().filter(|f| f.len() > 1) {
+        let read = |file: &String| {
+            let bytes = std::fs::read(corpus_dir().join(file)).unwrap();
+            read_motor_entries(&bytes, SourceFormat::from_path(file).unwrap())
+                .map(|entries| entries.into_iter().map(|e| e.map(|p| p.value)).collect::<Vec<_>>())
+        };
+        let first = read(&files[0]);
+        for other in &files[1..] {
+            assert_eq!(read(other), first, "{} vs {other}", files[0]);
+            compared += 1;
+        }
+    }
+    assert!(compared > 1000, "{compared} twins compared");
+}
