@@ -1,1 +1,71 @@
-//! stub
+//! Thrust models, impulse-based propellant mass and motor statistics.
+//!
+//! Brief overview: a [`ThrustModel`] gives thrust and cumulative impulse at any time;
+//! [`LinearThrust`] is the piecewise-linear model through a motor's points (what OpenRocket
+//! and RocketPy use). [`propellant_mass_kg`] makes mass fall with the impulse the model has
+//! delivered. [`MotorStatistics`] computes the thrustcurve.org / NFPA 1125 figures: total
+//! impulse, 5 %-of-peak burn time, average thrust, peak, [`ImpulseClass`] and Isp.
+//!
+//! ```
+//! use thrust_interp::{LinearThrust, MotorStatistics, ThrustModel};
+//! let text = "T1 18 70 3 0.01 0.02 Test\n0 10\n1 10\n1 0\n";
+//! let motor = &thrust_parser::read_eng(text)?[0].value;
+//! let model = LinearThrust::new(motor);
+//! assert_eq!(model.thrust_n(0.5), 10.0);
+//! let stats = MotorStatistics::of(motor);
+//! assert_eq!(stats.total_impulse_ns, 10.0);
+//! assert_eq!(stats.impulse_class.to_string(), "C"); // upper bounds are inclusive
+//! # Ok::<(), thrust_parser::Error>(())
+//! ```
+#![deny(missing_docs)]
+#![deny(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
+
+mod class;
+mod linear;
+mod stats;
+
+pub use class::{ImpulseClass, designation_class};
+pub use linear::LinearThrust;
+pub use stats::{MotorStatistics, designation_warning};
+
+/// Standard gravity g0, m/s² (used for specific impulse).
+pub const STANDARD_GRAVITY_MPS2: f64 = 9.80665;
+
+/// Thrust as a function of time since ignition.
+///
+/// Thrust is zero before 0 and after [`ThrustModel::burn_end_s`]; `impulse_ns` is the
+/// integral of the model's own thrust from 0, so it is consistent with `thrust_n`.
+pub trait ThrustModel {
+    /// Thrust at `time_s`, N.
+    fn thrust_n(&self, time_s: f64) -> f64;
+    /// Impulse delivered from ignition to `time_s`, N·s.
+    fn impulse_ns(&self, time_s: f64) -> f64;
+    /// Time of the last curve point, after which thrust is zero, s.
+    fn burn_end_s(&self) -> f64;
+    /// Impulse of the whole burn, N·s.
+    fn total_impulse_ns(&self) -> f64 {
+        self.impulse_ns(self.burn_end_s())
+    }
+}
+
+/// Propellant left at `time_s`, kg: m_p0 · (1 − I(t)/I_total), with I the model's own
+/// impulse. This assumes a constant effective exhaust velocity (as OpenRocket does), so the
+/// mass reaches exactly zero propellant at burn end whatever the model.
+///
+/// ```
+/// use thrust_interp::{LinearThrust, propellant_mass_kg};
+/// let text = "T1 18 70 3 0.01 0.02 Test\n0 10\n1 10\n1 0\n";
+/// let motor = &thrust_parser::read_eng(text)?[0].value;
+/// let model = LinearThrust::new(motor);
+/// assert!((propellant_mass_kg(&model, 0.01, 0.25) - 0.0075).abs() < 1e-15);
+/// assert_eq!(propellant_mass_kg(&model, 0.01, 2.0), 0.0);
+/// # Ok::<(), thrust_parser::Error>(())
+/// ```
+pub fn propellant_mass_kg(model: &impl ThrustModel, initial_propellant_kg: f64, time_s: f64) -> f64 {
+    let total = model.total_impulse_ns();
+    if total <= 0.0 {
+        return initial_propellant_kg;
+    }
+    let fraction = (model.impulse_ns(time_s) / total).clamp(0.0, 1.0);
+    initial_propellant_kg * (1.0 - fraction)
+}

@@ -1,0 +1,132 @@
+//! The piecewise-linear thrust model.
+
+use crate::ThrustModel;
+use thrust_parser::Motor;
+
+/// Straight lines between a motor's normalised points; a step (two points at one time)
+/// switches to the later value at that instant. Impulse is the exact integral (trapezoids).
+#[derive(Debug, Clone, PartialEq)]
+pub struct LinearThrust {
+    times_s: Vec<f64>,
+    thrusts_n: Vec<f64>,
+    /// Impulse from 0 to each point, N·s.
+    cumulative_ns: Vec<f64>,
+}
+
+impl LinearThrust {
+    /// The model through `motor`'s points.
+    ///
+    /// ```
+    /// let text = "T1 18 70 3 0.01 0.02 Test\n0.5 10\n1 0\n";
+    /// let motor = &thrust_parser::read_eng(text)?[0].value;
+    /// let model = thrust_interp::LinearThrust::new(motor);
+    /// assert_eq!(model.times_s(), [0.0, 0.5, 1.0]);
+    /// # Ok::<(), thrust_parser::Error>(())
+    /// ```
+    pub fn new(motor: &Motor) -> LinearThrust {
+        LinearThrust::from_points(motor.points.iter().map(|p| (p.time_s, p.thrust_n)))
+    }
+
+    /// The model through `(time_s, thrust_n)` points with non-decreasing times.
+    ///
+    /// ```
+    /// use thrust_interp::{LinearThrust, ThrustModel};
+    /// let model = LinearThrust::from_points([(0.0, 0.0), (1.0, 4.0), (2.0, 0.0)]);
+    /// assert_eq!(model.total_impulse_ns(), 4.0);
+    /// assert_eq!(model.impulse_ns(0.5), 0.5);
+    /// ```
+    pub fn from_points(points: impl IntoIterator<Item = (f64, f64)>) -> LinearThrust {
+        let (times_s, thrusts_n): (Vec<f64>, Vec<f64>) = points.into_iter().unzip();
+        let mut cumulative_ns = Vec::with_capacity(times_s.len());
+        let mut total = 0.0;
+        for i in 0..times_s.len() {
+            if i > 0 {
+                total += 0.5 * (thrusts_n[i - 1] + thrusts_n[i]) * (times_s[i] - times_s[i - 1]);
+            }
+            cumulative_ns.push(total);
+        }
+        LinearThrust { times_s, thrusts_n, cumulative_ns }
+    }
+
+    /// The points' times, s.
+    pub fn times_s(&self) -> &[f64] {
+        &self.times_s
+    }
+
+    /// The points' thrusts, N.
+    pub fn thrusts_n(&self) -> &[f64] {
+        &self.thrusts_n
+    }
+
+    /// Index of the last point at or before `time_s`, if the time is inside the curve.
+    fn segment(&self, time_s: f64) -> Option<usize> {
+        let first = *self.times_s.first()?;
+        let last = *self.times_s.last()?;
+        if !(first..=last).contains(&time_s) {
+            return None;
+        }
+        Some(self.times_s.partition_point(|&t| t <= time_s).saturating_sub(1))
+    }
+
+    fn thrust_in(&self, i: usize, time_s: f64) -> f64 {
+        match (self.times_s.get(i + 1), self.thrusts_n.get(i + 1)) {
+            (Some(&t1), Some(&f1)) => {
+                let (t0, f0) = (self.times_s[i], self.thrusts_n[i]);
+                f0 + (f1 - f0) * (time_s - t0) / (t1 - t0)
+            }
+            _ => self.thrusts_n[i],
+        }
+    }
+}
+
+impl ThrustModel for LinearThrust {
+    fn thrust_n(&self, time_s: f64) -> f64 {
+        match self.segment(time_s) {
+            Some(i) => self.thrust_in(i, time_s),
+            None => 0.0,
+        }
+    }
+
+    fn impulse_ns(&self, time_s: f64) -> f64 {
+        if time_s >= self.burn_end_s() {
+            return self.cumulative_ns.last().copied().unwrap_or(0.0);
+        }
+        match self.segment(time_s) {
+            Some(i) => {
+                let (t0, f0) = (self.times_s[i], self.thrusts_n[i]);
+                self.cumulative_ns[i] + 0.5 * (f0 + self.thrust_in(i, time_s)) * (time_s - t0)
+            }
+            None => 0.0,
+        }
+    }
+
+    fn burn_end_s(&self) -> f64 {
+        self.times_s.last().copied().unwrap_or(0.0)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn steps_switch_to_the_later_value() {
+        let model = LinearThrust::from_points([(0.0, 0.0), (1.0, 10.0), (1.0, 20.0), (2.0, 0.0)]);
+        assert_eq!(model.thrust_n(1.0), 20.0);
+        assert_eq!(model.thrust_n(0.5), 5.0);
+        assert_eq!(model.thrust_n(1.5), 10.0);
+        // 5 N·s up to the step, then a triangle of 10 N·s.
+        assert_eq!(model.total_impulse_ns(), 15.0);
+        assert_eq!(model.impulse_ns(1.0), 5.0);
+    }
+
+    #[test]
+    fn zero_outside_the_burn() {
+        let model = LinearThrust::from_points([(0.0, 3.0), (1.0, 2.0)]);
+        assert_eq!(model.thrust_n(-0.1), 0.0);
+        assert_eq!(model.thrust_n(1.0), 2.0);
+        assert_eq!(model.thrust_n(1.0 + 1e-12), 0.0);
+        assert_eq!(model.impulse_ns(5.0), 2.5);
+        assert_eq!(model.impulse_ns(-1.0), 0.0);
+    }
+}
