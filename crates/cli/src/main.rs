@@ -1,1 +1,193 @@
-fn main() {}
+//! `thrust`: motor files, thrust curves and flight prediction from the shell.
+//!
+//! Exit codes: 0 success, 1 bad input (a file that does not read, a name that does not
+//! resolve, a refused overwrite), 2 usage errors (from clap).
+
+mod commands;
+mod library;
+mod output;
+mod summary;
+
+use clap::{Args, Parser, Subcommand, ValueEnum};
+use std::io::Write;
+use std::path::PathBuf;
+use std::process::ExitCode;
+use summary::Units;
+
+#[derive(Parser)]
+#[command(name = "thrust", version, about = "Rocket-motor thrust curves: read, check, convert, import")]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Summary of each motor (every motor of a multi-motor file).
+    Info(InfoArgs),
+    /// Every problem of motor files, with its position; exit 1 if any error.
+    Lint(LintArgs),
+    /// Convert a motor file to another format.
+    Convert(ConvertArgs),
+    /// Check motor files and add them to the user library.
+    Import(ImportArgs),
+}
+
+/// Output format of `info`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum TextOrJson {
+    /// Aligned text for a terminal.
+    Text,
+    /// A JSON array, one object per motor (SI units).
+    Json,
+}
+
+/// Target format of `convert`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum Target {
+    /// RASP `.eng`.
+    Eng,
+    /// RockSim `.rse`.
+    Rse,
+    /// `time_s,thrust_n` CSV (the curve only).
+    Csv,
+    /// The JSON of `thrust info`.
+    Json,
+}
+
+#[derive(Args)]
+struct InfoArgs {
+    /// Motor files or library names (`C6-5`, `Estes C6`).
+    #[arg(required = true)]
+    motors: Vec<String>,
+    #[arg(long, value_enum, default_value = "text")]
+    format: TextOrJson,
+    /// Units of the text output (JSON is always SI).
+    #[arg(long, value_enum, default_value = "si")]
+    units: Units,
+    /// User library folder (default: $THRUST_LIBRARY, else the platform data directory).
+    #[arg(long)]
+    library: Option<PathBuf>,
+}
+
+#[derive(Args)]
+struct LintArgs {
+    /// Motor files to check.
+    #[arg(required = true)]
+    files: Vec<PathBuf>,
+    #[arg(long, value_enum, default_value = "text")]
+    format: TextOrJson,
+    /// Exit 1 on warnings too.
+    #[arg(long)]
+    deny_warnings: bool,
+    #[command(flatten)]
+    curve: CurveFlags,
+}
+
+#[derive(Args)]
+struct ConvertArgs {
+    /// A motor file or library name.
+    input: String,
+    /// Target format.
+    #[arg(long, value_enum)]
+    to: Target,
+    /// Output file (default: standard output).
+    #[arg(short, long)]
+    output: Option<PathBuf>,
+    /// Replace an existing different output file.
+    #[arg(long)]
+    force: bool,
+    /// User library folder for names.
+    #[arg(long)]
+    library: Option<PathBuf>,
+    #[command(flatten)]
+    curve: CurveFlags,
+}
+
+#[derive(Args)]
+struct ImportArgs {
+    /// Motor files (`.eng`, `.rse`, or a `.csv` curve with the metadata flags).
+    #[arg(required = true)]
+    files: Vec<PathBuf>,
+    /// User library folder (default: $THRUST_LIBRARY, else the platform data directory).
+    #[arg(long)]
+    library: Option<PathBuf>,
+    /// Replace an existing different file of the same name.
+    #[arg(long)]
+    force: bool,
+    /// Check and report, write nothing.
+    #[arg(long)]
+    dry_run: bool,
+    #[command(flatten)]
+    curve: CurveFlags,
+}
+
+/// Metadata for a CSV curve, which carries only time and thrust. For `.eng`/`.rse` input,
+/// `--designation` picks one motor of the file instead.
+#[derive(Args, Clone, Default)]
+pub struct CurveFlags {
+    /// Designation (`G80`); for .eng/.rse input, picks the motor of that designation.
+    #[arg(long)]
+    designation: Option<String>,
+    /// Manufacturer (CSV input).
+    #[arg(long)]
+    manufacturer: Option<String>,
+    /// Casing diameter, mm (CSV input).
+    #[arg(long)]
+    diameter_mm: Option<f64>,
+    /// Casing length, mm (CSV input).
+    #[arg(long)]
+    length_mm: Option<f64>,
+    /// Propellant mass, kg (CSV input).
+    #[arg(long)]
+    propellant_mass_kg: Option<f64>,
+    /// Loaded motor mass, kg (CSV input).
+    #[arg(long)]
+    total_mass_kg: Option<f64>,
+    /// Delays as in .eng (`3-5-7`, `P`; CSV input).
+    #[arg(long)]
+    delays: Option<String>,
+}
+
+/// Prints to standard output; a closed pipe (`thrust info ... | head`) ends quietly.
+pub fn emit(text: &str) {
+    let mut stdout = std::io::stdout().lock();
+    if let Err(error) = stdout.write_all(text.as_bytes()).and_then(|()| stdout.flush()) {
+        if error.kind() == std::io::ErrorKind::BrokenPipe {
+            std::process::exit(0);
+        }
+        eprintln!("error: cannot write to standard output: {error}");
+        std::process::exit(1);
+    }
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Info(args) => commands::info(&args.motors, args.format, args.units, args.library.as_deref()),
+        Command::Lint(args) => commands::lint(&args.files, args.format, args.deny_warnings, &args.curve),
+        Command::Convert(args) => commands::convert(
+            &args.input,
+            args.to,
+            args.output.as_deref(),
+            args.force,
+            args.library.as_deref(),
+            &args.curve,
+        ),
+        Command::Import(args) => commands::import(
+            &args.files,
+            args.library.as_deref(),
+            args.force,
+            args.dry_run,
+            &args.curve,
+        ),
+    };
+    match result {
+        Ok(true) => ExitCode::SUCCESS,
+        Ok(false) => ExitCode::from(1),
+        Err(error) => {
+            eprintln!("{error:#}");
+            ExitCode::from(1)
+        }
+    }
+}

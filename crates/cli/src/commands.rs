@@ -1,0 +1,391 @@
+//! The subcommands: each returns `Ok(true)` when all input was good, `Ok(false)` when some
+//! input was bad (already reported on stderr), `Err` when it could not run at all.
+
+use crate::library::{FileMotors, LoadedMotor, PositionedError, read_file, resolve, user_library_dir};
+use crate::output::{Outcome, write_atomically};
+use crate::summary::{Summary, Units, positioned};
+use crate::{CurveFlags, Target, TextOrJson, emit};
+use anyhow::{Context, Result, anyhow, bail};
+use serde_json::{Value, json};
+use std::path::{Path, PathBuf};
+use thrust_parser::{CurveMetadata, Motor, SourceFormat, read_csv_curve, write_csv_curve, write_eng, write_rse};
+
+fn is_csv(argument: &str) -> bool {
+    SourceFormat::from_path(argument) == Some(SourceFormat::Csv)
+}
+
+impl CurveFlags {
+    /// The metadata of a CSV curve; every missing flag is named.
+    fn metadata(&self, file: &str) -> Result<CurveMetadata> {
+        let mut missing = Vec::new();
+        let text = |value: &Option<String>, flag: &'static str, missing: &mut Vec<&str>| {
+            value.clone().unwrap_or_else(|| {
+                missing.push(flag);
+                String::new()
+            })
+        };
+        let number = |value: Option<f64>, flag: &'static str, missing: &mut Vec<&str>| {
+            value.unwrap_or_else(|| {
+                missing.push(flag);
+                0.0
+            })
+        };
+        let metadata = CurveMetadata {
+            designation: text(&self.designation, "--designation", &mut missing),
+            manufacturer: text(&self.manufacturer, "--manufacturer", &mut missing),
+            diameter_mm: number(self.diameter_mm, "--diameter-mm", &mut missing),
+            length_mm: number(self.length_mm, "--length-mm", &mut missing),
+            propellant_mass_kg: number(self.propellant_mass_kg, "--propellant-mass-kg", &mut missing),
+            total_mass_kg: number(self.total_mass_kg, "--total-mass-kg", &mut missing),
+            delays: self.delays.clone().unwrap_or_default(),
+        };
+        if !missing.is_empty() {
+            bail!(
+                "{file}: a CSV curve carries only time and thrust; give {} (missing: {})",
+                "--designation --manufacturer --diameter-mm --length-mm --propellant-mass-kg --total-mass-kg",
+                missing.join(", ")
+            );
+        }
+        Ok(metadata)
+    }
+}
+
+/// Reads a CSV curve file into a motor, metadata from the flags.
+fn read_csv_file(path: &Path, flags: &CurveFlags) -> Result<FileMotors> {
+    let origin = path.display().to_string();
+    let metadata = flags.metadata(&origin)?;
+    let bytes = std::fs::read(path).with_context(|| format!("{origin}: cannot read"))?;
+    let (text, decode_warnings) = thrust_parser::decode_text(&bytes);
+    match read_csv_curve(&text, &metadata) {
+        Ok(mut parsed) => {
+            parsed.warnings.splice(0..0, decode_warnings);
+            Ok(FileMotors { motors: vec![LoadedMotor { origin, parsed, delay: None }], errors: Vec::new() })
+        }
+        Err(error) => Ok(FileMotors { motors: Vec::new(), errors: vec![PositionedError { origin, error }] }),
+    }
+}
+
+/// A path (any format) or a library name, with `--designation` picking motors of a file.
+fn load(argument: &str, flags: &CurveFlags, library: Option<&Path>) -> Result<FileMotors> {
+    if is_csv(argument) {
+        return read_csv_file(Path::new(argument), flags);
+    }
+    let mut file = resolve(argument, library)?;
+    if let Some(wanted) = &flags.designation {
+        let available: Vec<String> = file.motors.iter().map(|m| m.parsed.value.designation.clone()).collect();
+        file.motors.retain(|m| {
+            let motor = &m.parsed.value;
+            motor.designation.eq_ignore_ascii_case(wanted) || motor.common_name.eq_ignore_ascii_case(wanted)
+        });
+        if file.motors.is_empty() {
+            bail!("{argument}: no motor of designation {wanted}; it holds {}", available.join(", "));
+        }
+    }
+    Ok(file)
+}
+
+fn report_errors(errors: &[PositionedError]) {
+    for error in errors {
+        eprintln!("{error}");
+    }
+}
+
+fn library_dir_if_any(flag: Option<&Path>) -> Option<PathBuf> {
+    user_library_dir(flag).ok()
+}
+
+pub fn info(arguments: &[String], format: TextOrJson, units: Units, library: Option<&Path>) -> Result<bool> {
+    let library = library_dir_if_any(library);
+    let mut all_good = true;
+    let mut motors = Vec::new();
+    for argument in arguments {
+        match load(argument, &CurveFlags::default(), library.as_deref()) {
+            Ok(file) => {
+                all_good &= file.errors.is_empty();
+                report_errors(&file.errors);
+                motors.extend(file.motors);
+            }
+            Err(error) => {
+                all_good = false;
+                eprintln!("{error:#}");
+            }
+        }
+    }
+    let summaries: Vec<Summary<'_>> = motors.iter().map(Summary::new).collect();
+    match format {
+        TextOrJson::Json => {
+            let array: Vec<Value> = summaries.iter().map(Summary::to_json).collect();
+            emit(&format!("{}\n", serde_json::to_string_pretty(&array)?));
+        }
+        TextOrJson::Text => {
+            let texts: Vec<String> = summaries.iter().map(|s| s.to_text(units)).collect();
+            if !texts.is_empty() {
+                emit(&texts.join("\n"));
+            }
+        }
+    }
+    Ok(all_good)
+}
+
+/// One problem found by `lint`.
+struct Problem {
+    severity: &'static str,
+    origin: String,
+    span: Option<thrust_parser::Span>,
+    message: String,
+    hint: Option<String>,
+}
+
+pub fn lint(files: &[PathBuf], format: TextOrJson, deny_warnings: bool, flags: &CurveFlags) -> Result<bool> {
+    let mut problems = Vec::new();
+    let mut reports = Vec::new();
+    let (mut errors, mut warnings, mut motors) = (0usize, 0usize, 0usize);
+    for path in files {
+        let origin = path.display().to_string();
+        let start = problems.len();
+        let loaded = if is_csv(&origin) { read_csv_file(path, flags) } else { read_file(path) };
+        match loaded {
+            Ok(file) => {
+                motors += file.motors.len();
+                for loaded in &file.motors {
+                    for warning in &Summary::new(loaded).warnings {
+                        problems.push(Problem {
+                            severity: "warning",
+                            origin: origin.clone(),
+                            span: warning.span,
+                            message: warning.message.clone(),
+                            hint: None,
+                        });
+                    }
+                }
+                for error in file.errors {
+                    problems.push(Problem {
+                        severity: "error",
+                        origin: origin.clone(),
+                        span: error.error.span(),
+                        message: error.error.kind().to_string(),
+                        hint: Some(error.error.hint()),
+                    });
+                }
+            }
+            Err(error) => {
+                let (span, message, hint) = match error.downcast_ref::<PositionedError>() {
+                    Some(p) => (p.error.span(), p.error.kind().to_string(), Some(p.error.hint())),
+                    None => (None, format!("{error:#}"), None),
+                };
+                problems.push(Problem { severity: "error", origin: origin.clone(), span, message, hint });
+            }
+        }
+        let file_problems = &problems[start..];
+        reports.push(json!({
+            "file": origin,
+            "problems": file_problems.iter().map(|p| json!({
+                "severity": p.severity,
+                "line": p.span.map(|s| s.line),
+                "column": p.span.map(|s| s.column),
+                "message": p.message,
+                "hint": p.hint,
+            })).collect::<Vec<_>>(),
+        }));
+    }
+    for problem in &problems {
+        if problem.severity == "error" { errors += 1 } else { warnings += 1 }
+    }
+    match format {
+        TextOrJson::Json => emit(&format!("{}\n", serde_json::to_string_pretty(&reports)?)),
+        TextOrJson::Text => {
+            let mut text = String::new();
+            for p in &problems {
+                let place = match p.span {
+                    Some(span) => format!("{}:{span}", p.origin),
+                    None => p.origin.clone(),
+                };
+                let hint = p.hint.as_ref().map(|h| format!(" (hint: {h})")).unwrap_or_default();
+                text.push_str(&format!("{place}: {}: {}{hint}\n", p.severity, p.message));
+            }
+            text.push_str(&format!(
+                "{} file(s), {motors} motor(s): {errors} error(s), {warnings} warning(s)\n",
+                files.len()
+            ));
+            emit(&text);
+        }
+    }
+    Ok(errors == 0 && (!deny_warnings || warnings == 0))
+}
+
+fn rendered(motors: &[Motor], loaded: &[LoadedMotor], to: Target) -> Result<(String, Vec<String>)> {
+    Ok(match to {
+        Target::Eng => {
+            let written = write_eng(motors);
+            (written.text, written.losses)
+        }
+        Target::Rse => {
+            let written = write_rse(motors);
+            (written.text, written.losses)
+        }
+        Target::Csv => match motors {
+            [motor] => {
+                let written = write_csv_curve(motor);
+                (written.text, written.losses)
+            }
+            _ => {
+                let names: Vec<&str> = motors.iter().map(|m| m.designation.as_str()).collect();
+                bail!(
+                    "a CSV holds one curve and this input has {} motors ({}); pick one with --designation",
+                    motors.len(),
+                    names.join(", ")
+                )
+            }
+        },
+        Target::Json => {
+            let array: Vec<Value> = loaded.iter().map(|m| Summary::new(m).to_json()).collect();
+            (format!("{}\n", serde_json::to_string_pretty(&array)?), Vec::new())
+        }
+    })
+}
+
+pub fn convert(
+    input: &str,
+    to: Target,
+    output: Option<&Path>,
+    force: bool,
+    library: Option<&Path>,
+    flags: &CurveFlags,
+) -> Result<bool> {
+    let library = library_dir_if_any(library);
+    let file = load(input, flags, library.as_deref())?;
+    report_errors(&file.errors);
+    if file.motors.is_empty() {
+        return Ok(false);
+    }
+    for loaded in &file.motors {
+        for warning in &loaded.parsed.warnings {
+            eprintln!("warning: {}", positioned(&loaded.origin, warning));
+        }
+    }
+    let motors: Vec<Motor> = file.motors.iter().map(|m| m.parsed.value.clone()).collect();
+    let (text, losses) = rendered(&motors, &file.motors, to)?;
+    for loss in &losses {
+        eprintln!("note: not carried: {loss}");
+    }
+    match output {
+        None => emit(&text),
+        Some(path) => {
+            let outcome = write_atomically(path, text.as_bytes(), force)?;
+            let what = match outcome {
+                Outcome::Created => "written",
+                Outcome::Unchanged => "unchanged (same content)",
+                Outcome::Replaced => "replaced",
+            };
+            eprintln!("{}: {what}", path.display());
+        }
+    }
+    Ok(file.errors.is_empty())
+}
+
+/// A file name safe on every platform: letters, digits, `_`, `-`, `.`.
+fn safe_file_name(stem: &str) -> String {
+    stem.chars().map(|c| if c.is_ascii_alphanumeric() || c == '-' || c == '.' { c } else { '_' }).collect()
+}
+
+pub fn import(files: &[PathBuf], library: Option<&Path>, force: bool, dry_run: bool, flags: &CurveFlags) -> Result<bool> {
+    let folder = user_library_dir(library)?;
+    if !dry_run {
+        std::fs::create_dir_all(&folder).with_context(|| format!("{}: cannot create the library folder", folder.display()))?;
+    }
+    let progress = (files.len() >= 10).then(|| {
+        let bar = indicatif::ProgressBar::with_draw_target(Some(files.len() as u64), indicatif::ProgressDrawTarget::stderr());
+        if let Ok(style) = indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} {msg}") {
+            bar.set_style(style);
+        }
+        bar
+    });
+    let (mut imported, mut bad) = (0usize, Vec::new());
+    for path in files {
+        if let Some(bar) = &progress {
+            bar.set_message(path.display().to_string());
+            bar.inc(1);
+        }
+        match import_one(path, &folder, force, dry_run, flags) {
+            Ok(lines) => {
+                imported += 1;
+                let text = lines.join("\n") + "\n";
+                match &progress {
+                    Some(bar) => bar.suspend(|| emit(&text)),
+                    None => emit(&text),
+                }
+            }
+            Err(error) => {
+                let message = format!("{error:#}");
+                match &progress {
+                    Some(bar) => bar.suspend(|| eprintln!("{message}")),
+                    None => eprintln!("{message}"),
+                }
+                bad.push(path.display().to_string());
+            }
+        }
+    }
+    if let Some(bar) = progress {
+        bar.finish_and_clear();
+    }
+    let verb = if dry_run { "checked (dry run, nothing written)" } else { "imported" };
+    eprintln!("{imported} file(s) {verb} into {}; {} failed{}", folder.display(), bad.len(),
+        if bad.is_empty() { String::new() } else { format!(": {}", bad.join(", ")) });
+    Ok(bad.is_empty())
+}
+
+/// Checks one file and writes it into the library; returns the lines to print.
+fn import_one(path: &Path, folder: &Path, force: bool, dry_run: bool, flags: &CurveFlags) -> Result<Vec<String>> {
+    let origin = path.display().to_string();
+    let csv = is_csv(&origin);
+    let file = if csv { read_csv_file(path, flags)? } else { read_file(path)? };
+    if let Some(first) = file.errors.first() {
+        let more = file.errors.len() - 1;
+        let others = if more > 0 { format!(" (and {more} more bad entries)") } else { String::new() };
+        return Err(anyhow!("{first}{others}; not imported"));
+    }
+    let mut lines = Vec::new();
+    for loaded in &file.motors {
+        let summary = Summary::new(loaded);
+        let motor = &loaded.parsed.value;
+        lines.push(format!(
+            "{}: {} {}, class {} ({:.0}%), {:.2} N·s, average {:.1} N, burn {:.2} s",
+            origin,
+            motor.manufacturer,
+            motor.designation,
+            summary.stats.impulse_class,
+            summary.stats.class_percent,
+            summary.stats.total_impulse_ns,
+            summary.stats.average_thrust_n,
+            summary.stats.burn_time_s
+        ));
+        for warning in &summary.warnings {
+            lines.push(format!("  warning: {}", positioned(&origin, warning)));
+        }
+    }
+    let (name, bytes) = if csv {
+        let motors: Vec<Motor> = file.motors.iter().map(|m| m.parsed.value.clone()).collect();
+        let motor = motors.first().ok_or_else(|| anyhow!("{origin}: no motor"))?;
+        let stem = safe_file_name(&format!("{}_{}", motor.manufacturer, motor.designation));
+        (format!("{stem}.eng"), write_eng(&motors).text.into_bytes())
+    } else {
+        let name = path.file_name().ok_or_else(|| anyhow!("{origin}: not a file name"))?;
+        (name.to_string_lossy().into_owned(), std::fs::read(path).with_context(|| format!("{origin}: cannot read"))?)
+    };
+    let target = folder.join(&name);
+    if dry_run {
+        lines.push(format!("  would write {}", target.display()));
+        return Ok(lines);
+    }
+    let outcome = write_atomically(&target, &bytes, force)?;
+    lines.push(format!(
+        "  {} {}",
+        match outcome {
+            Outcome::Created => "added as",
+            Outcome::Unchanged => "already in the library as",
+            Outcome::Replaced => "replaced",
+        },
+        target.display()
+    ));
+    Ok(lines)
+}

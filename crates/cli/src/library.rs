@@ -1,0 +1,135 @@
+//! Where motors come from: a file path, or a name in the bundled and user libraries.
+
+use anyhow::{Context, Result, anyhow, bail};
+use std::path::{Path, PathBuf};
+use thrust_parser::{Error, Motor, Parsed, SelectedDelay, SourceFormat, find_motor, read_motor_entries};
+
+mod bundled {
+    include!(concat!(env!("OUT_DIR"), "/bundled.rs"));
+}
+
+/// A motor with where it came from.
+#[derive(Debug, Clone)]
+pub struct LoadedMotor {
+    /// The file path, or `bundled:NAME` for a bundled file.
+    pub origin: String,
+    /// The motor and its warnings.
+    pub parsed: Parsed<Motor>,
+    /// The delay a name selected (`C6-5`).
+    pub delay: Option<SelectedDelay>,
+}
+
+/// A file's motors, and the entries that failed (with the error's position).
+pub struct FileMotors {
+    pub motors: Vec<LoadedMotor>,
+    pub errors: Vec<PositionedError>,
+}
+
+/// A parser error with the file it came from; displays as `file:line:col: message (hint)`.
+#[derive(Debug, Clone)]
+pub struct PositionedError {
+    pub origin: String,
+    pub error: Error,
+}
+
+impl std::fmt::Display for PositionedError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}:{}", self.origin, self.error)
+    }
+}
+
+impl std::error::Error for PositionedError {}
+
+/// The user library folder: `--library`, else `$THRUST_LIBRARY`, else the platform data
+/// directory (`~/.local/share/thrust/motors` on Linux).
+pub fn user_library_dir(flag: Option<&Path>) -> Result<PathBuf> {
+    if let Some(dir) = flag {
+        return Ok(dir.to_path_buf());
+    }
+    if let Some(dir) = std::env::var_os("THRUST_LIBRARY").filter(|d| !d.is_empty()) {
+        return Ok(PathBuf::from(dir));
+    }
+    dirs::data_dir()
+        .map(|d| d.join("thrust").join("motors"))
+        .ok_or_else(|| anyhow!("no data directory on this platform; give --library DIR or set THRUST_LIBRARY"))
+}
+
+fn format_of(path: &str) -> Option<SourceFormat> {
+    SourceFormat::from_path(path).filter(|f| *f != SourceFormat::Csv)
+}
+
+/// Reads every motor of a `.eng`/`.rse` file's bytes.
+pub fn read_file_bytes(origin: &str, bytes: &[u8]) -> Result<FileMotors, PositionedError> {
+    let format = format_of(origin).unwrap_or_else(|| sniff(bytes));
+    let entries = read_motor_entries(bytes, format)
+        .map_err(|error| PositionedError { origin: origin.into(), error })?;
+    let mut result = FileMotors { motors: Vec::new(), errors: Vec::new() };
+    for entry in entries {
+        match entry {
+            Ok(parsed) => result.motors.push(LoadedMotor { origin: origin.into(), parsed, delay: None }),
+            Err(error) => result.errors.push(PositionedError { origin: origin.into(), error }),
+        }
+    }
+    Ok(result)
+}
+
+/// Guesses the format of a file without a known extension: XML means `.rse`.
+fn sniff(bytes: &[u8]) -> SourceFormat {
+    let head = &bytes[..bytes.len().min(4096)];
+    if String::from_utf8_lossy(head).contains("<engine") {
+        SourceFormat::Rse
+    } else {
+        SourceFormat::Eng
+    }
+}
+
+/// Reads a motor file from disk.
+pub fn read_file(path: &Path) -> Result<FileMotors> {
+    let bytes = std::fs::read(path).with_context(|| format!("{}: cannot read", path.display()))?;
+    Ok(read_file_bytes(&path.display().to_string(), &bytes)?)
+}
+
+/// Every motor of the bundled files and the user library (files that fail are skipped).
+pub fn library_motors(user_dir: Option<&Path>) -> Vec<LoadedMotor> {
+    let mut motors = Vec::new();
+    for (name, bytes) in bundled::BUNDLED {
+        if let Ok(file) = read_file_bytes(&format!("bundled:{name}"), bytes) {
+            motors.extend(file.motors);
+        }
+    }
+    if let Some(dir) = user_dir {
+        let mut paths: Vec<PathBuf> = std::fs::read_dir(dir)
+            .map(|entries| entries.filter_map(Result::ok).map(|e| e.path()).collect())
+            .unwrap_or_default();
+        paths.sort();
+        for path in paths.into_iter().filter(|p| format_of(&p.to_string_lossy()).is_some()) {
+            if let Ok(file) = read_file(&path) {
+                motors.extend(file.motors);
+            }
+        }
+    }
+    motors
+}
+
+/// True when the argument names a file rather than a library motor.
+fn looks_like_path(argument: &str) -> bool {
+    argument.contains('/') || argument.contains('\\') || SourceFormat::from_path(argument).is_some()
+}
+
+/// Resolves a motor argument: a path gives every motor of that file; a name gives the one
+/// library motor it means (ambiguous names are an error listing the candidates).
+pub fn resolve(argument: &str, user_dir: Option<&Path>) -> Result<FileMotors> {
+    let path = Path::new(argument);
+    if path.is_file() {
+        return read_file(path);
+    }
+    if looks_like_path(argument) {
+        bail!("{argument}: no such file");
+    }
+    let library = library_motors(user_dir);
+    let plain: Vec<Motor> = library.iter().map(|m| m.parsed.value.clone()).collect();
+    let found = find_motor(&plain, argument).map_err(|e| anyhow!("{e}"))?;
+    let mut motor = library[found.index].clone();
+    motor.delay = found.delay;
+    Ok(FileMotors { motors: vec![motor], errors: Vec::new() })
+}
