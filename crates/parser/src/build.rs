@@ -92,6 +92,7 @@ impl RawMotor {
             }
         }
         let points = normalise_curve(self.points, designation, self.designation.span, warnings)?;
+        warnings.sort_by_key(|w| w.span.map_or((u32::MAX, 0), |s| (s.line, s.column)));
         Ok(Motor {
             designation: designation.to_string(),
             common_name: common_name(designation),
