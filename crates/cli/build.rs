@@ -19,13 +19,20 @@ fn main() {
         })
         .unwrap_or_default();
     names.sort();
-    let mut code = String::from("/// Bundled motor files: (file name, bytes).\npub const BUNDLED: &[(&str, &[u8])] = &[\n");
+    let mut code = String::from(
+        "/// Bundled motor files: (file name, bytes).\npub const BUNDLED: &[(&str, &[u8])] = &[\n",
+    );
     for name in &names {
         let path = folder.join(name);
-        let _ = writeln!(code, "    ({name:?}, include_bytes!({:?})),", path.display().to_string());
+        let _ = writeln!(
+            code,
+            "    ({name:?}, include_bytes!({:?})),",
+            path.display().to_string()
+        );
     }
     code.push_str("];\n");
-    let out = Path::new(&std::env::var("OUT_DIR").unwrap_or_else(|_| ".".into())).join("bundled.rs");
+    let out =
+        Path::new(&std::env::var("OUT_DIR").unwrap_or_else(|_| ".".into())).join("bundled.rs");
     if let Err(error) = std::fs::write(&out, code) {
         println!("cargo:warning=cannot write {}: {error}", out.display());
     }

@@ -9,7 +9,9 @@ const TWO_MOTORS: &str = "; first\nT1 18 70 3-5 0.01 0.03 Test\n0.1 10\n1.0 0\n;
                           T2 24 95 P 0.02 0.05 Test\n0 20\n0.5 20\n0.5 0\n";
 
 fn number(value: &serde_json::Value, field: &str) -> f64 {
-    value[field].as_f64().unwrap_or_else(|| panic!("{field} missing in {value}"))
+    value[field]
+        .as_f64()
+        .unwrap_or_else(|| panic!("{field} missing in {value}"))
 }
 
 #[test]
@@ -18,9 +20,23 @@ fn info_json_has_every_contract_field_with_independent_values() {
     let json = sandbox.json(&["info", "A8-3", "--format", "json"]);
     let a8 = &json[0];
     for field in [
-        "designation", "common_name", "manufacturer", "diameter_mm", "length_mm", "delays_s",
-        "plugged", "propellant_mass_kg", "total_mass_kg", "total_impulse_ns", "average_thrust_n",
-        "peak_thrust_n", "burn_time_s", "impulse_class", "class_percent", "isp_s", "points",
+        "designation",
+        "common_name",
+        "manufacturer",
+        "diameter_mm",
+        "length_mm",
+        "delays_s",
+        "plugged",
+        "propellant_mass_kg",
+        "total_mass_kg",
+        "total_impulse_ns",
+        "average_thrust_n",
+        "peak_thrust_n",
+        "burn_time_s",
+        "impulse_class",
+        "class_percent",
+        "isp_s",
+        "points",
         "warnings",
     ] {
         assert!(a8.get(field).is_some(), "{field} missing");
@@ -34,7 +50,9 @@ fn info_json_has_every_contract_field_with_independent_values() {
     assert!((number(a8, "burn_time_s") - 0.663).abs() < 5e-4);
     // (2.3202 − 1.25) / 1.25 of the way through A.
     assert!((number(a8, "class_percent") - 100.0 * (2.3202 - 1.25) / 1.25).abs() < 0.01);
-    assert!((number(a8, "isp_s") - number(a8, "total_impulse_ns") / (0.0033 * 9.80665)).abs() < 1e-9);
+    assert!(
+        (number(a8, "isp_s") - number(a8, "total_impulse_ns") / (0.0033 * 9.80665)).abs() < 1e-9
+    );
     assert_eq!(a8["points"][0], serde_json::json!([0.0, 0.0]));
     assert!(a8["warnings"][0].as_str().unwrap().starts_with("10:1:"));
 }
@@ -56,22 +74,38 @@ fn info_reads_every_motor_of_a_file_and_a_plugged_delay() {
 #[test]
 fn names_resolve_by_the_lookup_rules() {
     let sandbox = Sandbox::new();
-    for (name, designation, delay) in
-        [("C6-5", "C6", Some(5.0)), ("estes c6", "C6", None), ("B6-2", "B6", Some(2.0)), ("B6-4", "B6", Some(4.0)), ("A10", "A10T", None)]
-    {
+    for (name, designation, delay) in [
+        ("C6-5", "C6", Some(5.0)),
+        ("estes c6", "C6", None),
+        ("B6-2", "B6", Some(2.0)),
+        ("B6-4", "B6", Some(4.0)),
+        ("A10", "A10T", None),
+    ] {
         let json = sandbox.json(&["info", name, "--format", "json"]);
         assert_eq!(json[0]["designation"], designation, "{name}");
         assert_eq!(json[0]["selected_delay_s"].as_f64(), delay, "{name}");
     }
     let run = sandbox.run(&["info", "C6-9"]);
     assert_eq!(run.code, Some(1));
-    assert!(run.stderr.contains("no delay \"9\"") && run.stderr.contains("0, 3, 5, 7"), "{}", run.stderr);
+    assert!(
+        run.stderr.contains("no delay \"9\"") && run.stderr.contains("0, 3, 5, 7"),
+        "{}",
+        run.stderr
+    );
     // A second A8 in the user library makes the bare name ambiguous; the maker settles it.
     std::fs::create_dir_all(sandbox.library()).unwrap();
-    std::fs::copy(corpus("eng/Quest_A8.eng"), sandbox.library().join("Quest_A8.eng")).unwrap();
+    std::fs::copy(
+        corpus("eng/Quest_A8.eng"),
+        sandbox.library().join("Quest_A8.eng"),
+    )
+    .unwrap();
     let run = sandbox.run(&["info", "A8"]);
     assert_eq!(run.code, Some(1));
-    assert!(run.stderr.contains("Estes A8") && run.stderr.contains("QU A8"), "{}", run.stderr);
+    assert!(
+        run.stderr.contains("Estes A8") && run.stderr.contains("QU A8"),
+        "{}",
+        run.stderr
+    );
     let json = sandbox.json(&["info", "Quest A8", "--format", "json"]);
     assert_eq!(json[0]["manufacturer"], "QU");
 }
@@ -82,10 +116,21 @@ fn bad_input_exits_1_with_file_line_column() {
     let bad = sandbox.write("bad.eng", "A8 18 70 3 0.0033 0.01635 Estes\n0.1 five\n");
     let run = sandbox.run(&["info", bad.to_str().unwrap()]);
     assert_eq!(run.code, Some(1));
-    assert!(run.stderr.contains("bad.eng:2:5: expected a number for thrust, found \"five\""), "{}", run.stderr);
+    assert!(
+        run.stderr
+            .contains("bad.eng:2:5: expected a number for thrust, found \"five\""),
+        "{}",
+        run.stderr
+    );
     let run = sandbox.run(&["info", "missing.eng"]);
-    assert_eq!((run.code, run.stderr.trim()), (Some(1), "missing.eng: no such file"));
-    assert_eq!(sandbox.run(&["info", "--format", "yaml", "C6"]).code, Some(2));
+    assert_eq!(
+        (run.code, run.stderr.trim()),
+        (Some(1), "missing.eng: no such file")
+    );
+    assert_eq!(
+        sandbox.run(&["info", "--format", "yaml", "C6"]).code,
+        Some(2)
+    );
 }
 
 #[test]
@@ -93,12 +138,26 @@ fn lint_reports_positions_and_exit_codes() {
     let sandbox = Sandbox::new();
     let run = sandbox.run(&["lint", &corpus("eng/AeroTech_G101.eng")]);
     assert_eq!(run.code, Some(0), "{}", run.stdout);
-    assert!(run.stdout.contains("AeroTech_G101.eng:5:4: warning: two thrusts at time 0.02"), "{}", run.stdout);
+    assert!(
+        run.stdout
+            .contains("AeroTech_G101.eng:5:4: warning: two thrusts at time 0.02"),
+        "{}",
+        run.stdout
+    );
     let run = sandbox.run(&["lint", "--deny-warnings", &corpus("eng/AeroTech_G101.eng")]);
     assert_eq!(run.code, Some(1));
-    let run = sandbox.run(&["lint", &corpus("eng/or_KBA_I280.eng"), &corpus("eng/Estes_A8.eng")]);
+    let run = sandbox.run(&[
+        "lint",
+        &corpus("eng/or_KBA_I280.eng"),
+        &corpus("eng/Estes_A8.eng"),
+    ]);
     assert_eq!(run.code, Some(1));
-    assert!(run.stdout.contains("or_KBA_I280.eng:3:17: error: propellant mass 100.182 kg"), "{}", run.stdout);
+    assert!(
+        run.stdout
+            .contains("or_KBA_I280.eng:3:17: error: propellant mass 100.182 kg"),
+        "{}",
+        run.stdout
+    );
     assert!(run.stdout.contains("looks like grams"));
     let json = sandbox.json(&["lint", "--format", "json", &corpus("eng/Estes_A8.eng")]);
     assert_eq!(json[0]["problems"][0]["line"], 10);
@@ -109,13 +168,40 @@ fn lint_reports_positions_and_exit_codes() {
 fn convert_round_trips_and_says_what_it_cannot_carry() {
     let sandbox = Sandbox::new();
     let out = sandbox.path("b6.eng");
-    let run = sandbox.run(&["convert", &repo("motors/Estes_B6.rse"), "--to", "eng", "-o", out.to_str().unwrap()]);
+    let run = sandbox.run(&[
+        "convert",
+        &repo("motors/Estes_B6.rse"),
+        "--to",
+        "eng",
+        "-o",
+        out.to_str().unwrap(),
+    ]);
     assert_eq!(run.code, Some(0), "{}", run.stderr);
-    assert!(run.stderr.contains("not carried: B6: per-point propellant masses"), "{}", run.stderr);
-    let original = &thrust_parser::read_motors(&std::fs::read(repo("motors/Estes_B6.rse")).unwrap(), thrust_parser::SourceFormat::Rse).unwrap()[0].value;
+    assert!(
+        run.stderr
+            .contains("not carried: B6: per-point propellant masses"),
+        "{}",
+        run.stderr
+    );
+    let original = &thrust_parser::read_motors(
+        &std::fs::read(repo("motors/Estes_B6.rse")).unwrap(),
+        thrust_parser::SourceFormat::Rse,
+    )
+    .unwrap()[0]
+        .value;
     let again = &thrust_parser::read_eng(&std::fs::read_to_string(&out).unwrap()).unwrap()[0].value;
-    assert_eq!(again.points.iter().map(|p| (p.time_s, p.thrust_n)).collect::<Vec<_>>(),
-               original.points.iter().map(|p| (p.time_s, p.thrust_n)).collect::<Vec<_>>());
+    assert_eq!(
+        again
+            .points
+            .iter()
+            .map(|p| (p.time_s, p.thrust_n))
+            .collect::<Vec<_>>(),
+        original
+            .points
+            .iter()
+            .map(|p| (p.time_s, p.thrust_n))
+            .collect::<Vec<_>>()
+    );
     assert_eq!(again.delays, original.delays);
     // CSV: one row per point under a header, readable by the csv crate.
     let run = sandbox.run(&["convert", "C6", "--to", "csv"]);
@@ -131,7 +217,14 @@ fn convert_round_trips_and_says_what_it_cannot_carry() {
     let run = sandbox.run(&["convert", two.to_str().unwrap(), "--to", "csv"]);
     assert_eq!(run.code, Some(1));
     assert!(run.stderr.contains("--designation"));
-    let run = sandbox.run(&["convert", two.to_str().unwrap(), "--to", "csv", "--designation", "T2"]);
+    let run = sandbox.run(&[
+        "convert",
+        two.to_str().unwrap(),
+        "--to",
+        "csv",
+        "--designation",
+        "T2",
+    ]);
     assert_eq!(run.code, Some(0));
 }
 
@@ -143,12 +236,25 @@ fn convert_never_overwrites_a_different_file_without_force() {
     assert_eq!(run.code, Some(1));
     assert!(run.stderr.contains("use --force"), "{}", run.stderr);
     assert_eq!(std::fs::read_to_string(&target).unwrap(), "precious\n");
-    assert_eq!(sandbox.run(&["convert", "C6", "--to", "eng", "-o", "out.eng", "--force"]).code, Some(0));
-    assert!(std::fs::read_to_string(&target).unwrap().starts_with(";Estes C6"));
+    assert_eq!(
+        sandbox
+            .run(&["convert", "C6", "--to", "eng", "-o", "out.eng", "--force"])
+            .code,
+        Some(0)
+    );
+    assert!(
+        std::fs::read_to_string(&target)
+            .unwrap()
+            .starts_with(";Estes C6")
+    );
     let run = sandbox.run(&["convert", "C6", "--to", "eng", "-o", "out.eng"]);
     assert_eq!(run.code, Some(0));
     assert!(run.stderr.contains("unchanged"));
-    assert_eq!(files_in(sandbox.dir.path()), ["out.eng"], "no temporary file left behind");
+    assert_eq!(
+        files_in(sandbox.dir.path()),
+        ["out.eng"],
+        "no temporary file left behind"
+    );
 }
 
 #[test]
@@ -159,23 +265,55 @@ fn import_adds_refuses_replaces_and_reports_bad_files() {
     let bad = corpus("eng/or_KBA_I280.eng");
     let run = sandbox.run(&["import", &a8, &bad, &corpus("rse/Estes_B6.rse")]);
     assert_eq!(run.code, Some(1), "one bad file");
-    assert!(run.stdout.contains("Estes A8, class A (86%), 2.32 N·s"), "{}", run.stdout);
-    assert!(run.stderr.contains("or_KBA_I280.eng:3:17:") && run.stderr.contains("1 failed"), "{}", run.stderr);
+    assert!(
+        run.stdout.contains("Estes A8, class A (86%), 2.32 N·s"),
+        "{}",
+        run.stdout
+    );
+    assert!(
+        run.stderr.contains("or_KBA_I280.eng:3:17:") && run.stderr.contains("1 failed"),
+        "{}",
+        run.stderr
+    );
     assert_eq!(files_in(&library), ["Estes_A8.eng", "Estes_B6.rse"]);
-    assert_eq!(std::fs::read(library.join("Estes_A8.eng")).unwrap(), std::fs::read(&a8).unwrap());
+    assert_eq!(
+        std::fs::read(library.join("Estes_A8.eng")).unwrap(),
+        std::fs::read(&a8).unwrap()
+    );
     // The same file again is fine; a different file of that name is refused, then forced.
     assert_eq!(sandbox.run(&["import", &a8]).code, Some(0));
     let other = sandbox.path("Estes_A8.eng");
     std::fs::copy(corpus("eng/Quest_A8.eng"), &other).unwrap();
     let run = sandbox.run(&["import", other.to_str().unwrap()]);
     assert_eq!(run.code, Some(1));
-    assert_eq!(std::fs::read(library.join("Estes_A8.eng")).unwrap(), std::fs::read(&a8).unwrap());
-    assert_eq!(sandbox.run(&["import", "--force", other.to_str().unwrap()]).code, Some(0));
-    assert_eq!(std::fs::read(library.join("Estes_A8.eng")).unwrap(), std::fs::read(&other).unwrap());
-    assert_eq!(files_in(&library), ["Estes_A8.eng", "Estes_B6.rse"], "no temporary file left behind");
+    assert_eq!(
+        std::fs::read(library.join("Estes_A8.eng")).unwrap(),
+        std::fs::read(&a8).unwrap()
+    );
+    assert_eq!(
+        sandbox
+            .run(&["import", "--force", other.to_str().unwrap()])
+            .code,
+        Some(0)
+    );
+    assert_eq!(
+        std::fs::read(library.join("Estes_A8.eng")).unwrap(),
+        std::fs::read(&other).unwrap()
+    );
+    assert_eq!(
+        files_in(&library),
+        ["Estes_A8.eng", "Estes_B6.rse"],
+        "no temporary file left behind"
+    );
     // --dry-run writes nothing; --library overrides the environment.
     let elsewhere = sandbox.path("elsewhere");
-    let run = sandbox.run(&["import", "--dry-run", "--library", elsewhere.to_str().unwrap(), &a8]);
+    let run = sandbox.run(&[
+        "import",
+        "--dry-run",
+        "--library",
+        elsewhere.to_str().unwrap(),
+        &a8,
+    ]);
     assert_eq!(run.code, Some(0));
     assert!(!elsewhere.exists());
 }
@@ -183,14 +321,42 @@ fn import_adds_refuses_replaces_and_reports_bad_files() {
 #[test]
 fn import_of_a_csv_curve_takes_metadata_from_flags_and_stores_eng() {
     let sandbox = Sandbox::new();
-    let curve = sandbox.write("static_test.csv", "time (s),thrust (N)\n0.1,90\n1.5,80\n1.6,0\n");
-    let run = sandbox.run(&["import", curve.to_str().unwrap(), "--designation", "G85", "--manufacturer", "Club"]);
-    assert_eq!(run.code, Some(1));
-    assert!(run.stderr.contains("missing: --diameter-mm, --length-mm, --propellant-mass-kg, --total-mass-kg"), "{}", run.stderr);
+    let curve = sandbox.write(
+        "static_test.csv",
+        "time (s),thrust (N)\n0.1,90\n1.5,80\n1.6,0\n",
+    );
     let run = sandbox.run(&[
-        "import", curve.to_str().unwrap(), "--designation", "G85", "--manufacturer", "Club",
-        "--diameter-mm", "29", "--length-mm", "124", "--propellant-mass-kg", "0.06",
-        "--total-mass-kg", "0.12", "--delays", "4-7",
+        "import",
+        curve.to_str().unwrap(),
+        "--designation",
+        "G85",
+        "--manufacturer",
+        "Club",
+    ]);
+    assert_eq!(run.code, Some(1));
+    assert!(
+        run.stderr
+            .contains("missing: --diameter-mm, --length-mm, --propellant-mass-kg, --total-mass-kg"),
+        "{}",
+        run.stderr
+    );
+    let run = sandbox.run(&[
+        "import",
+        curve.to_str().unwrap(),
+        "--designation",
+        "G85",
+        "--manufacturer",
+        "Club",
+        "--diameter-mm",
+        "29",
+        "--length-mm",
+        "124",
+        "--propellant-mass-kg",
+        "0.06",
+        "--total-mass-kg",
+        "0.12",
+        "--delays",
+        "4-7",
     ]);
     assert_eq!(run.code, Some(0), "{}", run.stderr);
     assert_eq!(files_in(&sandbox.library()), ["Club_G85.eng"]);

@@ -1,14 +1,18 @@
 //! The subcommands: each returns `Ok(true)` when all input was good, `Ok(false)` when some
 //! input was bad (already reported on stderr), `Err` when it could not run at all.
 
-use crate::library::{FileMotors, LoadedMotor, PositionedError, read_file, resolve, user_library_dir};
+use crate::library::{
+    FileMotors, LoadedMotor, PositionedError, read_file, resolve, user_library_dir,
+};
 use crate::output::{Outcome, write_atomically};
 use crate::summary::{Summary, Units, positioned};
 use crate::{CurveFlags, Target, TextOrJson, emit};
 use anyhow::{Context, Result, anyhow, bail};
 use serde_json::{Value, json};
 use std::path::{Path, PathBuf};
-use thrust_parser::{CurveMetadata, Motor, SourceFormat, read_csv_curve, write_csv_curve, write_eng, write_rse};
+use thrust_parser::{
+    CurveMetadata, Motor, SourceFormat, read_csv_curve, write_csv_curve, write_eng, write_rse,
+};
 
 fn is_csv(argument: &str) -> bool {
     SourceFormat::from_path(argument) == Some(SourceFormat::Csv)
@@ -35,7 +39,11 @@ impl CurveFlags {
             manufacturer: text(&self.manufacturer, "--manufacturer", &mut missing),
             diameter_mm: number(self.diameter_mm, "--diameter-mm", &mut missing),
             length_mm: number(self.length_mm, "--length-mm", &mut missing),
-            propellant_mass_kg: number(self.propellant_mass_kg, "--propellant-mass-kg", &mut missing),
+            propellant_mass_kg: number(
+                self.propellant_mass_kg,
+                "--propellant-mass-kg",
+                &mut missing,
+            ),
             total_mass_kg: number(self.total_mass_kg, "--total-mass-kg", &mut missing),
             delays: self.delays.clone().unwrap_or_default(),
         };
@@ -59,9 +67,19 @@ fn read_csv_file(path: &Path, flags: &CurveFlags) -> Result<FileMotors> {
     match read_csv_curve(&text, &metadata) {
         Ok(mut parsed) => {
             parsed.warnings.splice(0..0, decode_warnings);
-            Ok(FileMotors { motors: vec![LoadedMotor { origin, parsed, delay: None }], errors: Vec::new() })
+            Ok(FileMotors {
+                motors: vec![LoadedMotor {
+                    origin,
+                    parsed,
+                    delay: None,
+                }],
+                errors: Vec::new(),
+            })
         }
-        Err(error) => Ok(FileMotors { motors: Vec::new(), errors: vec![PositionedError { origin, error }] }),
+        Err(error) => Ok(FileMotors {
+            motors: Vec::new(),
+            errors: vec![PositionedError { origin, error }],
+        }),
     }
 }
 
@@ -72,13 +90,21 @@ fn load(argument: &str, flags: &CurveFlags, library: Option<&Path>) -> Result<Fi
     }
     let mut file = resolve(argument, library)?;
     if let Some(wanted) = &flags.designation {
-        let available: Vec<String> = file.motors.iter().map(|m| m.parsed.value.designation.clone()).collect();
+        let available: Vec<String> = file
+            .motors
+            .iter()
+            .map(|m| m.parsed.value.designation.clone())
+            .collect();
         file.motors.retain(|m| {
             let motor = &m.parsed.value;
-            motor.designation.eq_ignore_ascii_case(wanted) || motor.common_name.eq_ignore_ascii_case(wanted)
+            motor.designation.eq_ignore_ascii_case(wanted)
+                || motor.common_name.eq_ignore_ascii_case(wanted)
         });
         if file.motors.is_empty() {
-            bail!("{argument}: no motor of designation {wanted}; it holds {}", available.join(", "));
+            bail!(
+                "{argument}: no motor of designation {wanted}; it holds {}",
+                available.join(", ")
+            );
         }
     }
     Ok(file)
@@ -94,7 +120,12 @@ fn library_dir_if_any(flag: Option<&Path>) -> Option<PathBuf> {
     user_library_dir(flag).ok()
 }
 
-pub fn info(arguments: &[String], format: TextOrJson, units: Units, library: Option<&Path>) -> Result<bool> {
+pub fn info(
+    arguments: &[String],
+    format: TextOrJson,
+    units: Units,
+    library: Option<&Path>,
+) -> Result<bool> {
     let library = library_dir_if_any(library);
     let mut all_good = true;
     let mut motors = Vec::new();
@@ -136,14 +167,23 @@ struct Problem {
     hint: Option<String>,
 }
 
-pub fn lint(files: &[PathBuf], format: TextOrJson, deny_warnings: bool, flags: &CurveFlags) -> Result<bool> {
+pub fn lint(
+    files: &[PathBuf],
+    format: TextOrJson,
+    deny_warnings: bool,
+    flags: &CurveFlags,
+) -> Result<bool> {
     let mut problems = Vec::new();
     let mut reports = Vec::new();
     let (mut errors, mut warnings, mut motors) = (0usize, 0usize, 0usize);
     for path in files {
         let origin = path.display().to_string();
         let start = problems.len();
-        let loaded = if is_csv(&origin) { read_csv_file(path, flags) } else { read_file(path) };
+        let loaded = if is_csv(&origin) {
+            read_csv_file(path, flags)
+        } else {
+            read_file(path)
+        };
         match loaded {
             Ok(file) => {
                 motors += file.motors.len();
@@ -170,10 +210,20 @@ pub fn lint(files: &[PathBuf], format: TextOrJson, deny_warnings: bool, flags: &
             }
             Err(error) => {
                 let (span, message, hint) = match error.downcast_ref::<PositionedError>() {
-                    Some(p) => (p.error.span(), p.error.kind().to_string(), Some(p.error.hint())),
+                    Some(p) => (
+                        p.error.span(),
+                        p.error.kind().to_string(),
+                        Some(p.error.hint()),
+                    ),
                     None => (None, format!("{error:#}"), None),
                 };
-                problems.push(Problem { severity: "error", origin: origin.clone(), span, message, hint });
+                problems.push(Problem {
+                    severity: "error",
+                    origin: origin.clone(),
+                    span,
+                    message,
+                    hint,
+                });
             }
         }
         let file_problems = &problems[start..];
@@ -189,7 +239,11 @@ pub fn lint(files: &[PathBuf], format: TextOrJson, deny_warnings: bool, flags: &
         }));
     }
     for problem in &problems {
-        if problem.severity == "error" { errors += 1 } else { warnings += 1 }
+        if problem.severity == "error" {
+            errors += 1
+        } else {
+            warnings += 1
+        }
     }
     match format {
         TextOrJson::Json => emit(&format!("{}\n", serde_json::to_string_pretty(&reports)?)),
@@ -200,7 +254,11 @@ pub fn lint(files: &[PathBuf], format: TextOrJson, deny_warnings: bool, flags: &
                     Some(span) => format!("{}:{span}", p.origin),
                     None => p.origin.clone(),
                 };
-                let hint = p.hint.as_ref().map(|h| format!(" (hint: {h})")).unwrap_or_default();
+                let hint = p
+                    .hint
+                    .as_ref()
+                    .map(|h| format!(" (hint: {h})"))
+                    .unwrap_or_default();
                 text.push_str(&format!("{place}: {}: {}{hint}\n", p.severity, p.message));
             }
             text.push_str(&format!(
@@ -239,7 +297,10 @@ fn rendered(motors: &[Motor], loaded: &[LoadedMotor], to: Target) -> Result<(Str
         },
         Target::Json => {
             let array: Vec<Value> = loaded.iter().map(|m| Summary::new(m).to_json()).collect();
-            (format!("{}\n", serde_json::to_string_pretty(&array)?), Vec::new())
+            (
+                format!("{}\n", serde_json::to_string_pretty(&array)?),
+                Vec::new(),
+            )
         }
     })
 }
@@ -285,16 +346,34 @@ pub fn convert(
 
 /// A file name safe on every platform: letters, digits, `_`, `-`, `.`.
 fn safe_file_name(stem: &str) -> String {
-    stem.chars().map(|c| if c.is_ascii_alphanumeric() || c == '-' || c == '.' { c } else { '_' }).collect()
+    stem.chars()
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || c == '-' || c == '.' {
+                c
+            } else {
+                '_'
+            }
+        })
+        .collect()
 }
 
-pub fn import(files: &[PathBuf], library: Option<&Path>, force: bool, dry_run: bool, flags: &CurveFlags) -> Result<bool> {
+pub fn import(
+    files: &[PathBuf],
+    library: Option<&Path>,
+    force: bool,
+    dry_run: bool,
+    flags: &CurveFlags,
+) -> Result<bool> {
     let folder = user_library_dir(library)?;
     if !dry_run {
-        std::fs::create_dir_all(&folder).with_context(|| format!("{}: cannot create the library folder", folder.display()))?;
+        std::fs::create_dir_all(&folder)
+            .with_context(|| format!("{}: cannot create the library folder", folder.display()))?;
     }
     let progress = (files.len() >= 10).then(|| {
-        let bar = indicatif::ProgressBar::with_draw_target(Some(files.len() as u64), indicatif::ProgressDrawTarget::stderr());
+        let bar = indicatif::ProgressBar::with_draw_target(
+            Some(files.len() as u64),
+            indicatif::ProgressDrawTarget::stderr(),
+        );
         if let Ok(style) = indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} {msg}") {
             bar.set_style(style);
         }
@@ -328,20 +407,46 @@ pub fn import(files: &[PathBuf], library: Option<&Path>, force: bool, dry_run: b
     if let Some(bar) = progress {
         bar.finish_and_clear();
     }
-    let verb = if dry_run { "checked (dry run, nothing written)" } else { "imported" };
-    eprintln!("{imported} file(s) {verb} into {}; {} failed{}", folder.display(), bad.len(),
-        if bad.is_empty() { String::new() } else { format!(": {}", bad.join(", ")) });
+    let verb = if dry_run {
+        "checked (dry run, nothing written)"
+    } else {
+        "imported"
+    };
+    eprintln!(
+        "{imported} file(s) {verb} into {}; {} failed{}",
+        folder.display(),
+        bad.len(),
+        if bad.is_empty() {
+            String::new()
+        } else {
+            format!(": {}", bad.join(", "))
+        }
+    );
     Ok(bad.is_empty())
 }
 
 /// Checks one file and writes it into the library; returns the lines to print.
-fn import_one(path: &Path, folder: &Path, force: bool, dry_run: bool, flags: &CurveFlags) -> Result<Vec<String>> {
+fn import_one(
+    path: &Path,
+    folder: &Path,
+    force: bool,
+    dry_run: bool,
+    flags: &CurveFlags,
+) -> Result<Vec<String>> {
     let origin = path.display().to_string();
     let csv = is_csv(&origin);
-    let file = if csv { read_csv_file(path, flags)? } else { read_file(path)? };
+    let file = if csv {
+        read_csv_file(path, flags)?
+    } else {
+        read_file(path)?
+    };
     if let Some(first) = file.errors.first() {
         let more = file.errors.len() - 1;
-        let others = if more > 0 { format!(" (and {more} more bad entries)") } else { String::new() };
+        let others = if more > 0 {
+            format!(" (and {more} more bad entries)")
+        } else {
+            String::new()
+        };
         return Err(anyhow!("{first}{others}; not imported"));
     }
     let mut lines = Vec::new();
@@ -365,12 +470,19 @@ fn import_one(path: &Path, folder: &Path, force: bool, dry_run: bool, flags: &Cu
     }
     let (name, bytes) = if csv {
         let motors: Vec<Motor> = file.motors.iter().map(|m| m.parsed.value.clone()).collect();
-        let motor = motors.first().ok_or_else(|| anyhow!("{origin}: no motor"))?;
+        let motor = motors
+            .first()
+            .ok_or_else(|| anyhow!("{origin}: no motor"))?;
         let stem = safe_file_name(&format!("{}_{}", motor.manufacturer, motor.designation));
         (format!("{stem}.eng"), write_eng(&motors).text.into_bytes())
     } else {
-        let name = path.file_name().ok_or_else(|| anyhow!("{origin}: not a file name"))?;
-        (name.to_string_lossy().into_owned(), std::fs::read(path).with_context(|| format!("{origin}: cannot read"))?)
+        let name = path
+            .file_name()
+            .ok_or_else(|| anyhow!("{origin}: not a file name"))?;
+        (
+            name.to_string_lossy().into_owned(),
+            std::fs::read(path).with_context(|| format!("{origin}: cannot read"))?,
+        )
     };
     let target = folder.join(&name);
     if dry_run {

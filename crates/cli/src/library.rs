@@ -2,7 +2,9 @@
 
 use anyhow::{Context, Result, anyhow, bail};
 use std::path::{Path, PathBuf};
-use thrust_parser::{Error, Motor, Parsed, SelectedDelay, SourceFormat, find_motor, read_motor_entries};
+use thrust_parser::{
+    Error, Motor, Parsed, SelectedDelay, SourceFormat, find_motor, read_motor_entries,
+};
 
 mod bundled {
     include!(concat!(env!("OUT_DIR"), "/bundled.rs"));
@@ -51,7 +53,9 @@ pub fn user_library_dir(flag: Option<&Path>) -> Result<PathBuf> {
     }
     dirs::data_dir()
         .map(|d| d.join("thrust").join("motors"))
-        .ok_or_else(|| anyhow!("no data directory on this platform; give --library DIR or set THRUST_LIBRARY"))
+        .ok_or_else(|| {
+            anyhow!("no data directory on this platform; give --library DIR or set THRUST_LIBRARY")
+        })
 }
 
 fn format_of(path: &str) -> Option<SourceFormat> {
@@ -61,13 +65,25 @@ fn format_of(path: &str) -> Option<SourceFormat> {
 /// Reads every motor of a `.eng`/`.rse` file's bytes.
 pub fn read_file_bytes(origin: &str, bytes: &[u8]) -> Result<FileMotors, PositionedError> {
     let format = format_of(origin).unwrap_or_else(|| sniff(bytes));
-    let entries = read_motor_entries(bytes, format)
-        .map_err(|error| PositionedError { origin: origin.into(), error })?;
-    let mut result = FileMotors { motors: Vec::new(), errors: Vec::new() };
+    let entries = read_motor_entries(bytes, format).map_err(|error| PositionedError {
+        origin: origin.into(),
+        error,
+    })?;
+    let mut result = FileMotors {
+        motors: Vec::new(),
+        errors: Vec::new(),
+    };
     for entry in entries {
         match entry {
-            Ok(parsed) => result.motors.push(LoadedMotor { origin: origin.into(), parsed, delay: None }),
-            Err(error) => result.errors.push(PositionedError { origin: origin.into(), error }),
+            Ok(parsed) => result.motors.push(LoadedMotor {
+                origin: origin.into(),
+                parsed,
+                delay: None,
+            }),
+            Err(error) => result.errors.push(PositionedError {
+                origin: origin.into(),
+                error,
+            }),
         }
     }
     Ok(result)
@@ -102,7 +118,10 @@ pub fn library_motors(user_dir: Option<&Path>) -> Vec<LoadedMotor> {
             .map(|entries| entries.filter_map(Result::ok).map(|e| e.path()).collect())
             .unwrap_or_default();
         paths.sort();
-        for path in paths.into_iter().filter(|p| format_of(&p.to_string_lossy()).is_some()) {
+        for path in paths
+            .into_iter()
+            .filter(|p| format_of(&p.to_string_lossy()).is_some())
+        {
             if let Ok(file) = read_file(&path) {
                 motors.extend(file.motors);
             }
@@ -131,5 +150,8 @@ pub fn resolve(argument: &str, user_dir: Option<&Path>) -> Result<FileMotors> {
     let found = find_motor(&plain, argument).map_err(|e| anyhow!("{e}"))?;
     let mut motor = library[found.index].clone();
     motor.delay = found.delay;
-    Ok(FileMotors { motors: vec![motor], errors: Vec::new() })
+    Ok(FileMotors {
+        motors: vec![motor],
+        errors: Vec::new(),
+    })
 }

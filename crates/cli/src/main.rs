@@ -15,7 +15,11 @@ use std::process::ExitCode;
 use summary::Units;
 
 #[derive(Parser)]
-#[command(name = "thrust", version, about = "Rocket-motor thrust curves: read, check, convert, import")]
+#[command(
+    name = "thrust",
+    version,
+    about = "Rocket-motor thrust curves: read, check, convert, import"
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -152,7 +156,10 @@ pub struct CurveFlags {
 /// Prints to standard output; a closed pipe (`thrust info ... | head`) ends quietly.
 pub fn emit(text: &str) {
     let mut stdout = std::io::stdout().lock();
-    if let Err(error) = stdout.write_all(text.as_bytes()).and_then(|()| stdout.flush()) {
+    if let Err(error) = stdout
+        .write_all(text.as_bytes())
+        .and_then(|()| stdout.flush())
+    {
         if error.kind() == std::io::ErrorKind::BrokenPipe {
             std::process::exit(0);
         }
@@ -164,8 +171,15 @@ pub fn emit(text: &str) {
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
-        Command::Info(args) => commands::info(&args.motors, args.format, args.units, args.library.as_deref()),
-        Command::Lint(args) => commands::lint(&args.files, args.format, args.deny_warnings, &args.curve),
+        Command::Info(args) => commands::info(
+            &args.motors,
+            args.format,
+            args.units,
+            args.library.as_deref(),
+        ),
+        Command::Lint(args) => {
+            commands::lint(&args.files, args.format, args.deny_warnings, &args.curve)
+        }
         Command::Convert(args) => commands::convert(
             &args.input,
             args.to,

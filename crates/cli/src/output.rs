@@ -21,7 +21,9 @@ pub fn write_atomically(target: &Path, bytes: &[u8], force: bool) -> Result<Outc
     let existing = match std::fs::read(target) {
         Ok(existing) => Some(existing),
         Err(error) if error.kind() == std::io::ErrorKind::NotFound => None,
-        Err(error) => return Err(error).with_context(|| format!("{}: cannot read", target.display())),
+        Err(error) => {
+            return Err(error).with_context(|| format!("{}: cannot read", target.display()));
+        }
     };
     match &existing {
         Some(existing) if existing == bytes => return Ok(Outcome::Unchanged),
@@ -40,16 +42,29 @@ pub fn write_atomically(target: &Path, bytes: &[u8], force: bool) -> Result<Outc
         .suffix(".tmp")
         .tempfile_in(folder)
         .with_context(|| format!("{}: cannot create a temporary file", folder.display()))?;
-    temporary.write_all(bytes).with_context(|| format!("{}: cannot write", folder.display()))?;
-    temporary.as_file().sync_all().with_context(|| format!("{}: cannot sync", folder.display()))?;
+    temporary
+        .write_all(bytes)
+        .with_context(|| format!("{}: cannot write", folder.display()))?;
+    temporary
+        .as_file()
+        .sync_all()
+        .with_context(|| format!("{}: cannot sync", folder.display()))?;
     if existing.is_some() {
-        temporary.persist(target).with_context(|| format!("{}: cannot replace", target.display()))?;
+        temporary
+            .persist(target)
+            .with_context(|| format!("{}: cannot replace", target.display()))?;
         Ok(Outcome::Replaced)
     } else {
         // No-clobber: if another process created the file meanwhile, it is kept.
-        temporary.persist_noclobber(target).map_err(|e| e.error).with_context(|| {
-            format!("{}: cannot create (did it appear meanwhile?)", target.display())
-        })?;
+        temporary
+            .persist_noclobber(target)
+            .map_err(|e| e.error)
+            .with_context(|| {
+                format!(
+                    "{}: cannot create (did it appear meanwhile?)",
+                    target.display()
+                )
+            })?;
         Ok(Outcome::Created)
     }
 }

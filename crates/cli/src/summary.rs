@@ -29,7 +29,11 @@ impl<'a> Summary<'a> {
         if let Some(warning) = designation_warning(motor, &stats) {
             warnings.push(warning);
         }
-        Summary { loaded, stats, warnings }
+        Summary {
+            loaded,
+            stats,
+            warnings,
+        }
     }
 
     fn motor(&self) -> &Motor {
@@ -83,7 +87,11 @@ impl<'a> Summary<'a> {
         let s = &self.stats;
         let (length, small_mass, force, impulse) = match units {
             Units::Si => (
-                format!("diameter {:.1} mm, length {:.1} mm", motor.diameter_m * 1e3, motor.length_m * 1e3),
+                format!(
+                    "diameter {:.1} mm, length {:.1} mm",
+                    motor.diameter_m * 1e3,
+                    motor.length_m * 1e3
+                ),
                 (|kg: f64| format!("{:.1} g", kg * 1e3)) as fn(f64) -> String,
                 (|n: f64| format!("{n:.2} N")) as fn(f64) -> String,
                 format!("{:.2} N·s", s.total_impulse_ns),
@@ -99,11 +107,20 @@ impl<'a> Summary<'a> {
                 format!("{:.2} lbf·s", s.total_impulse_ns / 4.4482216152605),
             ),
         };
-        let mut delays: Vec<String> = motor.delays.seconds.iter().map(|d| format!("{d}")).collect();
+        let mut delays: Vec<String> = motor
+            .delays
+            .seconds
+            .iter()
+            .map(|d| format!("{d}"))
+            .collect();
         if motor.delays.plugged {
             delays.push("plugged".into());
         }
-        let delays = if delays.is_empty() { "none listed".into() } else { delays.join(", ") };
+        let delays = if delays.is_empty() {
+            "none listed".into()
+        } else {
+            delays.join(", ")
+        };
         let selected = match self.loaded.delay {
             Some(SelectedDelay::Seconds(d)) => format!(" (selected: {d} s)"),
             Some(SelectedDelay::Plugged) => " (selected: plugged)".into(),
@@ -126,10 +143,16 @@ impl<'a> Summary<'a> {
             motor.burn_end_s(),
             small_mass(motor.propellant_mass_kg),
             small_mass(motor.total_mass_kg),
-            s.isp_s.map_or("unknown (no propellant mass)".into(), |isp| format!("{isp:.1} s")),
+            s.isp_s
+                .map_or("unknown (no propellant mass)".into(), |isp| format!(
+                    "{isp:.1} s"
+                )),
         );
         for warning in &self.warnings {
-            text.push_str(&format!("  warning: {}\n", positioned(&self.loaded.origin, warning)));
+            text.push_str(&format!(
+                "  warning: {}\n",
+                positioned(&self.loaded.origin, warning)
+            ));
         }
         text
     }

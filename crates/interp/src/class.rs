@@ -55,7 +55,14 @@ impl ImpulseClass {
 
     /// Lower bound, N·s (exclusive; 0 for 1/8A).
     pub fn lower_ns(self) -> f64 {
-        if self.index == -3 { 0.0 } else { ImpulseClass { index: self.index - 1 }.upper_ns() }
+        if self.index == -3 {
+            0.0
+        } else {
+            ImpulseClass {
+                index: self.index - 1,
+            }
+            .upper_ns()
+        }
     }
 
     /// Upper bound, N·s (inclusive).
@@ -100,10 +107,11 @@ impl fmt::Display for ImpulseClass {
 /// ```
 pub fn designation_class(designation: &str) -> Option<ImpulseClass> {
     let mut rest = designation.trim();
-    if let Some((lead, tail)) = rest.split_once('-') {
-        if !lead.is_empty() && lead.bytes().all(|b| b.is_ascii_digit()) {
-            rest = tail;
-        }
+    if let Some((lead, tail)) = rest.split_once('-')
+        && !lead.is_empty()
+        && lead.bytes().all(|b| b.is_ascii_digit())
+    {
+        rest = tail;
     }
     for fraction in ["1/8A", "1/4A", "1/2A"] {
         if rest.len() >= 4 && rest[..4].eq_ignore_ascii_case(fraction) {

@@ -61,7 +61,11 @@ pub trait ThrustModel {
 /// assert_eq!(propellant_mass_kg(&model, 0.01, 2.0), 0.0);
 /// # Ok::<(), thrust_parser::Error>(())
 /// ```
-pub fn propellant_mass_kg(model: &impl ThrustModel, initial_propellant_kg: f64, time_s: f64) -> f64 {
+pub fn propellant_mass_kg(
+    model: &impl ThrustModel,
+    initial_propellant_kg: f64,
+    time_s: f64,
+) -> f64 {
     let total = model.total_impulse_ns();
     if total <= 0.0 {
         return initial_propellant_kg;

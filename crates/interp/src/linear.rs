@@ -45,7 +45,11 @@ impl LinearThrust {
             }
             cumulative_ns.push(total);
         }
-        LinearThrust { times_s, thrusts_n, cumulative_ns }
+        LinearThrust {
+            times_s,
+            thrusts_n,
+            cumulative_ns,
+        }
     }
 
     /// The points' times, s.
@@ -65,7 +69,11 @@ impl LinearThrust {
         if !(first..=last).contains(&time_s) {
             return None;
         }
-        Some(self.times_s.partition_point(|&t| t <= time_s).saturating_sub(1))
+        Some(
+            self.times_s
+                .partition_point(|&t| t <= time_s)
+                .saturating_sub(1),
+        )
     }
 
     fn thrust_in(&self, i: usize, time_s: f64) -> f64 {

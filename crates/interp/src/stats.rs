@@ -34,7 +34,11 @@ pub struct MotorStatistics {
 const BURN_THRESHOLD: f64 = 0.05;
 
 fn crossing(t0: f64, f0: f64, t1: f64, f1: f64, level: f64) -> f64 {
-    if f1 == f0 { t1 } else { t0 + (level - f0) / (f1 - f0) * (t1 - t0) }
+    if f1 == f0 {
+        t1
+    } else {
+        t0 + (level - f0) / (f1 - f0) * (t1 - t0)
+    }
 }
 
 impl MotorStatistics {
@@ -75,7 +79,11 @@ impl MotorStatistics {
         };
         let burn_time_s = burn_stop_s - burn_start_s;
         let window_ns = model.impulse_ns(burn_stop_s) - model.impulse_ns(burn_start_s);
-        let average_thrust_n = if burn_time_s > 0.0 { window_ns / burn_time_s } else { 0.0 };
+        let average_thrust_n = if burn_time_s > 0.0 {
+            window_ns / burn_time_s
+        } else {
+            0.0
+        };
         let impulse_class = ImpulseClass::of_impulse(total_impulse_ns);
         let isp_s = (motor.propellant_mass_kg > 0.0)
             .then(|| total_impulse_ns / (motor.propellant_mass_kg * STANDARD_GRAVITY_MPS2));

@@ -3,7 +3,9 @@
 //! Both readers end here, so `.eng` and `.rse` follow one set of rules.
 
 use crate::error::{Error, ErrorKind, Result, Span, Warning, WarningKind};
-use crate::limits::{MAX_DIMENSION_MM, MAX_MOTOR_MASS_KG, MAX_POINTS_PER_MOTOR, MAX_THRUST_N, MAX_TIME_S};
+use crate::limits::{
+    MAX_DIMENSION_MM, MAX_MOTOR_MASS_KG, MAX_POINTS_PER_MOTOR, MAX_THRUST_N, MAX_TIME_S,
+};
 use crate::motor::{CurvePoint, Delays, Motor, MotorType, SourceFormat};
 
 /// A number read from a file with its position.
@@ -59,7 +61,10 @@ impl RawMotor {
             * (self.diameter_mm.value / 1000.0).powi(2)
             * (self.length_mm.value / 1000.0);
         // Below 1 kg a dense motor is a placeholder casing (`Dart 1 1 ...`), not grams typed in.
-        if volume_m3 > 0.0 && self.total_kg.value > 1.0 && self.total_kg.value / volume_m3 > MAX_DENSITY_KG_M3 {
+        if volume_m3 > 0.0
+            && self.total_kg.value > 1.0
+            && self.total_kg.value / volume_m3 > MAX_DENSITY_KG_M3
+        {
             return Err(Error::new(
                 ErrorKind::OutOfRange {
                     field: "total mass",
@@ -75,20 +80,20 @@ impl RawMotor {
         }
         let (designation, delay_in_name) = split_designation_delay(&self.designation.value);
         let mut delays = self.delays;
-        if delays.is_empty() {
-            if let Some(token) = delay_in_name {
-                let (from_name, _) = crate::delays::parse_delays(token, None);
-                if !from_name.is_empty() {
-                    warnings.push(Warning::new(
-                        WarningKind::DelayFromDesignation,
-                        self.designation.span,
-                        format!(
-                            "no delays listed; the delay \"{token}\" of designation \"{}\" was used",
-                            self.designation.value
-                        ),
-                    ));
-                    delays = from_name;
-                }
+        if delays.is_empty()
+            && let Some(token) = delay_in_name
+        {
+            let (from_name, _) = crate::delays::parse_delays(token, None);
+            if !from_name.is_empty() {
+                warnings.push(Warning::new(
+                    WarningKind::DelayFromDesignation,
+                    self.designation.span,
+                    format!(
+                        "no delays listed; the delay \"{token}\" of designation \"{}\" was used",
+                        self.designation.value
+                    ),
+                ));
+                delays = from_name;
             }
         }
         let points = normalise_curve(self.points, designation, self.designation.span, warnings)?;
@@ -189,10 +194,11 @@ pub fn split_designation_delay(designation: &str) -> (&str, Option<&str>) {
 /// ```
 pub fn common_name(designation: &str) -> String {
     let mut rest = designation;
-    if let Some((lead, tail)) = rest.split_once('-') {
-        if !lead.is_empty() && lead.bytes().all(|b| b.is_ascii_digit()) {
-            rest = tail;
-        }
+    if let Some((lead, tail)) = rest.split_once('-')
+        && !lead.is_empty()
+        && lead.bytes().all(|b| b.is_ascii_digit())
+    {
+        rest = tail;
     }
     let bytes = rest.as_bytes();
     if bytes.first().is_some_and(u8::is_ascii_uppercase) {
@@ -200,7 +206,10 @@ pub fn common_name(designation: &str) -> String {
         if digits > 0 {
             let mut end = 1 + digits;
             if bytes.get(end) == Some(&b'.') {
-                let decimals = bytes[end + 1..].iter().take_while(|b| b.is_ascii_digit()).count();
+                let decimals = bytes[end + 1..]
+                    .iter()
+                    .take_while(|b| b.is_ascii_digit())
+                    .count();
                 if decimals > 0 {
                     end += 1 + decimals;
                 }
@@ -226,18 +235,32 @@ fn normalise_curve(
 ) -> Result<Vec<CurvePoint>> {
     if points.len() > MAX_POINTS_PER_MOTOR {
         return Err(Error::new(
-            ErrorKind::TooLarge { what: "points in one motor", limit: MAX_POINTS_PER_MOTOR },
+            ErrorKind::TooLarge {
+                what: "points in one motor",
+                limit: MAX_POINTS_PER_MOTOR,
+            },
             header,
         ));
     }
     for raw in &points {
-        let CurvePoint { time_s, thrust_n, .. } = raw.point;
+        let CurvePoint {
+            time_s, thrust_n, ..
+        } = raw.point;
         if time_s < 0.0 {
-            return Err(Error::new(ErrorKind::Negative { field: "time", value: time_s }, Some(raw.span)));
+            return Err(Error::new(
+                ErrorKind::Negative {
+                    field: "time",
+                    value: time_s,
+                },
+                Some(raw.span),
+            ));
         }
         if thrust_n < 0.0 {
             return Err(Error::new(
-                ErrorKind::Negative { field: "thrust", value: thrust_n },
+                ErrorKind::Negative {
+                    field: "thrust",
+                    value: thrust_n,
+                },
                 Some(raw.span),
             ));
         }
@@ -257,7 +280,10 @@ fn normalise_curve(
             ));
         }
     }
-    if let Some(index) = points.windows(2).position(|w| w[1].point.time_s < w[0].point.time_s) {
+    if let Some(index) = points
+        .windows(2)
+        .position(|w| w[1].point.time_s < w[0].point.time_s)
+    {
         warnings.push(Warning::new(
             WarningKind::Sorted,
             point_span(&points, index + 1, header),
@@ -269,6 +295,20 @@ fn normalise_curve(
         ));
         points.sort_by(|a, b| a.point.time_s.total_cmp(&b.point.time_s));
     }
+    // Most curves have strictly increasing times: nothing to drop or keep as a step.
+    let strictly_increasing = points
+        .windows(2)
+        .all(|w| w[1].point.time_s > w[0].point.time_s);
+    let kept: Vec<RawPoint> = if strictly_increasing {
+        points
+    } else {
+        collapse_equal_times(points, warnings)
+    };
+    finish_curve(kept, designation, header, warnings)
+}
+
+/// Drops exact duplicates and keeps the first and last thrust of each run of equal times.
+fn collapse_equal_times(points: Vec<RawPoint>, warnings: &mut Vec<Warning>) -> Vec<RawPoint> {
     let mut kept: Vec<RawPoint> = Vec::with_capacity(points.len() + 1);
     // Index in `kept` where the current run of equal times starts.
     let mut run_start = 0;
@@ -315,51 +355,89 @@ fn normalise_curve(
         }
         kept.push(raw);
     }
-    if let Some(first) = kept.first().copied() {
-        if first.point.time_s > 0.0 {
-            warnings.push(Warning::new(
-                WarningKind::InsertedZeroPoint,
-                Some(first.span),
-                format!("the curve starts at {} s; a (0, 0) point was put first", first.point.time_s),
-            ));
-            let zero = CurvePoint {
-                time_s: 0.0,
-                thrust_n: 0.0,
-                propellant_mass_kg: first.point.propellant_mass_kg,
-                cg_m: first.point.cg_m,
-            };
-            kept.insert(0, RawPoint { point: zero, span: first.span });
-        }
+    kept
+}
+
+/// Puts (0, 0) first when needed, checks the point count and impulse, warns about the end.
+fn finish_curve(
+    mut kept: Vec<RawPoint>,
+    designation: &str,
+    header: Option<Span>,
+    warnings: &mut Vec<Warning>,
+) -> Result<Vec<CurvePoint>> {
+    if let Some(first) = kept.first().copied()
+        && first.point.time_s > 0.0
+    {
+        warnings.push(Warning::new(
+            WarningKind::InsertedZeroPoint,
+            Some(first.span),
+            format!(
+                "the curve starts at {} s; a (0, 0) point was put first",
+                first.point.time_s
+            ),
+        ));
+        let zero = CurvePoint {
+            time_s: 0.0,
+            thrust_n: 0.0,
+            propellant_mass_kg: first.point.propellant_mass_kg,
+            cg_m: first.point.cg_m,
+        };
+        kept.insert(
+            0,
+            RawPoint {
+                point: zero,
+                span: first.span,
+            },
+        );
     }
     if kept.len() < 2 {
         return Err(Error::new(
-            ErrorKind::TooFewPoints { designation: designation.into(), found: kept.len() },
+            ErrorKind::TooFewPoints {
+                designation: designation.into(),
+                found: kept.len(),
+            },
             header,
         ));
     }
     if kept.iter().all(|p| p.point.thrust_n == 0.0) {
-        return Err(Error::new(ErrorKind::ZeroImpulse { designation: designation.into() }, header));
+        return Err(Error::new(
+            ErrorKind::ZeroImpulse {
+                designation: designation.into(),
+            },
+            header,
+        ));
     }
-    if let Some(last) = kept.last() {
-        if last.point.thrust_n != 0.0 {
-            warnings.push(Warning::new(
-                WarningKind::NoFinalZero,
-                Some(last.span),
-                format!(
-                    "the curve ends at {} N, not 0; thrust is taken as zero after {} s",
-                    last.point.thrust_n, last.point.time_s
-                ),
-            ));
-        }
+    if let Some(last) = kept.last()
+        && last.point.thrust_n != 0.0
+    {
+        warnings.push(Warning::new(
+            WarningKind::NoFinalZero,
+            Some(last.span),
+            format!(
+                "the curve ends at {} N, not 0; thrust is taken as zero after {} s",
+                last.point.thrust_n, last.point.time_s
+            ),
+        ));
     }
-    let first_thrust = kept.iter().position(|p| p.point.thrust_n > 0.0).unwrap_or(0);
-    let last_thrust = kept.iter().rposition(|p| p.point.thrust_n > 0.0).unwrap_or(0);
-    if let Some(inner_zero) = kept[first_thrust..last_thrust].iter().find(|p| p.point.thrust_n == 0.0)
+    let first_thrust = kept
+        .iter()
+        .position(|p| p.point.thrust_n > 0.0)
+        .unwrap_or(0);
+    let last_thrust = kept
+        .iter()
+        .rposition(|p| p.point.thrust_n > 0.0)
+        .unwrap_or(0);
+    if let Some(inner_zero) = kept[first_thrust..last_thrust]
+        .iter()
+        .find(|p| p.point.thrust_n == 0.0)
     {
         warnings.push(Warning::new(
             WarningKind::ZeroThrustInside,
             Some(inner_zero.span),
-            format!("thrust is zero at {} s, before the end of the burn", inner_zero.point.time_s),
+            format!(
+                "thrust is zero at {} s, before the end of the burn",
+                inner_zero.point.time_s
+            ),
         ));
     }
     Ok(kept.into_iter().map(|raw| raw.point).collect())
@@ -387,11 +465,25 @@ mod tests {
     #[test]
     fn conventions_table() {
         let mut warnings = Vec::new();
-        let curve = raw(&[(0.2, 5.0), (0.1, 4.0), (0.1, 4.0), (0.3, 2.0), (0.3, 6.0), (0.4, 0.0)]);
+        let curve = raw(&[
+            (0.2, 5.0),
+            (0.1, 4.0),
+            (0.1, 4.0),
+            (0.3, 2.0),
+            (0.3, 6.0),
+            (0.4, 0.0),
+        ]);
         let points = normalise_curve(curve, "X1", Some(Span::new(1, 1)), &mut warnings).unwrap();
         assert_eq!(
             times_thrusts(&points),
-            [(0.0, 0.0), (0.1, 4.0), (0.2, 5.0), (0.3, 2.0), (0.3, 6.0), (0.4, 0.0)]
+            [
+                (0.0, 0.0),
+                (0.1, 4.0),
+                (0.2, 5.0),
+                (0.3, 2.0),
+                (0.3, 6.0),
+                (0.4, 0.0)
+            ]
         );
         let kinds: Vec<_> = warnings.iter().map(|w| w.kind).collect();
         assert_eq!(
@@ -408,9 +500,13 @@ mod tests {
     #[test]
     fn nonzero_start_is_kept_and_missing_zero_not_appended() {
         let mut warnings = Vec::new();
-        let points =
-            normalise_curve(raw(&[(0.0, 3.0), (1.0, 2.0)]), "X1", Some(Span::new(1, 1)), &mut warnings)
-                .unwrap();
+        let points = normalise_curve(
+            raw(&[(0.0, 3.0), (1.0, 2.0)]),
+            "X1",
+            Some(Span::new(1, 1)),
+            &mut warnings,
+        )
+        .unwrap();
         assert_eq!(times_thrusts(&points), [(0.0, 3.0), (1.0, 2.0)]);
         assert_eq!(warnings[0].kind, WarningKind::NoFinalZero);
     }

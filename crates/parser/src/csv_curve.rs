@@ -29,8 +29,10 @@ pub struct CurveMetadata {
 /// Unit factors to SI found in a header row (`time (ms)`, `thrust [lbf]`).
 fn unit_factor(name: &str, time_column: bool) -> Option<(f64, &'static str)> {
     let lower = name.to_ascii_lowercase();
-    let tokens: Vec<&str> =
-        lower.split(|c: char| !c.is_ascii_alphanumeric()).filter(|t| !t.is_empty()).collect();
+    let tokens: Vec<&str> = lower
+        .split(|c: char| !c.is_ascii_alphanumeric())
+        .filter(|t| !t.is_empty())
+        .collect();
     let has = |unit: &str| tokens.iter().skip(1).any(|t| *t == unit) || lower == unit;
     if time_column {
         if has("ms") {
@@ -58,8 +60,14 @@ fn rows(text: &str) -> Result<Vec<Row<'_>>> {
     for line in lines(text) {
         line_texts.push(line?.text);
     }
-    let first = line_texts.iter().find(|l| !is_blank(l) && !l.trim_start().starts_with('#'));
-    let delimiter = first.and_then(|l| [b',', b';', b'\t'].into_iter().find(|d| l.as_bytes().contains(d)));
+    let first = line_texts
+        .iter()
+        .find(|l| !is_blank(l) && !l.trim_start().starts_with('#'));
+    let delimiter = first.and_then(|l| {
+        [b',', b';', b'\t']
+            .into_iter()
+            .find(|d| l.as_bytes().contains(d))
+    });
     let mut rows = Vec::new();
     for (index, line_text) in line_texts.iter().enumerate() {
         let number = to_u32(index + 1);
@@ -77,7 +85,12 @@ fn rows(text: &str) -> Result<Vec<Row<'_>>> {
                     .from_reader(line_text.as_bytes());
                 let mut record = csv::StringRecord::new();
                 let read = reader.read_record(&mut record).map_err(|e| {
-                    Error::new(ErrorKind::Csv { message: e.to_string() }, Some(Span::new(number, 1)))
+                    Error::new(
+                        ErrorKind::Csv {
+                            message: e.to_string(),
+                        },
+                        Some(Span::new(number, 1)),
+                    )
                 })?;
                 if read {
                     let mut offset = 0;
@@ -85,7 +98,8 @@ fn rows(text: &str) -> Result<Vec<Row<'_>>> {
                         let value = raw.trim().trim_matches('"').trim();
                         let start = offset + (raw.len() - raw.trim_start().len());
                         offset += raw.len() + 1;
-                        let column = to_u32(line_text[..start.min(line_text.len())].chars().count() + 1);
+                        let column =
+                            to_u32(line_text[..start.min(line_text.len())].chars().count() + 1);
                         fields.push((value, Span::new(number, column)));
                     }
                     fields.truncate(record.len().max(1));
@@ -103,7 +117,10 @@ fn rows(text: &str) -> Result<Vec<Row<'_>>> {
         while fields.last().is_some_and(|(v, _)| v.is_empty()) {
             fields.pop();
         }
-        rows.push(Row { fields, line: number });
+        rows.push(Row {
+            fields,
+            line: number,
+        });
     }
     Ok(rows)
 }
@@ -135,7 +152,10 @@ pub fn read_csv_curve(text: &str, metadata: &CurveMetadata) -> Result<Parsed<Mot
         if row.fields.len() < 2 {
             return Err(Error::new(
                 ErrorKind::Csv {
-                    message: format!("expected two columns (time, thrust), found {}", row.fields.len()),
+                    message: format!(
+                        "expected two columns (time, thrust), found {}",
+                        row.fields.len()
+                    ),
                 },
                 Some(first_span),
             ));
@@ -149,7 +169,11 @@ pub fn read_csv_curve(text: &str, metadata: &CurveMetadata) -> Result<Parsed<Mot
                         Some(field.1),
                         format!("column \"{}\" is in {unit}; converted to SI", field.0),
                     ));
-                    if column == 0 { factors.0 = factor } else { factors.1 = factor }
+                    if column == 0 {
+                        factors.0 = factor
+                    } else {
+                        factors.1 = factor
+                    }
                 }
             }
             continue;
@@ -159,7 +183,10 @@ pub fn read_csv_curve(text: &str, metadata: &CurveMetadata) -> Result<Parsed<Mot
             warnings.push(Warning::new(
                 WarningKind::UnknownContent,
                 Some(row.fields[2].1),
-                format!("{} columns; only the first two (time, thrust) are read", row.fields.len()),
+                format!(
+                    "{} columns; only the first two (time, thrust) are read",
+                    row.fields.len()
+                ),
             ));
         }
         points.push(RawPoint {
@@ -174,7 +201,10 @@ pub fn read_csv_curve(text: &str, metadata: &CurveMetadata) -> Result<Parsed<Mot
     warnings.extend(delay_warnings);
     let flag = |value: f64| At { value, span: None };
     let raw = RawMotor {
-        designation: At { value: metadata.designation.clone(), span: None },
+        designation: At {
+            value: metadata.designation.clone(),
+            span: None,
+        },
         manufacturer: metadata.manufacturer.clone(),
         diameter_mm: flag(metadata.diameter_mm),
         length_mm: flag(metadata.length_mm),

@@ -27,7 +27,11 @@ pub fn parse_delays(field: &str, span: Option<Span>) -> (Delays, Vec<Warning>) {
     if field.trim().eq_ignore_ascii_case("none") {
         return (delays, warnings);
     }
-    for token in field.split(['-', ',']).map(str::trim).filter(|t| !t.is_empty()) {
+    for token in field
+        .split(['-', ','])
+        .map(str::trim)
+        .filter(|t| !t.is_empty())
+    {
         if token.eq_ignore_ascii_case("p") || token.eq_ignore_ascii_case("plugged") {
             delays.plugged = true;
             continue;
@@ -36,9 +40,7 @@ pub fn parse_delays(field: &str, span: Option<Span>) -> (Delays, Vec<Warning>) {
             Some(seconds) if seconds.is_finite() && seconds >= PLUGGED_THRESHOLD_S => {
                 delays.plugged = true
             }
-            Some(seconds) if seconds.is_finite() && seconds >= 0.0 => {
-                delays.seconds.push(seconds)
-            }
+            Some(seconds) if seconds.is_finite() && seconds >= 0.0 => delays.seconds.push(seconds),
             _ => warnings.push(Warning::new(
                 WarningKind::UnknownDelayToken,
                 span,
@@ -53,7 +55,11 @@ pub fn parse_delays(field: &str, span: Option<Span>) -> (Delays, Vec<Warning>) {
 
 /// Writes delays the way both formats read them back: `3-5-P` style with `separator`.
 pub(crate) fn format_delays(delays: &Delays, separator: &str, plugged_token: &str) -> String {
-    let mut tokens: Vec<String> = delays.seconds.iter().map(|s| crate::write::number(*s)).collect();
+    let mut tokens: Vec<String> = delays
+        .seconds
+        .iter()
+        .map(|s| crate::write::number(*s))
+        .collect();
     if delays.plugged {
         tokens.push(plugged_token.into());
     }

@@ -48,7 +48,10 @@ const HEADER_NAMES: [&str; 7] = [
 ];
 
 fn field<'a>(line: &Line<'a>, text: &'a str) -> Field<'a> {
-    Field { text, span: line.span_of(text) }
+    Field {
+        text,
+        span: line.span_of(text),
+    }
 }
 
 fn trimmed(line: &str) -> &str {
@@ -107,7 +110,9 @@ pub fn parse_eng_document(text: &str) -> Result<EngDocument<'_>> {
                     "a ';' comment after the data on this line was ignored",
                 ));
             }
-            entry.data.push((field(&line, stored[0]), field(&line, stored[1])));
+            entry
+                .data
+                .push((field(&line, stored[0]), field(&line, stored[1])));
             continue;
         }
         blank_line = None;
@@ -115,7 +120,10 @@ pub fn parse_eng_document(text: &str) -> Result<EngDocument<'_>> {
         if fields.count >= 7 {
             if entries.len() >= MAX_MOTORS_PER_FILE {
                 return Err(Error::at(
-                    ErrorKind::TooLarge { what: "motors in one file", limit: MAX_MOTORS_PER_FILE },
+                    ErrorKind::TooLarge {
+                        what: "motors in one file",
+                        limit: MAX_MOTORS_PER_FILE,
+                    },
                     Span::new(line.number, 1),
                 ));
             }
@@ -160,9 +168,15 @@ pub fn parse_eng_document(text: &str) -> Result<EngDocument<'_>> {
         let kind = if entries.is_empty() && fields.count == 2 {
             ErrorKind::MissingHeader { line_text }
         } else if entries.is_empty() || after_comment {
-            ErrorKind::HeaderFields { found: fields.count, line_text }
+            ErrorKind::HeaderFields {
+                found: fields.count,
+                line_text,
+            }
         } else {
-            ErrorKind::DataFields { found: fields.count, line_text }
+            ErrorKind::DataFields {
+                found: fields.count,
+                line_text,
+            }
         };
         return Err(Error::at(kind, line.span_of(content)));
     }
@@ -251,7 +265,11 @@ impl EngEntry<'_> {
 /// # Ok::<(), thrust_parser::Error>(())
 /// ```
 pub fn read_eng(text: &str) -> Result<Vec<Parsed<Motor>>> {
-    parse_eng_document(text)?.entries.iter().map(EngEntry::to_motor).collect()
+    parse_eng_document(text)?
+        .entries
+        .iter()
+        .map(EngEntry::to_motor)
+        .collect()
 }
 
 /// Writes motors as `.eng` text that [`read_eng`] reads back to the same motors, and says
@@ -275,10 +293,18 @@ pub fn write_eng(motors: &[Motor]) -> Written {
             written.text.push('\n');
         }
         let designation = one_token(&motor.designation, "designation", name, &mut written.losses);
-        let manufacturer =
-            one_token(&motor.manufacturer, "manufacturer", name, &mut written.losses);
+        let manufacturer = one_token(
+            &motor.manufacturer,
+            "manufacturer",
+            name,
+            &mut written.losses,
+        );
         let delays = crate::delays::format_delays(&motor.delays, "-", "P");
-        let delays = if delays.is_empty() { "-".to_string() } else { delays };
+        let delays = if delays.is_empty() {
+            "-".to_string()
+        } else {
+            delays
+        };
         written.text.push_str(&format!(
             "{designation} {} {} {delays} {} {} {manufacturer}\n",
             number(motor.diameter_m * 1000.0),
@@ -295,13 +321,20 @@ pub fn write_eng(motors: &[Motor]) -> Written {
         }
         written.text.push_str(";\n");
         if motor.has_point_masses() {
-            written.losses.push(format!("{name}: per-point propellant masses"));
+            written
+                .losses
+                .push(format!("{name}: per-point propellant masses"));
         }
         if motor.has_point_cgs() {
-            written.losses.push(format!("{name}: per-point centres of gravity"));
+            written
+                .losses
+                .push(format!("{name}: per-point centres of gravity"));
         }
         if motor.motor_type != MotorType::Unknown {
-            written.losses.push(format!("{name}: motor type ({})", motor.motor_type.as_str()));
+            written.losses.push(format!(
+                "{name}: motor type ({})",
+                motor.motor_type.as_str()
+            ));
         }
     }
     written

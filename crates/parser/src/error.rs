@@ -138,7 +138,9 @@ impl Error {
     /// assert_eq!(error.span(), Some(Span::new(1, 1)));
     /// ```
     pub fn new(kind: ErrorKind, span: Option<Span>) -> Error {
-        Error { inner: Box::new((kind, span)) }
+        Error {
+            inner: Box::new((kind, span)),
+        }
     }
 
     /// What went wrong.
@@ -240,7 +242,10 @@ impl fmt::Display for ErrorKind {
                 write!(f, "motor {designation} has zero thrust everywhere")
             }
             ErrorKind::Negative { field, value } => write!(f, "negative {field} {value}"),
-            ErrorKind::PropellantAboveTotal { propellant_kg, total_kg } => write!(
+            ErrorKind::PropellantAboveTotal {
+                propellant_kg,
+                total_kg,
+            } => write!(
                 f,
                 "propellant mass {propellant_kg} kg is above the total mass {total_kg} kg"
             ),
@@ -329,7 +334,11 @@ impl Warning {
     /// assert_eq!(warning.to_string(), "4:1: sorted");
     /// ```
     pub fn new(kind: WarningKind, span: Option<Span>, message: impl Into<String>) -> Warning {
-        Warning { kind, span, message: message.into() }
+        Warning {
+            kind,
+            span,
+            message: message.into(),
+        }
     }
 }
 

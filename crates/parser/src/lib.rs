@@ -42,7 +42,9 @@ pub use eng::{EngDocument, EngEntry, Field, parse_eng_document, read_eng, write_
 pub use error::{Error, ErrorKind, Parsed, Result, Span, Warning, WarningKind};
 pub use lookup::{Found, LookupError, SelectedDelay, find_motor, manufacturer_matches};
 pub use motor::{CurvePoint, Delays, Motor, MotorType, SourceFormat};
-pub use rse::{Attribute, RseDocument, RseEngine, RsePoint, parse_rse_document, read_rse, write_rse};
+pub use rse::{
+    Attribute, RseDocument, RseEngine, RsePoint, parse_rse_document, read_rse, write_rse,
+};
 pub use write::Written;
 
 /// Reads every motor of a `.eng` or `.rse` file from its bytes: a UTF-8 byte-order mark is
@@ -78,11 +80,22 @@ pub fn read_motors(bytes: &[u8], format: SourceFormat) -> Result<Vec<Parsed<Moto
 ///
 /// # Errors
 /// A problem with the file as a whole; see [`read_motors`].
-pub fn read_motor_entries(bytes: &[u8], format: SourceFormat) -> Result<Vec<Result<Parsed<Motor>>>> {
+pub fn read_motor_entries(
+    bytes: &[u8],
+    format: SourceFormat,
+) -> Result<Vec<Result<Parsed<Motor>>>> {
     let (text, file_warnings) = text::decode(bytes)?;
     let mut motors: Vec<Result<Parsed<Motor>>> = match format {
-        SourceFormat::Eng => parse_eng_document(&text)?.entries.iter().map(EngEntry::to_motor).collect(),
-        SourceFormat::Rse => parse_rse_document(&text)?.engines.iter().map(RseEngine::to_motor).collect(),
+        SourceFormat::Eng => parse_eng_document(&text)?
+            .entries
+            .iter()
+            .map(EngEntry::to_motor)
+            .collect(),
+        SourceFormat::Rse => parse_rse_document(&text)?
+            .engines
+            .iter()
+            .map(RseEngine::to_motor)
+            .collect(),
         SourceFormat::Csv => {
             return Err(Error::new(
                 ErrorKind::Csv {

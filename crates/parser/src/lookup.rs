@@ -61,13 +61,37 @@ fn suggestion_text(suggestions: &[String]) -> String {
 }
 
 fn squash(text: &str) -> String {
-    text.chars().filter(char::is_ascii_alphanumeric).map(|c| c.to_ascii_lowercase()).collect()
+    text.chars()
+        .filter(char::is_ascii_alphanumeric)
+        .map(|c| c.to_ascii_lowercase())
+        .collect()
 }
 
 /// Spellings seen in real files for the same maker (`AT`, `Aerotech`, `RCS/Aerotech`, ...).
 const ALIASES: &[(&str, &[&str])] = &[
-    ("aerotech", &["a", "at", "aero", "aerotech", "atrcs", "rcsaerotech", "atrms", "rcs", "aerotechrcs"]),
-    ("cesaroni", &["cti", "cesaroni", "cesaronitechnology", "cesaronitechnologyinc"]),
+    (
+        "aerotech",
+        &[
+            "a",
+            "at",
+            "aero",
+            "aerotech",
+            "atrcs",
+            "rcsaerotech",
+            "atrms",
+            "rcs",
+            "aerotechrcs",
+        ],
+    ),
+    (
+        "cesaroni",
+        &[
+            "cti",
+            "cesaroni",
+            "cesaronitechnology",
+            "cesaronitechnologyinc",
+        ],
+    ),
     ("estes", &["e", "es", "estes", "estesindustries"]),
     ("quest", &["q", "qu", "quest", "questaerospace"]),
     ("apogee", &["ap", "apogee", "apogeecomponents"]),
@@ -97,7 +121,10 @@ fn canonical_manufacturer(name: &str) -> String {
 /// assert!(!manufacturer_matches("Estes", "CTI"));
 /// ```
 pub fn manufacturer_matches(asked: &str, in_file: &str) -> bool {
-    let (asked, in_file) = (canonical_manufacturer(asked), canonical_manufacturer(in_file));
+    let (asked, in_file) = (
+        canonical_manufacturer(asked),
+        canonical_manufacturer(in_file),
+    );
     if asked.is_empty() || in_file.is_empty() {
         return false;
     }
@@ -111,7 +138,8 @@ fn same_motor(a: &Motor, b: &Motor) -> bool {
         && a.designation.eq_ignore_ascii_case(&b.designation)
         && a.points.len() == b.points.len()
         && a.points.iter().zip(&b.points).all(|(p, q)| {
-            (p.time_s - q.time_s).abs() <= 1e-9 && (p.thrust_n - q.thrust_n).abs() <= 1e-9 * p.thrust_n.abs().max(1.0)
+            (p.time_s - q.time_s).abs() <= 1e-9
+                && (p.thrust_n - q.thrust_n).abs() <= 1e-9 * p.thrust_n.abs().max(1.0)
         })
 }
 
@@ -144,7 +172,11 @@ pub fn find_motor(motors: &[Motor], query: &str) -> Result<Found, LookupError> {
         .filter(|&i| manufacturer.is_none_or(|m| manufacturer_matches(m, &motors[i].manufacturer)))
         .collect();
     let matching = |name: &str, field: fn(&Motor) -> &str| -> Vec<usize> {
-        by_maker.iter().copied().filter(|&i| field(&motors[i]).eq_ignore_ascii_case(name)).collect()
+        by_maker
+            .iter()
+            .copied()
+            .filter(|&i| field(&motors[i]).eq_ignore_ascii_case(name))
+            .collect()
     };
     fn designation(motor: &Motor) -> &str {
         &motor.designation
@@ -157,18 +189,21 @@ pub fn find_motor(motors: &[Motor], query: &str) -> Result<Found, LookupError> {
     if hits.is_empty() {
         hits = matching(name, common);
     }
-    if hits.is_empty() {
-        if let (base, Some(token)) = split_designation_delay(name) {
-            delay_token = Some(token);
-            hits = matching(base, designation);
-            if hits.is_empty() {
-                hits = matching(base, common);
-            }
+    if hits.is_empty()
+        && let (base, Some(token)) = split_designation_delay(name)
+    {
+        delay_token = Some(token);
+        hits = matching(base, designation);
+        if hits.is_empty() {
+            hits = matching(base, common);
         }
     }
     let mut distinct: Vec<usize> = Vec::new();
     for index in hits {
-        if !distinct.iter().any(|&d| same_motor(&motors[d], &motors[index])) {
+        if !distinct
+            .iter()
+            .any(|&d| same_motor(&motors[d], &motors[index]))
+        {
             distinct.push(index);
         }
     }
@@ -183,13 +218,19 @@ pub fn find_motor(motors: &[Motor], query: &str) -> Result<Found, LookupError> {
             suggestions.sort();
             suggestions.dedup();
             suggestions.truncate(6);
-            return Err(LookupError::NotFound { query: trimmed.into(), suggestions });
+            return Err(LookupError::NotFound {
+                query: trimmed.into(),
+                suggestions,
+            });
         }
         [one] => *one,
         many => {
             let mut candidates: Vec<String> = many.iter().map(|&i| label(&motors[i])).collect();
             candidates.sort();
-            return Err(LookupError::Ambiguous { query: trimmed.into(), candidates });
+            return Err(LookupError::Ambiguous {
+                query: trimmed.into(),
+                candidates,
+            });
         }
     };
     let delay = match delay_token {
@@ -218,7 +259,11 @@ fn check_delay(motor: &Motor, token: &str) -> Result<SelectedDelay, LookupError>
         LookupError::NoSuchDelay {
             motor: label(motor),
             delay: token.into(),
-            available: if available.is_empty() { "no delays".into() } else { available.join(", ") },
+            available: if available.is_empty() {
+                "no delays".into()
+            } else {
+                available.join(", ")
+            },
         }
     })
 }

@@ -114,7 +114,12 @@ impl CurvePoint {
     /// assert_eq!((p.time_s, p.thrust_n), (0.5, 12.0));
     /// ```
     pub fn new(time_s: f64, thrust_n: f64) -> CurvePoint {
-        CurvePoint { time_s, thrust_n, propellant_mass_kg: None, cg_m: None }
+        CurvePoint {
+            time_s,
+            thrust_n,
+            propellant_mass_kg: None,
+            cg_m: None,
+        }
     }
 }
 

@@ -11,7 +11,9 @@ use nom::number::complete::recognize_float;
 /// `NaN`, `inf`, suffixes and anything left over.
 pub(crate) fn parse_number(token: &str) -> Option<f64> {
     let recognized: nom::IResult<&str, &str> = all_consuming(recognize_float).parse(token);
-    recognized.ok().and_then(|(_, text)| text.parse::<f64>().ok())
+    recognized
+        .ok()
+        .and_then(|(_, text)| text.parse::<f64>().ok())
 }
 
 /// Parses `token` as a finite number for `field`, with an error at `span` otherwise.
@@ -19,10 +21,20 @@ pub(crate) fn number_field(token: &str, field: &'static str, span: Span) -> Resu
     match parse_number(token) {
         Some(value) if value.is_finite() => Ok(value),
         Some(value) => Err(Error::at(
-            ErrorKind::OutOfRange { field, value, reason: "the number is too large".into() },
+            ErrorKind::OutOfRange {
+                field,
+                value,
+                reason: "the number is too large".into(),
+            },
             span,
         )),
-        None => Err(Error::at(ErrorKind::InvalidNumber { field, found: token.into() }, span)),
+        None => Err(Error::at(
+            ErrorKind::InvalidNumber {
+                field,
+                found: token.into(),
+            },
+            span,
+        )),
     }
 }
 
@@ -44,31 +56,40 @@ impl<'a> Fields<'a> {
     }
 }
 
-fn field(input: &str) -> nom::IResult<&str, &str> {
-    take_till1(|c: char| c == ' ' || c == '\t' || c == ';' || c == '\x0B' || c == '\x0C')
-        .parse(input)
+fn is_separator(byte: u8) -> bool {
+    matches!(byte, b' ' | b'\t' | b'\x0B' | b'\x0C')
 }
 
-fn separators(input: &str) -> nom::IResult<&str, &str> {
-    nom::bytes::complete::take_while(|c: char| c == ' ' || c == '\t' || c == '\x0B' || c == '\x0C')
-        .parse(input)
+fn field(input: &[u8]) -> nom::IResult<&[u8], &[u8]> {
+    take_till1(|b: u8| is_separator(b) || b == b';').parse(input)
+}
+
+fn separators(input: &[u8]) -> nom::IResult<&[u8], &[u8]> {
+    nom::bytes::complete::take_while(is_separator).parse(input)
 }
 
 /// Splits a line into whitespace-separated fields and an optional trailing `;` comment.
+/// The scan runs over bytes (every separator is ASCII), and fields are cut from `line`.
 pub(crate) fn split_fields(line: &str) -> Fields<'_> {
-    let mut fields = Fields { items: [""; Fields::CAPACITY], count: 0, comment: None };
-    let mut rest = line;
-    loop {
-        let Ok((after_space, _)) = separators(rest) else { break };
+    let mut fields = Fields {
+        items: [""; Fields::CAPACITY],
+        count: 0,
+        comment: None,
+    };
+    let bytes = line.as_bytes();
+    let offset = |rest: &[u8]| bytes.len() - rest.len();
+    let mut rest = bytes;
+    while let Ok((after_space, _)) = separators(rest) {
         rest = after_space;
-        if let Some(comment) = rest.strip_prefix(';') {
-            fields.comment = Some(comment);
+        if rest.first() == Some(&b';') {
+            fields.comment = line.get(offset(rest) + 1..);
             break;
         }
         match field(rest) {
-            Ok((after, token)) => {
+            Ok((after, _)) => {
                 if fields.count < Fields::CAPACITY {
-                    fields.items[fields.count] = token;
+                    fields.items[fields.count] =
+                        line.get(offset(rest)..offset(after)).unwrap_or("");
                 }
                 fields.count += 1;
                 rest = after;
@@ -91,13 +112,30 @@ mod tests {
 
     #[test]
     fn numbers_in_every_real_style() {
-        for (text, value) in
-            [("12", 12.0), (".0377", 0.0377), ("38.", 38.0), ("5.0E-4", 5.0e-4), ("+2", 2.0)]
-        {
+        for (text, value) in [
+            ("12", 12.0),
+            (".0377", 0.0377),
+            ("38.", 38.0),
+            ("5.0E-4", 5.0e-4),
+            ("+2", 2.0),
+        ] {
             assert_eq!(parse_number(text), Some(value), "{text}");
         }
         for text in ["NaN", "inf", "1.0f", "1,5", "", "1e", "--1", "0x10"] {
             assert_eq!(parse_number(text), None, "{text}");
+        }
+    }
+
+    #[test]
+    fn fast_path_agrees_with_nom() {
+        let recognize = |t: &str| -> Option<f64> {
+            let r: nom::IResult<&str, &str> = all_consuming(recognize_float).parse(t);
+            r.ok().and_then(|(_, text)| text.parse::<f64>().ok())
+        };
+        for text in [
+            "1", "-1", "+.5", "5.", ".", "e5", "1e5", "1e+5", "1.5E-3", "--1", "1-2", "1e", "+", "",
+        ] {
+            assert_eq!(parse_number(text), recognize(text), "{text}");
         }
     }
 

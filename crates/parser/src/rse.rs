@@ -71,11 +71,17 @@ impl<'a> LineIndex<'a> {
     }
 
     fn span(&self, offset: u64) -> Span {
-        let offset = usize::try_from(offset).unwrap_or(usize::MAX).min(self.text.len());
+        let offset = usize::try_from(offset)
+            .unwrap_or(usize::MAX)
+            .min(self.text.len());
         let line = self.starts.partition_point(|&s| s <= offset).max(1);
         let start = self.starts[line - 1];
         let prefix = self.text.get(start..offset).unwrap_or("");
-        let column = if prefix.is_ascii() { prefix.len() } else { prefix.chars().count() };
+        let column = if prefix.is_ascii() {
+            prefix.len()
+        } else {
+            prefix.chars().count()
+        };
         Span::new(to_u32(line), to_u32(column + 1))
     }
 }
@@ -95,16 +101,15 @@ fn name_of<'b>(element: &'b BytesStart<'_>) -> Cow<'b, str> {
     String::from_utf8_lossy(element.name().into_inner())
 }
 
-fn attributes_of<'a>(
-    element: &BytesStart<'a>,
-    span: Span,
-) -> Result<Vec<Attribute>> {
+fn attributes_of<'a>(element: &BytesStart<'a>, span: Span) -> Result<Vec<Attribute>> {
     let mut attributes = Vec::new();
     for attribute in element.attributes() {
         let attribute = attribute.map_err(|e| xml_error(e.to_string(), span))?;
         let name = String::from_utf8_lossy(attribute.key.into_inner()).into_owned();
-        let value =
-            attribute.unescape_value().map_err(|e| xml_error(e.to_string(), span))?.into_owned();
+        let value = attribute
+            .unescape_value()
+            .map_err(|e| xml_error(e.to_string(), span))?
+            .into_owned();
         attributes.push(Attribute { name, value });
     }
     Ok(attributes)
@@ -135,9 +140,9 @@ pub fn parse_rse_document(text: &str) -> Result<RseDocument> {
     let mut data_seen = false;
     loop {
         let start = reader.buffer_position();
-        let event = reader.read_event().map_err(|error| {
-            xml_error(error.to_string(), index.span(reader.error_position()))
-        })?;
+        let event = reader
+            .read_event()
+            .map_err(|error| xml_error(error.to_string(), index.span(reader.error_position())))?;
         let span = index.span(start);
         let (element, empty) = match event {
             Event::Start(element) => (element, false),
@@ -147,19 +152,21 @@ pub fn parse_rse_document(text: &str) -> Result<RseDocument> {
                 continue;
             }
             Event::Text(content) => {
-                if let Some((Context::Comments, ..)) = stack.last() {
-                    if let Some(engine) = engines.last_mut() {
-                        let content = content.xml_content().map_err(|e| xml_error(e.to_string(), span))?;
-                        engine.comments.push_str(&content);
-                    }
+                if let Some((Context::Comments, ..)) = stack.last()
+                    && let Some(engine) = engines.last_mut()
+                {
+                    let content = content
+                        .xml_content()
+                        .map_err(|e| xml_error(e.to_string(), span))?;
+                    engine.comments.push_str(&content);
                 }
                 continue;
             }
             Event::CData(content) => {
-                if let Some((Context::Comments, ..)) = stack.last() {
-                    if let Some(engine) = engines.last_mut() {
-                        engine.comments.push_str(&String::from_utf8_lossy(&content));
-                    }
+                if let Some((Context::Comments, ..)) = stack.last()
+                    && let Some(engine) = engines.last_mut()
+                {
+                    engine.comments.push_str(&String::from_utf8_lossy(&content));
                 }
                 continue;
             }
@@ -167,19 +174,25 @@ pub fn parse_rse_document(text: &str) -> Result<RseDocument> {
                 let resolved = match reference.resolve_char_ref() {
                     Ok(Some(c)) => c.to_string(),
                     _ => {
-                        let name = reference.decode().map_err(|e| xml_error(e.to_string(), span))?;
+                        let name = reference
+                            .decode()
+                            .map_err(|e| xml_error(e.to_string(), span))?;
                         match quick_xml::escape::resolve_predefined_entity(&name) {
                             Some(value) => value.to_string(),
                             None => {
                                 return Err(xml_error(
-                                    format!("unknown entity &{name}; (only the five XML entities are allowed)"),
+                                    format!(
+                                        "unknown entity &{name}; (only the five XML entities are allowed)"
+                                    ),
                                     span,
                                 ));
                             }
                         }
                     }
                 };
-                if let (Some((Context::Comments, ..)), Some(engine)) = (stack.last(), engines.last_mut()) {
+                if let (Some((Context::Comments, ..)), Some(engine)) =
+                    (stack.last(), engines.last_mut())
+                {
                     engine.comments.push_str(&resolved);
                 }
                 continue;
@@ -189,7 +202,10 @@ pub fn parse_rse_document(text: &str) -> Result<RseDocument> {
         };
         if stack.len() >= MAX_XML_DEPTH {
             return Err(Error::at(
-                ErrorKind::TooLarge { what: "levels of nested XML elements", limit: MAX_XML_DEPTH },
+                ErrorKind::TooLarge {
+                    what: "levels of nested XML elements",
+                    limit: MAX_XML_DEPTH,
+                },
                 span,
             ));
         }
@@ -201,7 +217,10 @@ pub fn parse_rse_document(text: &str) -> Result<RseDocument> {
             (None | Some(Context::List), "engine") => {
                 if engines.len() >= MAX_MOTORS_PER_FILE {
                     return Err(Error::at(
-                        ErrorKind::TooLarge { what: "motors in one file", limit: MAX_MOTORS_PER_FILE },
+                        ErrorKind::TooLarge {
+                            what: "motors in one file",
+                            limit: MAX_MOTORS_PER_FILE,
+                        },
                         span,
                     ));
                 }
@@ -216,10 +235,10 @@ pub fn parse_rse_document(text: &str) -> Result<RseDocument> {
                 Context::Engine
             }
             (Some(Context::Engine), "comments") => {
-                if let Some(engine) = engines.last_mut() {
-                    if !engine.comments.is_empty() {
-                        engine.comments.push_str("\n\n");
-                    }
+                if let Some(engine) = engines.last_mut()
+                    && !engine.comments.is_empty()
+                {
+                    engine.comments.push_str("\n\n");
                 }
                 Context::Comments
             }
@@ -231,11 +250,17 @@ pub fn parse_rse_document(text: &str) -> Result<RseDocument> {
                 if let Some(engine) = engines.last_mut() {
                     if engine.points.len() >= MAX_POINTS_PER_MOTOR {
                         return Err(Error::at(
-                            ErrorKind::TooLarge { what: "points in one motor", limit: MAX_POINTS_PER_MOTOR },
+                            ErrorKind::TooLarge {
+                                what: "points in one motor",
+                                limit: MAX_POINTS_PER_MOTOR,
+                            },
                             span,
                         ));
                     }
-                    engine.points.push(RsePoint { attributes: attributes_of(&element, span)?, span });
+                    engine.points.push(RsePoint {
+                        attributes: attributes_of(&element, span)?,
+                        span,
+                    });
                 }
                 Context::Point
             }
@@ -247,9 +272,16 @@ pub fn parse_rse_document(text: &str) -> Result<RseDocument> {
                 ));
             }
             _ => {
-                let message = format!("unknown element <{name}> inside <{}> was skipped", stack.last().map_or("", |(_, n, _)| n.as_str()));
+                let message = format!(
+                    "unknown element <{name}> inside <{}> was skipped",
+                    stack.last().map_or("", |(_, n, _)| n.as_str())
+                );
                 if let Some(engine) = engines.last_mut() {
-                    engine.warnings.push(Warning::new(WarningKind::UnknownContent, Some(span), message));
+                    engine.warnings.push(Warning::new(
+                        WarningKind::UnknownContent,
+                        Some(span),
+                        message,
+                    ));
                 }
                 Context::Skipped
             }
@@ -268,13 +300,22 @@ pub fn parse_rse_document(text: &str) -> Result<RseDocument> {
 }
 
 fn find<'b>(attributes: &'b [Attribute], name: &str) -> Option<&'b str> {
-    attributes.iter().find(|a| a.name == name).map(|a| a.value.as_ref())
+    attributes
+        .iter()
+        .find(|a| a.name == name)
+        .map(|a| a.value.as_ref())
 }
 
 impl RseEngine {
     fn required(&self, name: &'static str) -> Result<&str> {
         find(&self.attributes, name).ok_or_else(|| {
-            Error::at(ErrorKind::MissingAttribute { element: "engine", attribute: name }, self.span)
+            Error::at(
+                ErrorKind::MissingAttribute {
+                    element: "engine",
+                    attribute: name,
+                },
+                self.span,
+            )
         })
     }
 
@@ -306,7 +347,10 @@ impl RseEngine {
         let manufacturer = self.required("mfg")?.trim().to_string();
         let diameter_mm = self.number("dia")?;
         let length_mm = self.number("len")?;
-        let grams_to_kg = |at: At<f64>| At { value: at.value / 1000.0, span: at.span };
+        let grams_to_kg = |at: At<f64>| At {
+            value: at.value / 1000.0,
+            span: at.span,
+        };
         let total_kg = grams_to_kg(self.number("initWt")?);
         let propellant_kg = grams_to_kg(self.number("propWt")?);
         let (delays, delay_warnings) = match find(&self.attributes, "delays") {
@@ -324,12 +368,19 @@ impl RseEngine {
         for point in &self.points {
             let value = |name: &'static str| -> Result<f64> {
                 let text = find(&point.attributes, name).ok_or_else(|| {
-                    Error::at(ErrorKind::MissingAttribute { element: "eng-data", attribute: name }, point.span)
+                    Error::at(
+                        ErrorKind::MissingAttribute {
+                            element: "eng-data",
+                            attribute: name,
+                        },
+                        point.span,
+                    )
                 })?;
                 number_field(text.trim(), name, point.span)
             };
             let optional = |name: &str| {
-                find(&point.attributes, name).and_then(|text| crate::number::parse_number(text.trim()))
+                find(&point.attributes, name)
+                    .and_then(|text| crate::number::parse_number(text.trim()))
             };
             points.push(RawPoint {
                 point: CurvePoint {
@@ -341,9 +392,18 @@ impl RseEngine {
                 span: point.span,
             });
         }
-        check_point_data(&mut points, propellant_kg.value, length_mm.value / 1000.0, self.span, &mut warnings);
+        check_point_data(
+            &mut points,
+            propellant_kg.value,
+            length_mm.value / 1000.0,
+            self.span,
+            &mut warnings,
+        );
         let raw = RawMotor {
-            designation: At { value: designation, span: Some(self.span) },
+            designation: At {
+                value: designation,
+                span: Some(self.span),
+            },
             manufacturer,
             diameter_mm,
             length_mm,
@@ -374,7 +434,11 @@ fn check_point_data(
         Some("not every point has a valid m")
     } else if masses.iter().flatten().all(|&m| m == 0.0) {
         Some("every m is 0 (placeholders)")
-    } else if masses.iter().flatten().any(|&m| !(0.0..=propellant_kg + tolerance_kg).contains(&m)) {
+    } else if masses
+        .iter()
+        .flatten()
+        .any(|&m| !(0.0..=propellant_kg + tolerance_kg).contains(&m))
+    {
         Some("an m lies outside 0 to propWt")
     } else {
         None
@@ -384,7 +448,11 @@ fn check_point_data(
         Some("not every point has a valid cg")
     } else if cgs.iter().flatten().all(|&c| c == 0.0) {
         Some("every cg is 0 (placeholders)")
-    } else if cgs.iter().flatten().any(|&c| !(0.0..=length_m * (1.0 + 1e-9)).contains(&c)) {
+    } else if cgs
+        .iter()
+        .flatten()
+        .any(|&c| !(0.0..=length_m * (1.0 + 1e-9)).contains(&c))
+    {
         Some("a cg lies outside the motor's length")
     } else {
         None
@@ -392,10 +460,18 @@ fn check_point_data(
     let any_mass = masses.iter().any(Option::is_some);
     let any_cg = cgs.iter().any(Option::is_some);
     if let (Some(problem), true) = (mass_problem, any_mass) {
-        warnings.push(Warning::new(WarningKind::PointDataDropped, Some(span), format!("per-point masses left out: {problem}")));
+        warnings.push(Warning::new(
+            WarningKind::PointDataDropped,
+            Some(span),
+            format!("per-point masses left out: {problem}"),
+        ));
     }
     if let (Some(problem), true) = (cg_problem, any_cg) {
-        warnings.push(Warning::new(WarningKind::PointDataDropped, Some(span), format!("per-point CGs left out: {problem}")));
+        warnings.push(Warning::new(
+            WarningKind::PointDataDropped,
+            Some(span),
+            format!("per-point CGs left out: {problem}"),
+        ));
     }
     for raw in points.iter_mut() {
         if mass_problem.is_some() {
@@ -419,7 +495,11 @@ fn check_point_data(
 /// # Ok::<(), thrust_parser::Error>(())
 /// ```
 pub fn read_rse(text: &str) -> Result<Vec<Parsed<Motor>>> {
-    parse_rse_document(text)?.engines.iter().map(RseEngine::to_motor).collect()
+    parse_rse_document(text)?
+        .engines
+        .iter()
+        .map(RseEngine::to_motor)
+        .collect()
 }
 
 fn attribute(text: &mut String, name: &str, value: &str) {
@@ -454,7 +534,11 @@ pub fn write_rse(motors: &[Motor]) -> Written {
         attribute(text, "len", &number(motor.length_m * 1000.0));
         attribute(text, "initWt", &number(motor.total_mass_kg * 1000.0));
         attribute(text, "propWt", &number(motor.propellant_mass_kg * 1000.0));
-        attribute(text, "delays", &crate::delays::format_delays(&motor.delays, ",", "1000"));
+        attribute(
+            text,
+            "delays",
+            &crate::delays::format_delays(&motor.delays, ",", "1000"),
+        );
         attribute(text, "auto-calc-mass", "1");
         attribute(text, "auto-calc-cg", "1");
         text.push_str(">\n");
@@ -468,7 +552,10 @@ pub fn write_rse(motors: &[Motor]) -> Written {
             text.push_str("        <eng-data");
             attribute(text, "t", &number(point.time_s));
             attribute(text, "f", &number(point.thrust_n));
-            if let Some(mass) = point.propellant_mass_kg.filter(|_| motor.has_point_masses()) {
+            if let Some(mass) = point
+                .propellant_mass_kg
+                .filter(|_| motor.has_point_masses())
+            {
                 attribute(text, "m", &number(mass * 1000.0));
             }
             if let Some(cg) = point.cg_m.filter(|_| motor.has_point_cgs()) {

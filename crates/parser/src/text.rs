@@ -8,7 +8,13 @@ use std::borrow::Cow;
 /// to Latin-1 (every byte a character), so no input fails to decode.
 pub(crate) fn decode(bytes: &[u8]) -> Result<(Cow<'_, str>, Vec<Warning>)> {
     if bytes.len() > MAX_FILE_BYTES {
-        return Err(Error::new(ErrorKind::TooLarge { what: "bytes", limit: MAX_FILE_BYTES }, None));
+        return Err(Error::new(
+            ErrorKind::TooLarge {
+                what: "bytes",
+                limit: MAX_FILE_BYTES,
+            },
+            None,
+        ));
     }
     let mut warnings = Vec::new();
     let body = match bytes.strip_prefix(b"\xEF\xBB\xBF") {
@@ -40,7 +46,10 @@ pub(crate) fn decode(bytes: &[u8]) -> Result<(Cow<'_, str>, Vec<Warning>)> {
 
 fn line_column(prefix: &[u8]) -> (u32, u32) {
     let line = 1 + prefix.iter().filter(|&&b| b == b'\n').count();
-    let start = prefix.iter().rposition(|&b| b == b'\n').map_or(0, |i| i + 1);
+    let start = prefix
+        .iter()
+        .rposition(|&b| b == b'\n')
+        .map_or(0, |i| i + 1);
     let column = 1 + String::from_utf8_lossy(&prefix[start..]).chars().count();
     (to_u32(line), to_u32(column))
 }
@@ -54,13 +63,19 @@ pub(crate) fn to_u32(value: usize) -> u32 {
 pub(crate) struct Line<'a> {
     pub number: u32,
     pub text: &'a str,
+    /// True when the line is ASCII, so byte offsets are columns.
+    pub ascii: bool,
 }
 
 impl Line<'_> {
     /// The position of the byte `offset` within this line.
     pub fn span_at(&self, offset: usize) -> Span {
         let prefix = self.text.get(..offset).unwrap_or(self.text);
-        let column = if prefix.is_ascii() { prefix.len() } else { prefix.chars().count() };
+        let column = if self.ascii {
+            prefix.len()
+        } else {
+            prefix.chars().count()
+        };
         Span::new(self.number, to_u32(column + 1))
     }
 
@@ -81,7 +96,7 @@ pub(crate) fn lines(text: &str) -> impl Iterator<Item = Result<Line<'_>>> {
         }
         number = number.saturating_add(1);
         let bytes = rest.as_bytes();
-        let end = bytes.iter().position(|&b| b == b'\n' || b == b'\r').unwrap_or(bytes.len());
+        let end = memchr::memchr2(b'\n', b'\r', bytes).unwrap_or(bytes.len());
         let line = &rest[..end];
         let after = match bytes.get(end) {
             Some(b'\r') if bytes.get(end + 1) == Some(&b'\n') => end + 2,
@@ -92,11 +107,18 @@ pub(crate) fn lines(text: &str) -> impl Iterator<Item = Result<Line<'_>>> {
         if line.len() > MAX_LINE_CHARS && line.chars().count() > MAX_LINE_CHARS {
             rest = "";
             return Some(Err(Error::new(
-                ErrorKind::TooLarge { what: "characters on one line", limit: MAX_LINE_CHARS },
+                ErrorKind::TooLarge {
+                    what: "characters on one line",
+                    limit: MAX_LINE_CHARS,
+                },
                 Some(Span::new(number, 1)),
             )));
         }
-        Some(Ok(Line { number, text: line }))
+        Some(Ok(Line {
+            number,
+            text: line,
+            ascii: line.is_ascii(),
+        }))
     })
 }
 
@@ -120,7 +142,11 @@ mod tests {
 
     #[test]
     fn columns_count_characters() {
-        let line = Line { number: 2, text: "é 12" };
+        let line = Line {
+            number: 2,
+            text: "é 12",
+            ascii: false,
+        };
         assert_eq!(line.span_at(3), Span::new(2, 3));
     }
 }

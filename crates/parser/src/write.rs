@@ -22,8 +22,11 @@ pub(crate) fn number(value: f64) -> String {
 
 /// Makes `text` a single whitespace-free token (spaces become `_`), noting the change.
 pub(crate) fn one_token(text: &str, what: &str, motor: &str, losses: &mut Vec<String>) -> String {
-    let token: String =
-        text.split_whitespace().collect::<Vec<_>>().join("_").replace(';', "_");
+    let token: String = text
+        .split_whitespace()
+        .collect::<Vec<_>>()
+        .join("_")
+        .replace(';', "_");
     if token.is_empty() {
         losses.push(format!("{motor}: empty {what} written as \"unknown\""));
         return "unknown".into();

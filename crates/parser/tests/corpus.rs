@@ -4,7 +4,9 @@
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
-use thrust_parser::{Motor, SourceFormat, read_eng, read_motor_entries, read_rse, write_eng, write_rse};
+use thrust_parser::{
+    Motor, SourceFormat, read_eng, read_motor_entries, read_rse, write_eng, write_rse,
+};
 
 fn corpus_dir() -> PathBuf {
     match std::env::var_os("THRUST_CORPUS") {
@@ -37,8 +39,16 @@ fn close(a: f64, b: f64) -> bool {
 fn same_motor_via(writer: &str, a: &Motor, b: &Motor) -> Result<(), String> {
     if writer == "eng" {
         let mut a = a.clone();
-        a.designation = a.designation.split_whitespace().collect::<Vec<_>>().join("_");
-        a.manufacturer = a.manufacturer.split_whitespace().collect::<Vec<_>>().join("_");
+        a.designation = a
+            .designation
+            .split_whitespace()
+            .collect::<Vec<_>>()
+            .join("_");
+        a.manufacturer = a
+            .manufacturer
+            .split_whitespace()
+            .collect::<Vec<_>>()
+            .join("_");
         return same_motor(&a, b);
     }
     same_motor(a, b)
@@ -57,11 +67,18 @@ fn same_motor(a: &Motor, b: &Motor) -> Result<(), String> {
         }
     }
     if a.designation != b.designation || a.manufacturer != b.manufacturer {
-        return Err(format!("names: {} {} vs {} {}", a.designation, a.manufacturer, b.designation, b.manufacturer));
+        return Err(format!(
+            "names: {} {} vs {} {}",
+            a.designation, a.manufacturer, b.designation, b.manufacturer
+        ));
     }
     if a.delays.plugged != b.delays.plugged
         || a.delays.seconds.len() != b.delays.seconds.len()
-        || a.delays.seconds.iter().zip(&b.delays.seconds).any(|(x, y)| !close(*x, *y))
+        || a.delays
+            .seconds
+            .iter()
+            .zip(&b.delays.seconds)
+            .any(|(x, y)| !close(*x, *y))
     {
         return Err(format!("delays: {:?} vs {:?}", a.delays, b.delays));
     }
@@ -70,7 +87,10 @@ fn same_motor(a: &Motor, b: &Motor) -> Result<(), String> {
     }
     for (p, q) in a.points.iter().zip(&b.points) {
         if !close(p.time_s, q.time_s) || !close(p.thrust_n, q.thrust_n) {
-            return Err(format!("point ({}, {}) vs ({}, {})", p.time_s, p.thrust_n, q.time_s, q.thrust_n));
+            return Err(format!(
+                "point ({}, {}) vs ({}, {})",
+                p.time_s, p.thrust_n, q.time_s, q.thrust_n
+            ));
         }
     }
     Ok(())
@@ -105,7 +125,9 @@ fn every_corpus_file_parses_or_fails_as_expected_and_round_trips() {
                         Ok(parsed) => motors.push(parsed.value),
                         Err(error) => {
                             assert!(error.span().is_some(), "{name}: no position: {error}");
-                            failures.entry(name.clone()).or_insert_with(|| error.to_string());
+                            failures
+                                .entry(name.clone())
+                                .or_insert_with(|| error.to_string());
                         }
                     }
                 }
@@ -131,12 +153,19 @@ fn every_corpus_file_parses_or_fails_as_expected_and_round_trips() {
                 }
             }
             Err(error) => {
-                assert!(error.span().is_some(), "{name}: error without a position: {error}");
+                assert!(
+                    error.span().is_some(),
+                    "{name}: error without a position: {error}"
+                );
                 failures.insert(name.clone(), error.to_string());
             }
         }
     }
-    assert!(round_trip_problems.is_empty(), "{}", round_trip_problems.join("\n"));
+    assert!(
+        round_trip_problems.is_empty(),
+        "{}",
+        round_trip_problems.join("\n")
+    );
     let expected = expected_failures();
     let got: BTreeSet<_> = failures.keys().collect();
     let want: BTreeSet<_> = expected.keys().collect();
@@ -144,9 +173,17 @@ fn every_corpus_file_parses_or_fails_as_expected_and_round_trips() {
     assert_eq!(got, want, "failures now:\n{}", listing.join("\n"));
     for (file, message) in &failures {
         let reason = &expected[file];
-        assert!(message.starts_with(reason.as_str()), "{file}: {message} (expected {reason})");
+        assert!(
+            message.starts_with(reason.as_str()),
+            "{file}: {message} (expected {reason})"
+        );
     }
-    assert!(failures.len() * 100 < files.len(), "{} of {} files fail", failures.len(), files.len());
+    assert!(
+        failures.len() * 100 < files.len(),
+        "{} of {} files fail",
+        failures.len(),
+        files.len()
+    );
     assert!(motors_read > files.len() + 800, "{motors_read} motors read");
 }
 
@@ -173,14 +210,21 @@ fn crlf_and_lf_copies_give_the_same_motors() {
     let group_column = header.iter().position(|c| *c == "norm_group").unwrap();
     for line in lines {
         let columns: Vec<&str> = line.split(',').collect();
-        groups.entry(columns[group_column].to_string()).or_default().push(columns[file_column].to_string());
+        groups
+            .entry(columns[group_column].to_string())
+            .or_default()
+            .push(columns[file_column].to_string());
     }
     let mut compared = 0;
     for files in groups.values().filter(|f| f.len() > 1) {
         let read = |file: &String| {
             let bytes = std::fs::read(corpus_dir().join(file)).unwrap();
-            read_motor_entries(&bytes, SourceFormat::from_path(file).unwrap())
-                .map(|entries| entries.into_iter().map(|e| e.map(|p| p.value)).collect::<Vec<_>>())
+            read_motor_entries(&bytes, SourceFormat::from_path(file).unwrap()).map(|entries| {
+                entries
+                    .into_iter()
+                    .map(|e| e.map(|p| p.value))
+                    .collect::<Vec<_>>()
+            })
         };
         let first = read(&files[0]);
         for other in &files[1..] {
