@@ -170,16 +170,22 @@ fn tidy_comments(text: &str) -> String {
 /// assert_eq!(split_designation_delay("K1000T-P"), ("K1000T", Some("P")));
 /// assert_eq!(split_designation_delay("M1670-BS"), ("M1670-BS", None));
 /// assert_eq!(split_designation_delay("H120-14A"), ("H120-14A", None));
+/// assert_eq!(split_designation_delay("A-1-2"), ("A", Some("2")));
 /// ```
 pub fn split_designation_delay(designation: &str) -> (&str, Option<&str>) {
-    if let Some((base, tail)) = designation.rsplit_once('-') {
+    // Repeated, so that reading a written designation never strips again (`A-1-2` → `A`).
+    let mut base = designation;
+    let mut delay = None;
+    while let Some((head, tail)) = base.rsplit_once('-') {
         let is_delay = tail.eq_ignore_ascii_case("p")
             || (!tail.is_empty() && tail.bytes().all(|b| b.is_ascii_digit()));
-        if is_delay && !base.is_empty() {
-            return (base, Some(tail));
+        if !is_delay || head.is_empty() {
+            break;
         }
+        delay = delay.or(Some(tail));
+        base = head;
     }
-    (designation, None)
+    (base, delay)
 }
 
 /// The common name of a designation: class letter and average thrust, after an optional

@@ -6,7 +6,7 @@ use crate::limits::MAX_MOTORS_PER_FILE;
 use crate::motor::{CurvePoint, Motor, MotorType, SourceFormat};
 use crate::number::{is_blank, number_field, split_fields};
 use crate::text::{Line, lines};
-use crate::write::{Written, number, one_token};
+use crate::write::{Written, exact, number, one_token};
 
 /// A field as written, with its position.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -315,8 +315,8 @@ pub fn write_eng(motors: &[Motor]) -> Written {
         for point in &motor.points {
             written.text.push_str(&format!(
                 "   {} {}\n",
-                number(point.time_s),
-                number(point.thrust_n)
+                exact(point.time_s),
+                exact(point.thrust_n)
             ));
         }
         written.text.push_str(";\n");

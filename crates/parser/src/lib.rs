@@ -41,11 +41,11 @@ pub use delays::{PLUGGED_THRESHOLD_S, parse_delays};
 pub use eng::{EngDocument, EngEntry, Field, parse_eng_document, read_eng, write_eng};
 pub use error::{Error, ErrorKind, Parsed, Result, Span, Warning, WarningKind};
 pub use lookup::{Found, LookupError, SelectedDelay, find_motor, manufacturer_matches};
-pub use motor::{CurvePoint, Delays, Motor, MotorType, SourceFormat};
+pub use motor::{CurvePoint, Delays, Motor, MotorType, SourceFormat, motor_difference};
 pub use rse::{
     Attribute, RseDocument, RseEngine, RsePoint, parse_rse_document, read_rse, write_rse,
 };
-pub use write::Written;
+pub use write::{Written, eng_token};
 
 /// Reads every motor of a `.eng` or `.rse` file from its bytes: a UTF-8 byte-order mark is
 /// removed, non-UTF-8 text is read as Latin-1 (both warned, on the first motor).

@@ -13,6 +13,8 @@ pub const MAX_POINTS_PER_MOTOR: usize = 100_000;
 pub const MAX_MOTORS_PER_FILE: usize = 10_000;
 /// Deepest accepted XML element nesting in a `.rse` file (real files use 5).
 pub const MAX_XML_DEPTH: usize = 16;
+/// Most attributes on one XML element (real `<engine>` tags have about 30).
+pub const MAX_XML_ATTRIBUTES: usize = 256;
 /// Largest plausible motor mass, kg (the largest solid motors ever flown are near 700 t).
 pub const MAX_MOTOR_MASS_KG: f64 = 1.0e6;
 /// Largest plausible motor dimension, mm (a 100 m casing).

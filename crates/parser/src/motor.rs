@@ -205,3 +205,72 @@ impl Motor {
         !self.points.is_empty() && self.points.iter().all(|p| p.cg_m.is_some())
     }
 }
+
+fn close(a: f64, b: f64, relative: f64) -> bool {
+    a == b || (a - b).abs() <= relative * a.abs().max(b.abs())
+}
+
+/// The first difference between two motors in what the writers must keep: designation,
+/// manufacturer, delays, masses, dimensions and curve points (numbers to `relative`
+/// tolerance); `None` when they agree. Comments, motor type and per-point mass and CG are
+/// not compared.
+///
+/// ```
+/// let text = "A8 18 70 3-5 0.0033 0.01635 Estes\n0.1 5\n0.5 0\n";
+/// let a = thrust_parser::read_eng(text)?.remove(0).value;
+/// let mut b = a.clone();
+/// assert_eq!(thrust_parser::motor_difference(&a, &b, 1e-6), None);
+/// b.total_mass_kg *= 1.001;
+/// assert!(thrust_parser::motor_difference(&a, &b, 1e-6).unwrap().starts_with("total mass"));
+/// # Ok::<(), thrust_parser::Error>(())
+/// ```
+pub fn motor_difference(a: &Motor, b: &Motor, relative: f64) -> Option<String> {
+    if a.designation != b.designation || a.manufacturer != b.manufacturer {
+        return Some(format!(
+            "names: {} {} vs {} {}",
+            a.manufacturer, a.designation, b.manufacturer, b.designation
+        ));
+    }
+    for (name, x, y) in [
+        ("diameter", a.diameter_m, b.diameter_m),
+        ("length", a.length_m, b.length_m),
+        (
+            "propellant mass",
+            a.propellant_mass_kg,
+            b.propellant_mass_kg,
+        ),
+        ("total mass", a.total_mass_kg, b.total_mass_kg),
+    ] {
+        if !close(x, y, relative) {
+            return Some(format!("{name}: {x} vs {y}"));
+        }
+    }
+    let (da, db) = (&a.delays, &b.delays);
+    if da.plugged != db.plugged
+        || da.seconds.len() != db.seconds.len()
+        || da
+            .seconds
+            .iter()
+            .zip(&db.seconds)
+            .any(|(x, y)| !close(*x, *y, relative))
+    {
+        return Some(format!("delays: {da:?} vs {db:?}"));
+    }
+    if a.points.len() != b.points.len() {
+        return Some(format!(
+            "point count: {} vs {}",
+            a.points.len(),
+            b.points.len()
+        ));
+    }
+    a.points.iter().zip(&b.points).find_map(|(p, q)| {
+        (!close(p.time_s, q.time_s, relative) || !close(p.thrust_n, q.thrust_n, relative)).then(
+            || {
+                format!(
+                    "point ({}, {}) vs ({}, {})",
+                    p.time_s, p.thrust_n, q.time_s, q.thrust_n
+                )
+            },
+        )
+    })
+}

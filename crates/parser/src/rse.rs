@@ -2,11 +2,11 @@
 
 use crate::build::{At, RawMotor, RawPoint};
 use crate::error::{Error, ErrorKind, Parsed, Result, Span, Warning, WarningKind};
-use crate::limits::{MAX_MOTORS_PER_FILE, MAX_POINTS_PER_MOTOR, MAX_XML_DEPTH};
+use crate::limits::{MAX_MOTORS_PER_FILE, MAX_POINTS_PER_MOTOR, MAX_XML_ATTRIBUTES, MAX_XML_DEPTH};
 use crate::motor::{CurvePoint, Motor, MotorType, SourceFormat};
 use crate::number::number_field;
 use crate::text::to_u32;
-use crate::write::{Written, number};
+use crate::write::{Written, exact, number};
 use quick_xml::events::{BytesStart, Event};
 use quick_xml::reader::Reader;
 use std::borrow::Cow;
@@ -104,6 +104,15 @@ fn name_of<'b>(element: &'b BytesStart<'_>) -> Cow<'b, str> {
 fn attributes_of<'a>(element: &BytesStart<'a>, span: Span) -> Result<Vec<Attribute>> {
     let mut attributes = Vec::new();
     for attribute in element.attributes() {
+        if attributes.len() >= MAX_XML_ATTRIBUTES {
+            return Err(Error::at(
+                ErrorKind::TooLarge {
+                    what: "attributes on one element",
+                    limit: MAX_XML_ATTRIBUTES,
+                },
+                span,
+            ));
+        }
         let attribute = attribute.map_err(|e| xml_error(e.to_string(), span))?;
         let name = String::from_utf8_lossy(attribute.key.into_inner()).into_owned();
         let value = attribute
@@ -299,6 +308,10 @@ pub fn parse_rse_document(text: &str) -> Result<RseDocument> {
     Ok(RseDocument { engines })
 }
 
+fn trim_ascii(text: &str) -> &str {
+    text.trim_matches(|c: char| c.is_ascii_whitespace())
+}
+
 fn find<'b>(attributes: &'b [Attribute], name: &str) -> Option<&'b str> {
     attributes
         .iter()
@@ -343,8 +356,8 @@ impl RseEngine {
     /// ```
     pub fn to_motor(&self) -> Result<Parsed<Motor>> {
         let mut warnings = self.warnings.clone();
-        let designation = self.required("code")?.trim().to_string();
-        let manufacturer = self.required("mfg")?.trim().to_string();
+        let designation = trim_ascii(self.required("code")?).to_string();
+        let manufacturer = trim_ascii(self.required("mfg")?).to_string();
         let diameter_mm = self.number("dia")?;
         let length_mm = self.number("len")?;
         let grams_to_kg = |at: At<f64>| At {
@@ -550,8 +563,8 @@ pub fn write_rse(motors: &[Motor]) -> Written {
         text.push_str("      <data>\n");
         for point in &motor.points {
             text.push_str("        <eng-data");
-            attribute(text, "t", &number(point.time_s));
-            attribute(text, "f", &number(point.thrust_n));
+            attribute(text, "t", &exact(point.time_s));
+            attribute(text, "f", &exact(point.thrust_n));
             if let Some(mass) = point
                 .propellant_mass_kg
                 .filter(|_| motor.has_point_masses())

@@ -20,14 +20,42 @@ pub(crate) fn number(value: f64) -> String {
     if text == "-0" { "0".into() } else { text }
 }
 
-/// Makes `text` a single whitespace-free token (spaces become `_`), noting the change.
+/// Writes a curve value (time or thrust) exactly: these come from files unconverted, and
+/// rounding could merge two close points.
+pub(crate) fn exact(value: f64) -> String {
+    if value == 0.0 || !value.is_finite() {
+        "0".into()
+    } else {
+        format!("{value}")
+    }
+}
+
+/// How a name is written as one `.eng` field: every character the reader splits fields or
+/// lines on (space, tab, VT, FF, CR, LF, `;`) becomes `_`; an empty name becomes `unknown`.
+///
+/// ```
+/// assert_eq!(thrust_parser::eng_token("Animal Motor Works"), "Animal_Motor_Works");
+/// assert_eq!(thrust_parser::eng_token(""), "unknown");
+/// ```
+pub fn eng_token(text: &str) -> String {
+    if text.is_empty() {
+        return "unknown".into();
+    }
+    text.chars()
+        .map(|c| {
+            if matches!(c, ' ' | '\t' | '\x0B' | '\x0C' | '\r' | '\n' | ';') {
+                '_'
+            } else {
+                c
+            }
+        })
+        .collect()
+}
+
+/// Makes `text` a single `.eng` field (see [`eng_token`]), noting any change.
 pub(crate) fn one_token(text: &str, what: &str, motor: &str, losses: &mut Vec<String>) -> String {
-    let token: String = text
-        .split_whitespace()
-        .collect::<Vec<_>>()
-        .join("_")
-        .replace(';', "_");
-    if token.is_empty() {
+    let token = eng_token(text);
+    if text.is_empty() {
         losses.push(format!("{motor}: empty {what} written as \"unknown\""));
         return "unknown".into();
     }

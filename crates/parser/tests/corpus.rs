@@ -5,7 +5,8 @@
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
 use thrust_parser::{
-    Motor, SourceFormat, read_eng, read_motor_entries, read_rse, write_eng, write_rse,
+    Motor, SourceFormat, eng_token, motor_difference, read_eng, read_motor_entries, read_rse,
+    write_eng, write_rse,
 };
 
 fn corpus_dir() -> PathBuf {
@@ -31,69 +32,14 @@ fn corpus_files() -> Vec<(String, PathBuf)> {
     files
 }
 
-fn close(a: f64, b: f64) -> bool {
-    (a - b).abs() <= 1e-6 * a.abs().max(b.abs()).max(1e-9)
-}
-
 /// `.eng` fields cannot hold spaces: the writer puts `_` for them (and says so).
 fn same_motor_via(writer: &str, a: &Motor, b: &Motor) -> Result<(), String> {
+    let mut a = a.clone();
     if writer == "eng" {
-        let mut a = a.clone();
-        a.designation = a
-            .designation
-            .split_whitespace()
-            .collect::<Vec<_>>()
-            .join("_");
-        a.manufacturer = a
-            .manufacturer
-            .split_whitespace()
-            .collect::<Vec<_>>()
-            .join("_");
-        return same_motor(&a, b);
+        a.designation = eng_token(&a.designation);
+        a.manufacturer = eng_token(&a.manufacturer);
     }
-    same_motor(a, b)
-}
-
-fn same_motor(a: &Motor, b: &Motor) -> Result<(), String> {
-    let fields = [
-        ("diameter", a.diameter_m, b.diameter_m),
-        ("length", a.length_m, b.length_m),
-        ("propellant", a.propellant_mass_kg, b.propellant_mass_kg),
-        ("total", a.total_mass_kg, b.total_mass_kg),
-    ];
-    for (name, x, y) in fields {
-        if !close(x, y) {
-            return Err(format!("{name}: {x} vs {y}"));
-        }
-    }
-    if a.designation != b.designation || a.manufacturer != b.manufacturer {
-        return Err(format!(
-            "names: {} {} vs {} {}",
-            a.designation, a.manufacturer, b.designation, b.manufacturer
-        ));
-    }
-    if a.delays.plugged != b.delays.plugged
-        || a.delays.seconds.len() != b.delays.seconds.len()
-        || a.delays
-            .seconds
-            .iter()
-            .zip(&b.delays.seconds)
-            .any(|(x, y)| !close(*x, *y))
-    {
-        return Err(format!("delays: {:?} vs {:?}", a.delays, b.delays));
-    }
-    if a.points.len() != b.points.len() {
-        return Err(format!("points: {} vs {}", a.points.len(), b.points.len()));
-    }
-    for (p, q) in a.points.iter().zip(&b.points) {
-        if !close(p.time_s, q.time_s) || !close(p.thrust_n, q.thrust_n) {
-            return Err(format!(
-                "point ({}, {}) vs ({}, {})",
-                p.time_s, p.thrust_n, q.time_s, q.thrust_n
-            ));
-        }
-    }
-    Ok(())
+    motor_difference(&a, b, 1e-6).map_or(Ok(()), Err)
 }
 
 fn expected_failures() -> BTreeMap<String, String> {
