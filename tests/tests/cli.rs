@@ -1,9 +1,7 @@
 //! End-to-end tests of the `thrust` binary: exit codes, JSON fields, positions in messages,
 //! no overwrite, atomic writes.
 
-mod util;
-
-use util::{Sandbox, corpus, files_in, repo};
+use crate::util::{Sandbox, corpus, files_in, repo};
 
 const TWO_MOTORS: &str = "; first\nT1 18 70 3-5 0.01 0.03 Test\n0.1 10\n1.0 0\n;\n\
                           T2 24 95 P 0.02 0.05 Test\n0 20\n0.5 20\n0.5 0\n";

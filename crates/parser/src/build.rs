@@ -20,7 +20,10 @@ pub(crate) struct At<T> {
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct RawPoint {
     pub point: CurvePoint,
+    /// Where the point (its time) is.
     pub span: Span,
+    /// Where its thrust is.
+    pub thrust_span: Span,
 }
 
 /// Everything a reader found for one motor, before validation.
@@ -267,14 +270,14 @@ fn normalise_curve(
                     field: "thrust",
                     value: thrust_n,
                 },
-                Some(raw.span),
+                Some(raw.thrust_span),
             ));
         }
         if time_s > MAX_TIME_S || thrust_n > MAX_THRUST_N {
-            let (field, value, limit) = if time_s > MAX_TIME_S {
-                ("time", time_s, MAX_TIME_S)
+            let (field, value, limit, span) = if time_s > MAX_TIME_S {
+                ("time", time_s, MAX_TIME_S, raw.span)
             } else {
-                ("thrust", thrust_n, MAX_THRUST_N)
+                ("thrust", thrust_n, MAX_THRUST_N, raw.thrust_span)
             };
             return Err(Error::new(
                 ErrorKind::OutOfRange {
@@ -282,7 +285,7 @@ fn normalise_curve(
                     value,
                     reason: format!("{field} above {limit} is not a motor's"),
                 },
-                Some(raw.span),
+                Some(span),
             ));
         }
     }
@@ -392,7 +395,7 @@ fn finish_curve(
             0,
             RawPoint {
                 point: zero,
-                span: first.span,
+                ..first
             },
         );
     }
@@ -460,6 +463,7 @@ mod tests {
             .map(|(i, &(t, f))| RawPoint {
                 point: CurvePoint::new(t, f),
                 span: Span::new(u32::try_from(i).unwrap() + 2, 1),
+                thrust_span: Span::new(u32::try_from(i).unwrap() + 2, 5),
             })
             .collect()
     }

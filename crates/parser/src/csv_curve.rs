@@ -195,15 +195,20 @@ pub fn read_csv_curve(text: &str, metadata: &CurveMetadata) -> Result<Parsed<Mot
                 number_field(thrust.0, "thrust", thrust.1)? * factors.1,
             ),
             span: time.1,
+            thrust_span: thrust.1,
         });
     }
     let (delays, delay_warnings) = crate::delays::parse_delays(&metadata.delays, None);
     warnings.extend(delay_warnings);
     let flag = |value: f64| At { value, span: None };
     let raw = RawMotor {
+        // Curve-wide problems (too few points, no thrust) point at the curve's first line.
         designation: At {
             value: metadata.designation.clone(),
-            span: None,
+            span: Some(
+                rows.first()
+                    .map_or(Span::new(1, 1), |r| Span::new(r.line, 1)),
+            ),
         },
         manufacturer: metadata.manufacturer.clone(),
         diameter_mm: flag(metadata.diameter_mm),

@@ -181,7 +181,7 @@ pub fn parse_eng_document(text: &str) -> Result<EngDocument<'_>> {
         return Err(Error::at(kind, line.span_of(content)));
     }
     if entries.is_empty() {
-        return Err(Error::new(ErrorKind::NoMotors, None));
+        return Err(Error::new(ErrorKind::NoMotors, Some(Span::new(1, 1))));
     }
     Ok(EngDocument { entries })
 }
@@ -229,6 +229,7 @@ impl EngEntry<'_> {
                     number_field(thrust.text, "thrust", thrust.span)?,
                 ),
                 span: time.span,
+                thrust_span: thrust.span,
             });
         }
         let comments = self.comments.join("\n").trim_matches('\n').to_string();

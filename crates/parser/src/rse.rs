@@ -303,7 +303,7 @@ pub fn parse_rse_document(text: &str) -> Result<RseDocument> {
         return Err(xml_error(format!("<{name}> is never closed"), *span));
     }
     if engines.is_empty() {
-        return Err(Error::new(ErrorKind::NoMotors, None));
+        return Err(Error::new(ErrorKind::NoMotors, Some(Span::new(1, 1))));
     }
     Ok(RseDocument { engines })
 }
@@ -403,6 +403,7 @@ impl RseEngine {
                     cg_m: optional("cg").map(|mm| mm / 1000.0),
                 },
                 span: point.span,
+                thrust_span: point.span,
             });
         }
         check_point_data(

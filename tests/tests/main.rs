@@ -1,0 +1,9 @@
+//! One test binary for every end-to-end test of `thrust`.
+
+// Helpers: the built binary, a sandbox with its own library, corpus paths.
+mod util;
+
+// The bad-input catalogue: exact message per file.
+mod bad_inputs;
+// info, lint, convert, import: exit codes, JSON, no overwrite.
+mod cli;
