@@ -1,8 +1,11 @@
 //! Thrust models, impulse-based propellant mass and motor statistics.
 //!
-//! Brief overview: a [`ThrustModel`] gives thrust and cumulative impulse at any time;
-//! [`LinearThrust`] is the piecewise-linear model through a motor's points (what OpenRocket
-//! and RocketPy use). [`propellant_mass_kg`] makes mass fall with the impulse the model has
+//! Brief overview: a [`ThrustModel`] gives thrust and cumulative impulse at any time, with
+//! three implementations: [`LinearThrust`] (straight lines through the points, what
+//! OpenRocket and RocketPy use), [`SplineThrust`] (a monotone cubic spline through the
+//! points, never negative) and [`PolynomialFit`] (a least-squares quartic with a linear
+//! fallback where it dips); [`AnyThrust`] picks one by [`ModelKind`] and [`FitReport`] says
+//! what each costs. [`propellant_mass_kg`] makes mass fall with the impulse the model has
 //! delivered. [`MotorStatistics`] computes the thrustcurve.org / NFPA 1125 figures: total
 //! impulse, 5 %-of-peak burn time, average thrust, peak, [`ImpulseClass`] and Isp.
 //!
@@ -22,10 +25,16 @@
 
 mod class;
 mod linear;
+mod model;
+mod polyfit;
+mod spline;
 mod stats;
 
 pub use class::{ImpulseClass, designation_class};
 pub use linear::LinearThrust;
+pub use model::{AnyThrust, FitReport, MassModel, MassSource, ModelKind, point_mass_difference_kg};
+pub use polyfit::{DEGREES, FitError, PolynomialFit};
+pub use spline::SplineThrust;
 pub use stats::{MotorStatistics, designation_warning};
 
 /// Standard gravity g0, m/s² (used for specific impulse).
