@@ -108,6 +108,11 @@ impl PolynomialFit {
         };
         fit.linear_spans_s = fit.dipping_spans(points);
         fit.build_segments();
+        if !(fit.total_impulse_ns() > 0.0) {
+            // A fit that is negative (so zero) everywhere carries no impulse: use the data.
+            fit.linear_spans_s = vec![(0.0, scale_s)];
+            fit.build_segments();
+        }
         Ok(fit)
     }
 

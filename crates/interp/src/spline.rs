@@ -7,6 +7,13 @@
 //! PCHIP (Fritsch–Carlson slopes, the end rule of Moler's `pchip`) never overshoots: on each
 //! segment the curve stays between its two data values, so it passes through every point and
 //! is never negative without any clamping, and its integral has a closed form.
+//!
+//! One addition: a cubic segment's impulse differs from its trapezoid by h²(m₀ − m₁)/12, which
+//! on sparse files (a straight 6.5 s tail-off given by two points) would make the spline
+//! a third lighter than the data's own straight lines. Slopes are therefore scaled toward zero
+//! (which keeps the curve monotone and never negative) until every segment's impulse is
+//! within [`SEGMENT_IMPULSE_TOLERANCE`] of its trapezoid: the curve is smooth where the data
+//! say how, and never claims impulse the data cannot support.
 
 use crate::ThrustModel;
 use splines::{Interpolation, Key, Spline};
@@ -26,10 +33,48 @@ struct Piece {
 pub struct SplineThrust {
     pieces: Vec<Piece>,
     burn_end_s: f64,
+    /// The last point's thrust, which holds at the burn end itself (even after a step there).
+    final_thrust_n: f64,
 }
 
-/// PCHIP slopes for strictly increasing `t` (at least two points).
+/// Largest relative difference between a segment's impulse and its trapezoid (1 %).
+pub const SEGMENT_IMPULSE_TOLERANCE: f64 = 0.01;
+
+/// Scales slopes toward zero until each segment's impulse lies within the tolerance of its
+/// trapezoid; a knot scaled many times ends at zero slope, which always satisfies it.
+fn limit_area_error(h: &[f64], y: &[f64], slopes: &mut [f64]) {
+    for pass in 0..=3 * slopes.len() {
+        let mut changed = false;
+        for k in 0..h.len() {
+            let allowed = SEGMENT_IMPULSE_TOLERANCE * 0.5 * (y[k] + y[k + 1]) * 12.0 / h[k];
+            let difference = (slopes[k] - slopes[k + 1]).abs();
+            if difference > allowed * (1.0 + 1e-12) {
+                let factor = if pass == 3 * slopes.len() {
+                    0.0
+                } else {
+                    allowed / difference
+                };
+                slopes[k] *= factor;
+                slopes[k + 1] *= factor;
+                changed = true;
+            }
+        }
+        if !changed {
+            return;
+        }
+    }
+}
+
+/// PCHIP slopes for strictly increasing `t` (at least two points), area-limited.
 fn pchip_slopes(t: &[f64], y: &[f64]) -> Vec<f64> {
+    let mut slopes = shape_preserving_slopes(t, y);
+    let h: Vec<f64> = t.windows(2).map(|w| w[1] - w[0]).collect();
+    limit_area_error(&h, y, &mut slopes);
+    slopes
+}
+
+/// The Fritsch–Carlson / Butland slopes of PCHIP, with the three-point end rule.
+fn shape_preserving_slopes(t: &[f64], y: &[f64]) -> Vec<f64> {
     let n = t.len();
     let h: Vec<f64> = t.windows(2).map(|w| w[1] - w[0]).collect();
     let delta: Vec<f64> = (0..n - 1).map(|k| (y[k + 1] - y[k]) / h[k]).collect();
@@ -267,6 +312,27 @@ mod tests {
         for t in [0.05, 0.2, 0.45, 0.8] {
             let numeric = numeric_integral(&spline, 0.0, t);
             assert!((spline.impulse_ns(t) - numeric).abs() < 1e-6, "{t}");
+        }
+    }
+
+    #[test]
+    fn a_sparse_tail_off_keeps_its_impulse() {
+        // The M745 file's last two points: 1334 N at 0.75 s, 0 at 7.25 s.
+        let points = [
+            (0.0, 0.0),
+            (0.1, 1112.06),
+            (0.15, 1245.5),
+            (0.3, 1445.67),
+            (0.6, 1547.98),
+            (0.7, 1556.88),
+            (0.75, 1334.47),
+            (7.25, 0.0),
+        ];
+        let spline = SplineThrust::from_points(points);
+        let trapezoid = crate::LinearThrust::from_points(points).total_impulse_ns();
+        assert!((spline.total_impulse_ns() / trapezoid - 1.0).abs() <= SEGMENT_IMPULSE_TOLERANCE);
+        for (t, f) in points {
+            assert!((spline.thrust_n(t) - f).abs() < 1e-9);
         }
     }
 

@@ -408,7 +408,15 @@ fn finish_curve(
             header,
         ));
     }
-    if kept.iter().all(|p| p.point.thrust_n == 0.0) {
+    let impulse_ns: f64 = kept
+        .windows(2)
+        .map(|w| {
+            0.5 * (w[0].point.thrust_n + w[1].point.thrust_n)
+                * (w[1].point.time_s - w[0].point.time_s)
+        })
+        .sum();
+    // Zero thrust everywhere, or all of it at one instant (a curve of no duration).
+    if !(impulse_ns > 0.0) {
         return Err(Error::new(
             ErrorKind::ZeroImpulse {
                 designation: designation.into(),

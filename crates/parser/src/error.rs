@@ -76,7 +76,7 @@ pub enum ErrorKind {
         /// How many points it has.
         found: usize,
     },
-    /// A curve whose thrust is zero everywhere (no impulse).
+    /// A curve without impulse: zero thrust everywhere, or every point at one time.
     ZeroImpulse {
         /// The motor's designation.
         designation: String,
@@ -186,7 +186,9 @@ impl Error {
             }
             ErrorKind::NoMotors => "the file holds no motor entry".into(),
             ErrorKind::TooFewPoints { .. } => "a thrust curve needs at least two points".into(),
-            ErrorKind::ZeroImpulse { .. } => "give the curve's non-zero thrust values".into(),
+            ErrorKind::ZeroImpulse { .. } => {
+                "give the curve's non-zero thrust values at increasing times".into()
+            }
             ErrorKind::Negative { .. } => "times and thrusts are never negative".into(),
             ErrorKind::PropellantAboveTotal { propellant_kg, .. } => {
                 if *propellant_kg > 1.0 {
@@ -239,7 +241,10 @@ impl fmt::Display for ErrorKind {
                 write!(f, "motor {designation} has {found} curve point(s)")
             }
             ErrorKind::ZeroImpulse { designation } => {
-                write!(f, "motor {designation} has zero thrust everywhere")
+                write!(
+                    f,
+                    "motor {designation} has no impulse (zero thrust, or no duration)"
+                )
             }
             ErrorKind::Negative { field, value } => write!(f, "negative {field} {value}"),
             ErrorKind::PropellantAboveTotal {
