@@ -83,7 +83,7 @@ impl PolynomialFit {
         let mut distinct = points.iter().map(|p| p.0).collect::<Vec<_>>();
         distinct.dedup();
         let degree = degree.min(distinct.len().saturating_sub(1)).max(1);
-        if !(scale_s > 0.0) || points.len() < 2 {
+        if scale_s.is_nan() || scale_s <= 0.0 || points.len() < 2 {
             return Err(FitError::Solve("the curve has no duration".into()));
         }
         let design = DMatrix::from_fn(points.len(), degree + 1, |row, column| {
@@ -108,7 +108,7 @@ impl PolynomialFit {
         };
         fit.linear_spans_s = fit.dipping_spans(points);
         fit.build_segments();
-        if !(fit.total_impulse_ns() > 0.0) {
+        if fit.total_impulse_ns().is_nan() || fit.total_impulse_ns() <= 0.0 {
             // A fit that is negative (so zero) everywhere carries no impulse: use the data.
             fit.linear_spans_s = vec![(0.0, scale_s)];
             fit.build_segments();

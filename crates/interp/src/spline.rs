@@ -249,6 +249,7 @@ impl SplineThrust {
         SplineThrust {
             pieces,
             burn_end_s: times.last().copied().unwrap_or(0.0),
+            final_thrust_n: thrusts.last().copied().unwrap_or(0.0),
         }
     }
 
@@ -264,6 +265,9 @@ impl SplineThrust {
 
 impl ThrustModel for SplineThrust {
     fn thrust_n(&self, time_s: f64) -> f64 {
+        if time_s == self.burn_end_s {
+            return self.final_thrust_n;
+        }
         self.piece(time_s)
             .map_or(0.0, |piece| piece.thrust_n(time_s))
     }

@@ -416,7 +416,7 @@ fn finish_curve(
         })
         .sum();
     // Zero thrust everywhere, or all of it at one instant (a curve of no duration).
-    if !(impulse_ns > 0.0) {
+    if impulse_ns.is_nan() || impulse_ns <= 0.0 {
         return Err(Error::new(
             ErrorKind::ZeroImpulse {
                 designation: designation.into(),
