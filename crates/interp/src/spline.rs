@@ -16,13 +16,15 @@
 //! say how, and never claims impulse the data cannot support.
 
 use crate::ThrustModel;
-use splines::{Interpolation, Key, Spline};
+use splines::{Interpolate, Interpolation, Key, Spline};
 use thrust_parser::Motor;
 
 /// One run of strictly increasing times, smooth inside.
 #[derive(Debug, Clone)]
 struct Piece {
     spline: Spline<f64, f64>,
+    /// The keys' times, contiguous for a fast search.
+    times_s: Vec<f64>,
     /// Impulse from ignition to each key of this piece, N·s.
     cumulative_ns: Vec<f64>,
 }
@@ -140,6 +142,7 @@ impl Piece {
             .collect();
         let mut piece = Piece {
             spline: Spline::from_vec(keys),
+            times_s: t.to_vec(),
             cumulative_ns: Vec::with_capacity(n),
         };
         let mut total = impulse_before_ns;
@@ -181,18 +184,27 @@ impl Piece {
 
     /// Index of the segment holding `time_s` (within the piece).
     fn segment(&self, time_s: f64) -> usize {
-        let keys = self.spline.keys();
-        keys.partition_point(|k| k.t <= time_s)
+        let last_segment = self.times_s.len().saturating_sub(2);
+        self.times_s
+            .partition_point(|&t| t <= time_s)
             .saturating_sub(1)
-            .min(keys.len().saturating_sub(2))
+            .min(last_segment)
     }
 
+    /// The segment's Bézier evaluated by the `splines` crate's own cubic interpolation (the
+    /// same arithmetic as `Spline::sample`, without its search over 40-byte keys).
     fn thrust_n(&self, time_s: f64) -> f64 {
-        match self.spline.sample(time_s) {
-            Some(value) => value.max(0.0),
-            // `sample` gives nothing at the last key itself.
-            None => self.spline.keys().last().map_or(0.0, |k| k.value),
-        }
+        let k = self.segment(time_s);
+        let (controls, h) = self.controls(k);
+        let fraction = (time_s - self.times_s[k]) / h;
+        let value = <f64 as Interpolate<f64>>::cubic_bezier(
+            fraction,
+            controls[0],
+            controls[1],
+            controls[2],
+            controls[3],
+        );
+        value.max(0.0)
     }
 
     fn impulse_ns(&self, time_s: f64) -> f64 {
@@ -257,6 +269,9 @@ impl SplineThrust {
     fn piece(&self, time_s: f64) -> Option<&Piece> {
         if !(0.0..=self.burn_end_s).contains(&time_s) {
             return None;
+        }
+        if let [only] = self.pieces.as_slice() {
+            return Some(only);
         }
         let index = self.pieces.partition_point(|p| p.start_s() <= time_s);
         self.pieces.get(index.checked_sub(1)?)
@@ -337,6 +352,23 @@ mod tests {
         assert!((spline.total_impulse_ns() / trapezoid - 1.0).abs() <= SEGMENT_IMPULSE_TOLERANCE);
         for (t, f) in points {
             assert!((spline.thrust_n(t) - f).abs() < 1e-9);
+        }
+    }
+
+    #[test]
+    fn evaluation_equals_the_crates_own_sampling() {
+        let spline = SplineThrust::from_points([
+            (0.0, 0.0),
+            (0.1, 8.0),
+            (0.3, 10.0),
+            (0.6, 2.0),
+            (0.8, 0.0),
+        ]);
+        let piece = &spline.pieces[0];
+        for i in 0..800 {
+            let t = f64::from(i) * 0.001;
+            let sampled = piece.spline.sample(t).unwrap();
+            assert!((spline.thrust_n(t) - sampled.max(0.0)).abs() < 1e-12, "{t}");
         }
     }
 
