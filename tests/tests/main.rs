@@ -7,3 +7,5 @@ mod util;
 mod bad_inputs;
 // info, lint, convert, import: exit codes, JSON, no overwrite.
 mod cli;
+// curve: sampled models, mass, fit report, plot.
+mod curve;

@@ -501,3 +501,36 @@ fn import_one(
     ));
     Ok(lines)
 }
+
+pub fn curve(args: &crate::CurveArgs) -> Result<bool> {
+    let library = library_dir_if_any(args.library.as_deref());
+    let file = load(&args.motor, &args.curve, library.as_deref())?;
+    report_errors(&file.errors);
+    let loaded = match file.motors.as_slice() {
+        [one] => one,
+        [] => return Ok(false),
+        many => {
+            let names: Vec<&str> = many
+                .iter()
+                .map(|m| m.parsed.value.designation.as_str())
+                .collect();
+            bail!(
+                "{}: {} motors ({}); pick one with --designation",
+                args.motor,
+                many.len(),
+                names.join(", ")
+            )
+        }
+    };
+    crate::curve::curve(
+        loaded,
+        &args.model,
+        args.degree,
+        args.step,
+        args.format,
+        args.mass,
+        args.plot.as_deref(),
+        args.force,
+    )?;
+    Ok(file.errors.is_empty())
+}

@@ -4,6 +4,7 @@
 //! resolve, a refused overwrite), 2 usage errors (from clap).
 
 mod commands;
+mod curve;
 mod library;
 mod output;
 mod summary;
@@ -35,6 +36,57 @@ enum Command {
     Convert(ConvertArgs),
     /// Check motor files and add them to the user library.
     Import(ImportArgs),
+    /// Sample a thrust model (linear, spline, quartic) with its mass; report the fit.
+    Curve(CurveArgs),
+}
+
+/// Output format of `curve`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum CsvOrJson {
+    /// `t_s,thrust_n,propellant_mass_kg,motor_mass_kg`; the fit report on stderr.
+    Csv,
+    /// `{"samples": [...], "report": {...}}`.
+    Json,
+}
+
+/// Where propellant mass comes from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum MassChoice {
+    /// Falls with the impulse the model has delivered.
+    Impulse,
+    /// The per-point masses of a `.rse` file.
+    File,
+}
+
+#[derive(Args)]
+pub struct CurveArgs {
+    /// A motor file or library name.
+    pub motor: String,
+    /// Thrust model: linear, spline or quartic.
+    #[arg(long, default_value = "linear", value_parser = ["linear", "spline", "quartic"])]
+    pub model: String,
+    /// Degree of the polynomial fit (1-8).
+    #[arg(long, default_value_t = 4)]
+    pub degree: usize,
+    /// Time between samples, s.
+    #[arg(long, default_value_t = 0.001)]
+    pub step: f64,
+    #[arg(long, value_enum, default_value = "csv")]
+    pub format: CsvOrJson,
+    /// Mass source.
+    #[arg(long, value_enum, default_value = "impulse")]
+    pub mass: MassChoice,
+    /// Draw the data points and the model to this SVG file.
+    #[arg(long)]
+    pub plot: Option<PathBuf>,
+    /// Replace an existing different plot file.
+    #[arg(long)]
+    pub force: bool,
+    /// User library folder for names.
+    #[arg(long)]
+    pub library: Option<PathBuf>,
+    #[command(flatten)]
+    pub curve: CurveFlags,
 }
 
 /// Output format of `info`.
@@ -188,6 +240,7 @@ fn main() -> ExitCode {
             args.library.as_deref(),
             &args.curve,
         ),
+        Command::Curve(args) => commands::curve(&args),
         Command::Import(args) => commands::import(
             &args.files,
             args.library.as_deref(),

@@ -194,9 +194,26 @@ impl FitReport {
             }
         }
         let level = 0.05 * peak_thrust_n;
+        // Crossings interpolated between samples, as for the data's own statistics.
+        let cross = |a: (f64, f64), b: (f64, f64)| {
+            if b.1 == a.1 {
+                b.0
+            } else {
+                a.0 + (level - a.1) / (b.1 - a.1) * (b.0 - a.0)
+            }
+        };
         let first = samples.iter().position(|s| s.1 >= level).unwrap_or(0);
         let last = samples.iter().rposition(|s| s.1 >= level).unwrap_or(0);
-        let burn_time_s = samples[last].0 - samples[first].0;
+        let start = if first == 0 {
+            samples[0].0
+        } else {
+            cross(samples[first - 1], samples[first])
+        };
+        let stop = match samples.get(last + 1) {
+            Some(&next) => cross(samples[last], next),
+            None => samples[last].0,
+        };
+        let burn_time_s = stop - start;
         FitReport {
             model: match model {
                 AnyThrust::Linear(_) => "linear",

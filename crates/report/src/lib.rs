@@ -1,0 +1,148 @@
+//! Reports of motors, curves and flights: SVG plots (with `plotters`), and the shared
+//! formatting helpers of the CLI.
+//!
+//! Brief overview: [`plot_curves`] draws one or more [`Series`] (lines, or data points as
+//! markers) on axes with units and a legend, and returns self-contained SVG text.
+//!
+//! ```
+//! use thrust_report::{Series, SeriesStyle, plot_curves};
+//! let data = Series { label: "data".into(), points: vec![(0.0, 0.0), (0.5, 10.0), (1.0, 0.0)], style: SeriesStyle::Markers };
+//! let svg = plot_curves("Test", "time (s)", "thrust (N)", &[data], &[])?;
+//! assert!(svg.starts_with("<svg") && svg.contains("thrust (N)"));
+//! # Ok::<(), thrust_report::ReportError>(())
+//! ```
+#![deny(missing_docs)]
+#![deny(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
+
+use plotters::prelude::*;
+
+/// Why a report could not be made.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ReportError {
+    /// The plotting library failed.
+    #[error("cannot draw the plot: {0}")]
+    Plot(String),
+}
+
+/// How a series is drawn.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SeriesStyle {
+    /// A line through the points.
+    Line,
+    /// A marker at each point.
+    Markers,
+}
+
+/// One labelled set of (x, y) points.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Series {
+    /// Legend text.
+    pub label: String,
+    /// The points, in x order for lines.
+    pub points: Vec<(f64, f64)>,
+    /// Line or markers.
+    pub style: SeriesStyle,
+}
+
+/// A shaded span of x (a burn window), with its label.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Span {
+    /// Legend text.
+    pub label: String,
+    /// Start and end of the span, in x units.
+    pub from: f64,
+    /// End of the span.
+    pub to: f64,
+}
+
+const COLOURS: [RGBColor; 8] = [
+    RGBColor(31, 119, 180),
+    RGBColor(214, 39, 40),
+    RGBColor(44, 160, 44),
+    RGBColor(255, 127, 14),
+    RGBColor(148, 103, 189),
+    RGBColor(140, 86, 75),
+    RGBColor(227, 119, 194),
+    RGBColor(23, 190, 207),
+];
+
+fn plot_error(error: impl std::fmt::Display) -> ReportError {
+    ReportError::Plot(error.to_string())
+}
+
+/// Draws `series` (and shaded `spans`) on one chart with axis labels and a legend; the SVG
+/// is 900 × 500 and needs nothing outside itself.
+pub fn plot_curves(
+    title: &str,
+    x_label: &str,
+    y_label: &str,
+    series: &[Series],
+    spans: &[Span],
+) -> Result<String, ReportError> {
+    let finite = |v: f64| if v.is_finite() { v } else { 0.0 };
+    let x_max = series
+        .iter()
+        .flat_map(|s| s.points.iter().map(|p| finite(p.0)))
+        .fold(0.0, f64::max);
+    let y_max = series
+        .iter()
+        .flat_map(|s| s.points.iter().map(|p| finite(p.1)))
+        .fold(0.0, f64::max);
+    let x_max = if x_max > 0.0 { x_max * 1.05 } else { 1.0 };
+    let y_max = if y_max > 0.0 { y_max * 1.1 } else { 1.0 };
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, (900, 500)).into_drawing_area();
+        root.fill(&WHITE).map_err(plot_error)?;
+        let mut chart = ChartBuilder::on(&root)
+            .caption(title, ("sans-serif", 22))
+            .margin(15)
+            .x_label_area_size(45)
+            .y_label_area_size(70)
+            .build_cartesian_2d(0.0..x_max, 0.0..y_max)
+            .map_err(plot_error)?;
+        chart
+            .configure_mesh()
+            .x_desc(x_label)
+            .y_desc(y_label)
+            .draw()
+            .map_err(plot_error)?;
+        for (index, span) in spans.iter().enumerate() {
+            let colour = COLOURS[index % COLOURS.len()].mix(0.12);
+            chart
+                .draw_series(std::iter::once(Rectangle::new(
+                    [(span.from, 0.0), (span.to, y_max)],
+                    colour.filled(),
+                )))
+                .map_err(plot_error)?
+                .label(span.label.clone())
+                .legend(move |(x, y)| {
+                    Rectangle::new([(x, y - 5), (x + 20, y + 5)], colour.filled())
+                });
+        }
+        for (index, one) in series.iter().enumerate() {
+            let colour = COLOURS[index % COLOURS.len()];
+            let points = one.points.iter().map(|&(x, y)| (finite(x), finite(y)));
+            let drawn = match one.style {
+                SeriesStyle::Line => chart
+                    .draw_series(LineSeries::new(points, colour.stroke_width(2)))
+                    .map_err(plot_error)?,
+                SeriesStyle::Markers => chart
+                    .draw_series(points.map(|p| Circle::new(p, 3, colour.filled())))
+                    .map_err(plot_error)?,
+            };
+            drawn.label(one.label.clone()).legend(move |(x, y)| {
+                PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2))
+            });
+        }
+        chart
+            .configure_series_labels()
+            .position(SeriesLabelPosition::UpperRight)
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK)
+            .draw()
+            .map_err(plot_error)?;
+        root.present().map_err(plot_error)?;
+    }
+    Ok(svg)
+}
