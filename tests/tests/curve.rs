@@ -110,10 +110,10 @@ fn file_masses_and_the_plot() {
     loop {
         match reader.read_event().unwrap() {
             quick_xml::events::Event::Eof => break,
-            quick_xml::events::Event::Start(e) | quick_xml::events::Event::Empty(e) => {
-                if e.name().as_ref() == b"circle" {
-                    circles += 1;
-                }
+            quick_xml::events::Event::Start(e) | quick_xml::events::Event::Empty(e)
+                if e.name().as_ref() == b"circle" =>
+            {
+                circles += 1;
             }
             quick_xml::events::Event::Text(t) => {
                 texts.push(String::from_utf8_lossy(&t).into_owned())
