@@ -264,7 +264,8 @@ pub enum MassSource {
 pub struct MassModel<'a> {
     motor: &'a Motor,
     model: &'a AnyThrust,
-    source: MassSource,
+    /// The file's per-point masses as a curve, for [`MassSource::FilePoints`].
+    file_masses: Option<LinearThrust>,
 }
 
 impl<'a> MassModel<'a> {
@@ -286,42 +287,34 @@ impl<'a> MassModel<'a> {
         model: &'a AnyThrust,
         source: MassSource,
     ) -> Option<MassModel<'a>> {
-        (source == MassSource::Impulse || motor.has_point_masses()).then_some(MassModel {
+        let file_masses = match source {
+            MassSource::Impulse => None,
+            MassSource::FilePoints if motor.has_point_masses() => Some(LinearThrust::from_points(
+                motor
+                    .points
+                    .iter()
+                    .map(|p| (p.time_s, p.propellant_mass_kg.unwrap_or(0.0))),
+            )),
+            MassSource::FilePoints => return None,
+        };
+        Some(MassModel {
             motor,
             model,
-            source,
+            file_masses,
         })
     }
 
-    /// Propellant left at `time_s`, kg.
+    /// Propellant left at `time_s`, kg (the file's values hold before and after the curve).
     pub fn propellant_mass_kg(&self, time_s: f64) -> f64 {
-        match self.source {
-            MassSource::Impulse => {
-                propellant_mass_kg(self.model, self.motor.propellant_mass_kg, time_s)
-            }
-            MassSource::FilePoints => {
-                let masses = LinearThrust::from_points(
-                    self.motor
-                        .points
-                        .iter()
-                        .map(|p| (p.time_s, p.propellant_mass_kg.unwrap_or(0.0))),
-                );
-                if time_s >= self.motor.burn_end_s() {
-                    self.motor
-                        .points
-                        .last()
-                        .and_then(|p| p.propellant_mass_kg)
-                        .unwrap_or(0.0)
-                } else if time_s <= 0.0 {
-                    self.motor
-                        .points
-                        .first()
-                        .and_then(|p| p.propellant_mass_kg)
-                        .unwrap_or(0.0)
-                } else {
-                    masses.thrust_n(time_s)
-                }
-            }
+        let Some(masses) = &self.file_masses else {
+            return propellant_mass_kg(self.model, self.motor.propellant_mass_kg, time_s);
+        };
+        let times = masses.times_s();
+        let values = masses.thrusts_n();
+        match (times.first(), times.last()) {
+            (Some(&first), _) if time_s <= first => values.first().copied().unwrap_or(0.0),
+            (_, Some(&last)) if time_s >= last => values.last().copied().unwrap_or(0.0),
+            _ => masses.thrust_n(time_s),
         }
     }
 
