@@ -1,0 +1,277 @@
+//! Atmospheres and gravity (`../DESIGN` §4 constants).
+
+/// Standard gravity g0, m/s².
+pub const G0_MPS2: f64 = 9.80665;
+
+/// A body the rocket flies from: radius and surface gravity (μ = g_s·R²).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Body {
+    /// Mean radius, m.
+    pub radius_m: f64,
+    /// Surface gravity, m/s².
+    pub surface_gravity_mps2: f64,
+}
+
+impl Body {
+    /// Earth: R 6,371,000 m, g_s = g0.
+    pub const EARTH: Body = Body {
+        radius_m: 6_371_000.0,
+        surface_gravity_mps2: G0_MPS2,
+    };
+    /// The Moon: R 1,737,400 m, g_s 1.62 m/s².
+    pub const MOON: Body = Body {
+        radius_m: 1_737_400.0,
+        surface_gravity_mps2: 1.62,
+    };
+    /// Mars: R 3,389,500 m, g_s 3.71 m/s².
+    pub const MARS: Body = Body {
+        radius_m: 3_389_500.0,
+        surface_gravity_mps2: 3.71,
+    };
+}
+
+/// How gravity varies with height.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum GravityModel {
+    /// g_s everywhere.
+    Constant,
+    /// g_s·(R/(R+h))².
+    InverseSquare,
+}
+
+/// Gravity at `altitude_asl_m` above the body's surface, m/s².
+///
+/// ```
+/// use thrust_sim::{Body, GravityModel, gravity_mps2};
+/// assert_eq!(gravity_mps2(Body::EARTH, GravityModel::Constant, 1e5), 9.80665);
+/// let g = gravity_mps2(Body::EARTH, GravityModel::InverseSquare, 6_371_000.0);
+/// assert!((g - 9.80665 / 4.0).abs() < 1e-12);
+/// ```
+pub fn gravity_mps2(body: Body, model: GravityModel, altitude_asl_m: f64) -> f64 {
+    match model {
+        GravityModel::Constant => body.surface_gravity_mps2,
+        GravityModel::InverseSquare => {
+            let ratio = body.radius_m / (body.radius_m + altitude_asl_m);
+            body.surface_gravity_mps2 * ratio * ratio
+        }
+    }
+}
+
+/// The air at one height.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Air {
+    /// Temperature, K.
+    pub temperature_k: f64,
+    /// Pressure, Pa.
+    pub pressure_pa: f64,
+    /// Density, kg/m³.
+    pub density_kgpm3: f64,
+    /// Speed of sound, m/s; `None` in vacuum.
+    pub speed_of_sound_mps: Option<f64>,
+}
+
+/// An atmosphere model.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Atmosphere {
+    /// US Standard Atmosphere 1976 to 84.852 km geopotential, isothermal above; the
+    /// temperature shifted by `temperature_offset_k` (pressure kept, density from p/(R·T)).
+    Us1976 {
+        /// Added to the standard temperature, K.
+        temperature_offset_k: f64,
+    },
+    /// T = 288.15 K, p and ρ falling as exp(−h/H).
+    Isothermal {
+        /// Scale height H, m.
+        scale_height_m: f64,
+    },
+    /// 1.225 kg/m³ and 288.15 K at every height.
+    Constant,
+    /// The NASA Glenn Research Center Mars model (temperature, pressure, density).
+    Mars,
+    /// No air.
+    Vacuum,
+}
+
+/// R*, J/(mol·K) (US 1976).
+const GAS_CONSTANT: f64 = 8.31432;
+/// M0, kg/mol (US 1976).
+const MOLAR_MASS: f64 = 0.0289644;
+/// r0 for geopotential height, m (US 1976).
+const EARTH_RADIUS_GEOPOTENTIAL_M: f64 = 6_356_766.0;
+const GAMMA_AIR: f64 = 1.4;
+/// Layer bases (geopotential m) and lapse rates (K/m) of US 1976 up to 84.852 km.
+const LAYERS: [(f64, f64); 7] = [
+    (0.0, -0.0065),
+    (11_000.0, 0.0),
+    (20_000.0, 0.001),
+    (32_000.0, 0.0028),
+    (47_000.0, 0.0),
+    (51_000.0, -0.0028),
+    (71_000.0, -0.002),
+];
+const TOP_GEOPOTENTIAL_M: f64 = 84_852.0;
+
+/// Base temperature and pressure of each layer, and of the isothermal extension on top.
+fn layer_bases() -> &'static [(f64, f64); 8] {
+    static BASES: std::sync::OnceLock<[(f64, f64); 8]> = std::sync::OnceLock::new();
+    BASES.get_or_init(|| {
+        let mut bases = [(288.15, 101_325.0); 8];
+        for i in 0..7 {
+            let (base, lapse) = LAYERS[i];
+            let top = if i + 1 < 7 {
+                LAYERS[i + 1].0
+            } else {
+                TOP_GEOPOTENTIAL_M
+            };
+            bases[i + 1] = layer_state(bases[i], lapse, top - base);
+        }
+        bases
+    })
+}
+
+/// Temperature and pressure `rise_m` above a layer base.
+fn layer_state((temperature, pressure): (f64, f64), lapse: f64, rise_m: f64) -> (f64, f64) {
+    let exponent = G0_MPS2 * MOLAR_MASS / GAS_CONSTANT;
+    if lapse == 0.0 {
+        (
+            temperature,
+            pressure * (-exponent * rise_m / temperature).exp(),
+        )
+    } else {
+        let t = temperature + lapse * rise_m;
+        (t, pressure * (temperature / t).powf(exponent / lapse))
+    }
+}
+
+impl Atmosphere {
+    /// The air at `altitude_asl_m` (geometric, above sea level).
+    ///
+    /// ```
+    /// use thrust_sim::Atmosphere;
+    /// let air = Atmosphere::Us1976 { temperature_offset_k: 0.0 }.air(11_000.0);
+    /// assert!((air.temperature_k - 216.774).abs() < 5e-4);
+    /// assert!((air.pressure_pa - 22_699.9).abs() < 0.5);
+    /// assert!(Atmosphere::Vacuum.air(0.0).speed_of_sound_mps.is_none());
+    /// ```
+    pub fn air(&self, altitude_asl_m: f64) -> Air {
+        match *self {
+            Atmosphere::Us1976 {
+                temperature_offset_k,
+            } => {
+                let h = EARTH_RADIUS_GEOPOTENTIAL_M * altitude_asl_m
+                    / (EARTH_RADIUS_GEOPOTENTIAL_M + altitude_asl_m);
+                let bases = layer_bases();
+                let layer = LAYERS.iter().rposition(|&(base, _)| h >= base).unwrap_or(0);
+                let (temperature, pressure) = if h >= TOP_GEOPOTENTIAL_M {
+                    layer_state(bases[7], 0.0, h - TOP_GEOPOTENTIAL_M)
+                } else {
+                    layer_state(bases[layer], LAYERS[layer].1, h - LAYERS[layer].0)
+                };
+                gas(temperature + temperature_offset_k, pressure)
+            }
+            Atmosphere::Isothermal { scale_height_m } => {
+                let factor = (-altitude_asl_m / scale_height_m).exp();
+                Air {
+                    density_kgpm3: 1.225 * factor,
+                    ..gas(288.15, 101_325.0 * factor)
+                }
+            }
+            Atmosphere::Constant => Air {
+                density_kgpm3: 1.225,
+                ..gas(288.15, 101_325.0)
+            },
+            Atmosphere::Mars => {
+                // NASA Glenn: T in °C, p in kPa, ρ = p / (0.1921 (T + 273.1)).
+                let h = altitude_asl_m;
+                let celsius = if h > 7000.0 {
+                    -23.4 - 0.00222 * h
+                } else {
+                    -31.0 - 0.000998 * h
+                };
+                let pressure_kpa = 0.699 * (-0.00009 * h).exp();
+                let temperature_k = celsius + 273.1;
+                Air {
+                    temperature_k,
+                    pressure_pa: pressure_kpa * 1000.0,
+                    density_kgpm3: pressure_kpa / (0.1921 * temperature_k),
+                    // CO2: γ ≈ 1.29, R = 191.8 J/(kg·K).
+                    speed_of_sound_mps: Some((1.29 * 191.8 * temperature_k.max(1.0)).sqrt()),
+                }
+            }
+            Atmosphere::Vacuum => Air {
+                temperature_k: 0.0,
+                pressure_pa: 0.0,
+                density_kgpm3: 0.0,
+                speed_of_sound_mps: None,
+            },
+        }
+    }
+
+    /// Sea-level pressure of this atmosphere, Pa (for Isp(h) of liquid engines).
+    pub fn sea_level_pressure_pa(&self) -> f64 {
+        self.air(0.0).pressure_pa
+    }
+}
+
+fn gas(temperature_k: f64, pressure_pa: f64) -> Air {
+    let temperature = temperature_k.max(1.0);
+    Air {
+        temperature_k,
+        pressure_pa,
+        density_kgpm3: pressure_pa * MOLAR_MASS / (GAS_CONSTANT * temperature),
+        speed_of_sound_mps: Some((GAMMA_AIR * GAS_CONSTANT * temperature / MOLAR_MASS).sqrt()),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// US 1976 check values (geometric heights), from the standard's tables.
+    #[test]
+    fn us1976_check_values() {
+        let us = Atmosphere::Us1976 {
+            temperature_offset_k: 0.0,
+        };
+        for (h, t, p, rho) in [
+            (0.0, 288.15, 101_325.0, 1.225),
+            (11_000.0, 216.774, 22_699.9, 0.364801),
+            (20_000.0, 216.650, 5_529.3, 0.0889099),
+            (32_000.0, 228.490, 889.06, 0.0135552),
+        ] {
+            let air = us.air(h);
+            assert!(
+                (air.temperature_k - t).abs() < 1e-3,
+                "{h}: T {}",
+                air.temperature_k
+            );
+            assert!(
+                (air.pressure_pa / p - 1.0).abs() < 2e-5,
+                "{h}: p {}",
+                air.pressure_pa
+            );
+            assert!(
+                (air.density_kgpm3 / rho - 1.0).abs() < 2e-5,
+                "{h}: rho {}",
+                air.density_kgpm3
+            );
+        }
+        assert!((us.air(0.0).speed_of_sound_mps.unwrap() - 340.294).abs() < 1e-3);
+    }
+
+    #[test]
+    fn isothermal_falls_by_e_per_scale_height() {
+        let air = Atmosphere::Isothermal {
+            scale_height_m: 8500.0,
+        }
+        .air(8500.0);
+        assert!((air.density_kgpm3 - 1.225 / std::f64::consts::E).abs() < 1e-12);
+    }
+
+    #[test]
+    fn mars_at_the_datum() {
+        let air = Atmosphere::Mars.air(0.0);
+        assert!((air.pressure_pa - 699.0).abs() < 1e-9);
+        assert!((air.density_kgpm3 - 0.699 / (0.1921 * 242.1)).abs() < 1e-12);
+    }
+}

@@ -1,0 +1,758 @@
+//! Vertical (1-DOF) flight from the pad to landing: phases, events, recovery, drift.
+
+use crate::environment::{Atmosphere, Body, GravityModel, gravity_mps2};
+use crate::integrator::{Method, StepStats, next_step_size, step};
+use crate::vehicle::{Deploy, Propulsion, Vehicle};
+
+/// Where and in what the rocket flies.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Environment {
+    /// The body.
+    pub body: Body,
+    /// Gravity model.
+    pub gravity: GravityModel,
+    /// Atmosphere model.
+    pub atmosphere: Atmosphere,
+    /// Launch site above sea level, m.
+    pub site_altitude_m: f64,
+    /// Horizontal wind speed, m/s.
+    pub wind_mps: f64,
+    /// Direction the wind blows from, degrees clockwise from north.
+    pub wind_from_deg: f64,
+}
+
+/// The launch rail.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Launch {
+    /// Rail length, m.
+    pub rail_length_m: f64,
+    /// Azimuth of the launch plane, degrees (downrange direction).
+    pub heading_deg: f64,
+}
+
+/// When the simulation ends.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Stop {
+    /// At apogee.
+    Apogee,
+    /// At landing.
+    Landing,
+}
+
+/// Integration settings.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Settings {
+    /// The integrator.
+    pub method: Method,
+    /// Fixed step (Euler, RK4) or first step (DP45), s.
+    pub dt_s: f64,
+    /// DP45 relative tolerance.
+    pub rtol: f64,
+    /// DP45 absolute tolerance.
+    pub atol: f64,
+    /// Apogee or landing.
+    pub stop: Stop,
+    /// Simulated-time guard, s.
+    pub max_time_s: f64,
+    /// Keep every step's state (for CSV and plots).
+    pub record: bool,
+}
+
+impl Default for Settings {
+    /// DP45 at rtol = atol = 1e-8, first step 1 ms, to landing, 3600 s guard, no recording.
+    fn default() -> Settings {
+        Settings {
+            method: Method::Dp45,
+            dt_s: 0.001,
+            rtol: 1e-8,
+            atol: 1e-8,
+            stop: Stop::Landing,
+            max_time_s: 3600.0,
+            record: false,
+        }
+    }
+}
+
+/// What an event is.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum EventKind {
+    /// t = 0.
+    Ignition,
+    /// Thrust first exceeds weight.
+    Liftoff,
+    /// The rocket leaves the rail.
+    RailExit,
+    /// The last curve point.
+    Burnout,
+    /// Highest dynamic pressure (lift-off to apogee).
+    MaxQ,
+    /// Highest speed (lift-off to apogee).
+    MaxSpeed,
+    /// Vertical speed zero.
+    Apogee,
+    /// The motor's ejection charge.
+    Ejection,
+    /// A recovery device opens.
+    Deployment,
+    /// Back on the ground.
+    Landing,
+}
+
+impl EventKind {
+    /// The contract name (`rail_exit`, `max_q`, ...).
+    pub fn name(self) -> &'static str {
+        match self {
+            EventKind::Ignition => "ignition",
+            EventKind::Liftoff => "liftoff",
+            EventKind::RailExit => "rail_exit",
+            EventKind::Burnout => "burnout",
+            EventKind::MaxQ => "max_q",
+            EventKind::MaxSpeed => "max_speed",
+            EventKind::Apogee => "apogee",
+            EventKind::Ejection => "ejection",
+            EventKind::Deployment => "deployment",
+            EventKind::Landing => "landing",
+        }
+    }
+}
+
+/// Something that happened, and the state then.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Event {
+    /// What.
+    pub kind: EventKind,
+    /// The device, for a deployment.
+    pub device: Option<String>,
+    /// When, s.
+    pub time_s: f64,
+    /// Height above the site, m.
+    pub altitude_m: f64,
+    /// Speed, m/s.
+    pub speed_mps: f64,
+}
+
+/// The state and derived quantities at one instant.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Sample {
+    /// Time, s.
+    pub t_s: f64,
+    /// Height above the site, m.
+    pub altitude_m: f64,
+    /// Vertical velocity (up positive), m/s.
+    pub velocity_mps: f64,
+    /// Vertical acceleration, m/s².
+    pub acceleration_mps2: f64,
+    /// Rocket mass, kg.
+    pub mass_kg: f64,
+    /// Thrust, N.
+    pub thrust_n: f64,
+    /// Drag (magnitude), N.
+    pub drag_n: f64,
+    /// Mach number; `None` in vacuum.
+    pub mach: Option<f64>,
+    /// ½ ρ v², Pa.
+    pub dynamic_pressure_pa: f64,
+}
+
+/// Why a flight could not be simulated.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum SimError {
+    /// Thrust never exceeds weight.
+    #[error(
+        "the rocket never leaves the pad: peak thrust {peak_thrust_n:.2} N < weight {weight_n:.2} N"
+    )]
+    NeverLeavesPad {
+        /// Peak thrust, N.
+        peak_thrust_n: f64,
+        /// Lift-off weight, N.
+        weight_n: f64,
+    },
+    /// The flight had not ended by the time guard.
+    #[error(
+        "the flight had not ended after {max_time_s} s of simulated time (raise [simulation] max_time_s, or add recovery)"
+    )]
+    DoesNotEnd {
+        /// The guard, s.
+        max_time_s: f64,
+    },
+    /// An input that cannot be flown.
+    #[error("{0}")]
+    Input(String),
+}
+
+/// A flown flight: summary figures, events and (when recorded) every step.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Flight {
+    /// Events in time order.
+    pub events: Vec<Event>,
+    /// Highest point above the site, m.
+    pub apogee_m: f64,
+    /// When, s.
+    pub apogee_time_s: f64,
+    /// Lift-off to apogee maxima.
+    pub max_speed_mps: f64,
+    /// Highest acceleration, m/s².
+    pub max_acceleration_mps2: f64,
+    /// Highest Mach; `None` in vacuum.
+    pub max_mach: Option<f64>,
+    /// Highest dynamic pressure, Pa.
+    pub max_q_pa: f64,
+    /// Lift-off time, s.
+    pub liftoff_time_s: f64,
+    /// Burnout time (the last curve point), s.
+    pub burnout_time_s: f64,
+    /// Speed leaving the rail; `None` if it never did.
+    pub rail_exit_speed_mps: Option<f64>,
+    /// Burnout to apogee, s.
+    pub optimal_delay_s: f64,
+    /// Ejection time; `None` without ejection.
+    pub ejection_time_s: Option<f64>,
+    /// Landing time; `None` when stopped at apogee.
+    pub landing_time_s: Option<f64>,
+    /// Speed at landing, m/s.
+    pub landing_speed_mps: Option<f64>,
+    /// Highest descent speed after apogee, m/s.
+    pub max_descent_speed_mps: Option<f64>,
+    /// Drift along the launch heading, m.
+    pub downrange_m: f64,
+    /// Drift across it (to the right positive), m.
+    pub crossrange_m: f64,
+    /// Distance from the pad, m.
+    pub landing_distance_m: f64,
+    /// Integrator statistics.
+    pub stats: StepStats,
+    /// Every accepted step and event (when `record` was set).
+    pub samples: Vec<Sample>,
+}
+
+/// A state event watched inside each step.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Crossing {
+    RailExit,
+    Apogee,
+    Deploy(usize),
+    Landing,
+}
+
+struct Simulator<'a> {
+    vehicle: &'a Vehicle,
+    propulsion: &'a Propulsion,
+    environment: &'a Environment,
+    /// Bit i set: recovery device i is open.
+    deployed: u64,
+    /// Until apogee the ground holds the rocket up (pad, rail).
+    ascending: bool,
+}
+
+impl Simulator<'_> {
+    fn sample(&self, t: f64, y: &[f64; 2]) -> Sample {
+        let (h, v) = (y[0], y[1]);
+        let altitude_asl = self.environment.site_altitude_m + h;
+        let air = self.environment.atmosphere.air(altitude_asl);
+        let g = gravity_mps2(
+            self.environment.body,
+            self.environment.gravity,
+            altitude_asl,
+        );
+        let mass = self.vehicle.dry_mass_kg + self.propulsion.mass_kg(t);
+        let thrust = self.propulsion.thrust_n(t);
+        let mach = air.speed_of_sound_mps.map(|a| v.abs() / a);
+        let mut drag_area = self.vehicle.drag.cd(mach) * self.vehicle.reference_area_m2;
+        for (i, device) in self.vehicle.recovery.iter().enumerate() {
+            if self.deployed & (1 << i) != 0 {
+                drag_area += device.drag_area_m2;
+            }
+        }
+        let q = 0.5 * air.density_kgpm3 * v * v;
+        let drag = q * drag_area;
+        let mut acceleration = (thrust - drag * v.signum()) / mass - g;
+        if self.ascending && h <= 0.0 && v <= 0.0 && acceleration < 0.0 {
+            acceleration = 0.0;
+        }
+        Sample {
+            t_s: t,
+            altitude_m: h,
+            velocity_mps: v,
+            acceleration_mps2: acceleration,
+            mass_kg: mass,
+            thrust_n: thrust,
+            drag_n: drag,
+            mach,
+            dynamic_pressure_pa: q,
+        }
+    }
+
+    fn derivative(&self, t: f64, y: &[f64; 2]) -> [f64; 2] {
+        let s = self.sample(t, y);
+        let v = if self.ascending && y[0] <= 0.0 && y[1] < 0.0 {
+            0.0
+        } else {
+            y[1]
+        };
+        [v, s.acceleration_mps2]
+    }
+
+    fn crossing_value(&self, crossing: Crossing, y: &[f64; 2], rail_length_m: f64) -> f64 {
+        match crossing {
+            Crossing::RailExit => y[0] - rail_length_m,
+            Crossing::Apogee => y[1],
+            Crossing::Deploy(i) => match self.vehicle.recovery[i].deploy {
+                Deploy::Altitude(height) => y[0] - height,
+                _ => 1.0,
+            },
+            Crossing::Landing => y[0],
+        }
+    }
+}
+
+/// Lift-off: the first time thrust exceeds the rocket's weight.
+fn liftoff_time(
+    vehicle: &Vehicle,
+    propulsion: &Propulsion,
+    environment: &Environment,
+) -> Result<f64, SimError> {
+    let g = gravity_mps2(
+        environment.body,
+        environment.gravity,
+        environment.site_altitude_m,
+    );
+    let excess =
+        |t: f64| propulsion.thrust_n(t) - (vehicle.dry_mass_kg + propulsion.mass_kg(t)) * g;
+    let times: Vec<f64> = propulsion.motor.points.iter().map(|p| p.time_s).collect();
+    if excess(0.0) > 0.0 {
+        return Ok(0.0);
+    }
+    // Scan finely (the spline and polynomial are curved between points), then bisect.
+    let end = propulsion.burnout_s();
+    let mut grid: Vec<f64> = (0..=2000)
+        .map(|i| end * f64::from(i) / 2000.0)
+        .chain(times)
+        .collect();
+    grid.sort_by(f64::total_cmp);
+    for pair in grid.windows(2) {
+        let (mut low, mut high) = (pair[0], pair[1]);
+        if excess(high) > 0.0 {
+            for _ in 0..200 {
+                let middle = 0.5 * (low + high);
+                if excess(middle) > 0.0 {
+                    high = middle
+                } else {
+                    low = middle
+                }
+                if high - low < 1e-13 {
+                    break;
+                }
+            }
+            return Ok(high);
+        }
+    }
+    let peak = grid
+        .iter()
+        .map(|&t| propulsion.thrust_n(t))
+        .fold(0.0, f64::max);
+    Err(SimError::NeverLeavesPad {
+        peak_thrust_n: peak,
+        weight_n: (vehicle.dry_mass_kg + propulsion.motor.total_mass_kg) * g,
+    })
+}
+
+/// Flies the rocket. Burnout, each curve point and ejection end a step exactly; rail exit,
+/// apogee, altitude deployments and landing are root-found inside the step (to 1e-10 s).
+///
+/// ```
+/// use thrust_interp::{AnyThrust, ModelKind};
+/// use thrust_sim::*;
+/// let text = "C6 18 70 0-3-5-7 0.0108 0.0231 Estes\n0.031 0.946\n0.092 4.826\n0.139 9.936\n\
+///             0.192 14.09\n0.209 11.446\n0.231 7.381\n0.248 6.151\n0.292 5.489\n0.37 4.921\n\
+///             0.475 4.448\n0.671 4.258\n0.702 4.542\n0.723 4.164\n0.85 4.448\n1.063 4.353\n\
+///             1.211 4.353\n1.242 4.069\n1.303 4.258\n1.468 4.353\n1.656 4.448\n1.821 4.448\n\
+///             1.834 2.933\n1.847 1.325\n1.86 0.0\n";
+/// let motor = thrust_parser::read_eng(text)?.remove(0).value;
+/// let model = AnyThrust::new(&motor, ModelKind::Linear)?;
+/// let propulsion = Propulsion { motor, model, delay_s: Some(5.0) };
+/// let vehicle = Vehicle {
+///     dry_mass_kg: 0.034, reference_area_m2: std::f64::consts::PI * 0.0248f64.powi(2) / 4.0,
+///     drag: Drag::Constant(0.75),
+///     recovery: vec![RecoveryDevice { name: "chute".into(), drag_area_m2: 0.8 * 0.07, deploy: Deploy::Ejection }],
+/// };
+/// let environment = Environment {
+///     body: Body::EARTH, gravity: GravityModel::Constant,
+///     atmosphere: Atmosphere::Us1976 { temperature_offset_k: 0.0 },
+///     site_altitude_m: 0.0, wind_mps: 0.0, wind_from_deg: 0.0,
+/// };
+/// let launch = Launch { rail_length_m: 1.0, heading_deg: 0.0 };
+/// let flight = fly(&vehicle, &propulsion, &environment, &launch, &Settings::default())?;
+/// assert!(flight.apogee_m > 200.0 && flight.apogee_m < 400.0);
+/// assert!(flight.landing_time_s.is_some());
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+pub fn fly(
+    vehicle: &Vehicle,
+    propulsion: &Propulsion,
+    environment: &Environment,
+    launch: &Launch,
+    settings: &Settings,
+) -> Result<Flight, SimError> {
+    if vehicle.recovery.len() > 64 {
+        return Err(SimError::Input("at most 64 recovery devices".into()));
+    }
+    for (what, value) in [
+        ("dry mass", vehicle.dry_mass_kg),
+        ("step", settings.dt_s),
+        ("time guard", settings.max_time_s),
+    ] {
+        if value.is_nan() || value <= 0.0 {
+            return Err(SimError::Input(format!(
+                "the {what} must be above 0, not {value}"
+            )));
+        }
+    }
+    let burnout = propulsion.burnout_s();
+    let t0 = liftoff_time(vehicle, propulsion, environment)?;
+    let ejection = propulsion.delay_s.map(|d| burnout + d);
+    let mut breakpoints: Vec<f64> = propulsion
+        .motor
+        .points
+        .iter()
+        .map(|p| p.time_s)
+        .filter(|&t| t > t0)
+        .collect();
+    breakpoints.push(burnout);
+    breakpoints.extend(ejection);
+    breakpoints.push(settings.max_time_s);
+    breakpoints.sort_by(f64::total_cmp);
+    breakpoints.dedup();
+    let mut sim = Simulator {
+        vehicle,
+        propulsion,
+        environment,
+        deployed: 0,
+        ascending: true,
+    };
+    let tolerances = (settings.rtol, settings.atol);
+    let mut stats = StepStats::default();
+    let mut events = Vec::new();
+    let mut samples = Vec::new();
+    let mut t = t0;
+    let mut y = [0.0f64, 0.0];
+    let mut h = settings.dt_s;
+    let mut next_break = 0;
+    let (mut rail_cleared, mut apogee) = (false, None::<(f64, f64)>);
+    let mut rail_exit_speed = None;
+    let (mut max_speed, mut max_accel, mut max_q, mut max_mach) =
+        ((0.0, t0, 0.0), 0.0f64, (0.0, t0, 0.0), None::<f64>);
+    let mut max_descent: Option<f64> = None;
+    let (mut landing, mut canopy_since) = (None::<(f64, f64)>, None::<f64>);
+    let mut ejection_time = None;
+    let event_at = |kind, device: Option<String>, t: f64, y: &[f64; 2]| Event {
+        kind,
+        device,
+        time_s: t,
+        altitude_m: y[0],
+        speed_mps: y[1].abs(),
+    };
+    events.push(Event {
+        kind: EventKind::Ignition,
+        device: None,
+        time_s: 0.0,
+        altitude_m: 0.0,
+        speed_mps: 0.0,
+    });
+    events.push(event_at(EventKind::Liftoff, None, t0, &y));
+    if settings.record {
+        samples.push(sim.sample(t0, &y));
+    }
+    loop {
+        if landing.is_some() || (settings.stop == Stop::Apogee && apogee.is_some()) {
+            break;
+        }
+        if t >= settings.max_time_s {
+            return Err(SimError::DoesNotEnd {
+                max_time_s: settings.max_time_s,
+            });
+        }
+        while next_break < breakpoints.len() && breakpoints[next_break] <= t {
+            next_break += 1;
+        }
+        let target = breakpoints
+            .get(next_break)
+            .copied()
+            .unwrap_or(settings.max_time_s);
+        let h_try = if settings.method.is_adaptive() {
+            h
+        } else {
+            settings.dt_s
+        };
+        let h_step = h_try.min(target - t);
+        let derivative = |time: f64, state: &[f64; 2]| sim.derivative(time, state);
+        let (y_new, error) = step(
+            settings.method,
+            &derivative,
+            t,
+            &y,
+            h_step,
+            tolerances,
+            &mut stats,
+        );
+        if settings.method.is_adaptive() && error > 1.0 {
+            stats.rejected += 1;
+            h = next_step_size(h_step, error).max(1e-12);
+            continue;
+        }
+        stats.accepted += 1;
+        // The earliest state event inside the step, root-found on the step length.
+        // (Chained, not collected: no allocation in the loop.)
+        let deployed = sim.deployed;
+        let watched = [Crossing::RailExit, Crossing::Apogee, Crossing::Landing]
+            .into_iter()
+            .chain((0..vehicle.recovery.len()).map(Crossing::Deploy))
+            .filter(|crossing| match *crossing {
+                Crossing::RailExit => !rail_cleared,
+                Crossing::Apogee => apogee.is_none(),
+                Crossing::Landing => apogee.is_some(),
+                Crossing::Deploy(i) => {
+                    apogee.is_some()
+                        && deployed & (1 << i) == 0
+                        && matches!(vehicle.recovery[i].deploy, Deploy::Altitude(_))
+                }
+            });
+        let mut earliest: Option<(Crossing, f64)> = None;
+        for crossing in watched {
+            let before = sim.crossing_value(crossing, &y, launch.rail_length_m);
+            let after = sim.crossing_value(crossing, &y_new, launch.rail_length_m);
+            let crossed = match crossing {
+                Crossing::RailExit => before < 0.0 && after >= 0.0,
+                Crossing::Apogee => before > 0.0 && after <= 0.0,
+                _ => before > 0.0 && after <= 0.0,
+            };
+            if !crossed {
+                continue;
+            }
+            let value_at = |tau: f64| {
+                let mut scratch = StepStats::default();
+                let (state, _) = step(
+                    settings.method,
+                    &derivative,
+                    t,
+                    &y,
+                    tau,
+                    tolerances,
+                    &mut scratch,
+                );
+                sim.crossing_value(crossing, &state, launch.rail_length_m)
+            };
+            let tau = find_root(value_at, h_step, before, after);
+            if earliest.is_none_or(|(_, best)| tau < best) {
+                earliest = Some((crossing, tau));
+            }
+        }
+        let (t_next, y_next) = match earliest {
+            Some((_, tau)) => (
+                t + tau,
+                step(
+                    settings.method,
+                    &derivative,
+                    t,
+                    &y,
+                    tau,
+                    tolerances,
+                    &mut stats,
+                )
+                .0,
+            ),
+            None => (t + h_step, y_new),
+        };
+        if settings.method.is_adaptive() && earliest.is_none() {
+            h = if h_step < h_try {
+                h_try
+            } else {
+                next_step_size(h_step, error)
+            };
+        }
+        t = if earliest.is_none() && (target - t_next).abs() <= 1e-12 * target.abs().max(1.0) {
+            target
+        } else {
+            t_next
+        };
+        y = y_next;
+        let now = sim.sample(t, &y);
+        if apogee.is_none() {
+            let speed = y[1].abs();
+            if speed > max_speed.0 {
+                max_speed = (speed, t, y[0]);
+            }
+            if now.dynamic_pressure_pa > max_q.0 {
+                max_q = (now.dynamic_pressure_pa, t, y[0]);
+            }
+            max_accel = max_accel.max(now.acceleration_mps2);
+            if let Some(mach) = now.mach {
+                max_mach = Some(max_mach.map_or(mach, |m| m.max(mach)));
+            }
+        } else if y[1] < 0.0 {
+            max_descent = Some(max_descent.map_or(-y[1], |m| m.max(-y[1])));
+        }
+        match earliest {
+            Some((Crossing::RailExit, _)) => {
+                rail_cleared = true;
+                rail_exit_speed = Some(y[1].abs());
+                events.push(event_at(EventKind::RailExit, None, t, &y));
+            }
+            Some((Crossing::Apogee, _)) => {
+                apogee = Some((t, y[0]));
+                sim.ascending = false;
+                events.push(event_at(EventKind::Apogee, None, t, &y));
+                for (i, device) in vehicle.recovery.iter().enumerate() {
+                    let opens = match device.deploy {
+                        Deploy::Apogee => true,
+                        Deploy::Altitude(height) => y[0] <= height,
+                        Deploy::Ejection => false,
+                    };
+                    if opens && sim.deployed & (1 << i) == 0 {
+                        sim.deployed |= 1 << i;
+                        canopy_since.get_or_insert(t);
+                        events.push(event_at(
+                            EventKind::Deployment,
+                            Some(device.name.clone()),
+                            t,
+                            &y,
+                        ));
+                    }
+                }
+            }
+            Some((Crossing::Deploy(i), _)) => {
+                sim.deployed |= 1 << i;
+                canopy_since.get_or_insert(t);
+                events.push(event_at(
+                    EventKind::Deployment,
+                    Some(vehicle.recovery[i].name.clone()),
+                    t,
+                    &y,
+                ));
+            }
+            Some((Crossing::Landing, _)) => {
+                landing = Some((t, y[1].abs()));
+                events.push(event_at(EventKind::Landing, None, t, &y));
+            }
+            None => {
+                if t == burnout {
+                    events.push(event_at(EventKind::Burnout, None, t, &y));
+                }
+                if Some(t) == ejection {
+                    ejection_time = Some(t);
+                    events.push(event_at(EventKind::Ejection, None, t, &y));
+                    for (i, device) in vehicle.recovery.iter().enumerate() {
+                        if device.deploy == Deploy::Ejection && sim.deployed & (1 << i) == 0 {
+                            sim.deployed |= 1 << i;
+                            canopy_since.get_or_insert(t);
+                            events.push(event_at(
+                                EventKind::Deployment,
+                                Some(device.name.clone()),
+                                t,
+                                &y,
+                            ));
+                        }
+                    }
+                }
+            }
+        }
+        if settings.record {
+            samples.push(sim.sample(t, &y));
+        }
+    }
+    let (apogee_time_s, apogee_m) = apogee.unwrap_or((t, y[0]));
+    events.push(Event {
+        kind: EventKind::MaxSpeed,
+        device: None,
+        time_s: max_speed.1,
+        altitude_m: max_speed.2,
+        speed_mps: max_speed.0,
+    });
+    let q_speed = if max_q.0 > 0.0 {
+        (2.0 * max_q.0
+            / environment
+                .atmosphere
+                .air(environment.site_altitude_m + max_q.2)
+                .density_kgpm3)
+            .sqrt()
+    } else {
+        0.0
+    };
+    events.push(Event {
+        kind: EventKind::MaxQ,
+        device: None,
+        time_s: max_q.1,
+        altitude_m: max_q.2,
+        speed_mps: q_speed,
+    });
+    events.sort_by(|a, b| a.time_s.total_cmp(&b.time_s));
+    let drift = match (canopy_since, landing) {
+        (Some(open), Some((down, _))) => environment.wind_mps * (down - open),
+        _ => 0.0,
+    };
+    let towards = (environment.wind_from_deg + 180.0 - launch.heading_deg).to_radians();
+    Ok(Flight {
+        events,
+        apogee_m,
+        apogee_time_s,
+        max_speed_mps: max_speed.0,
+        max_acceleration_mps2: max_accel,
+        max_mach,
+        max_q_pa: max_q.0,
+        liftoff_time_s: t0,
+        burnout_time_s: burnout,
+        rail_exit_speed_mps: rail_exit_speed,
+        optimal_delay_s: apogee_time_s - burnout,
+        ejection_time_s: ejection_time,
+        landing_time_s: landing.map(|l| l.0),
+        landing_speed_mps: landing.map(|l| l.1),
+        max_descent_speed_mps: max_descent,
+        downrange_m: drift * towards.cos(),
+        crossrange_m: drift * towards.sin(),
+        landing_distance_m: drift.abs(),
+        stats,
+        samples,
+    })
+}
+
+/// The step fraction τ in (0, h] where `value` crosses zero, by the Illinois method, to
+/// 1e-10 s.
+fn find_root(value: impl Fn(f64) -> f64, h: f64, at_zero: f64, at_h: f64) -> f64 {
+    let (mut a, mut fa, mut b, mut fb) = (0.0, at_zero, h, at_h);
+    let mut side = 0;
+    for _ in 0..200 {
+        if (b - a).abs() < 1e-10 {
+            break;
+        }
+        let c = if fb != fa {
+            b - fb * (b - a) / (fb - fa)
+        } else {
+            0.5 * (a + b)
+        };
+        let c = if c <= a.min(b) || c >= a.max(b) {
+            0.5 * (a + b)
+        } else {
+            c
+        };
+        let fc = value(c);
+        if fc == 0.0 {
+            return c;
+        }
+        if (fc > 0.0) == (fb > 0.0) {
+            b = c;
+            fb = fc;
+            if side == -1 {
+                fa *= 0.5;
+            }
+            side = -1;
+        } else {
+            a = c;
+            fa = fc;
+            if side == 1 {
+                fb *= 0.5;
+            }
+            side = 1;
+        }
+    }
+    // The end where the crossing has happened.
+    if (fb <= 0.0) == (at_h <= 0.0) { b } else { a }
+}

@@ -1,0 +1,241 @@
+//! Explicit Runge–Kutta integrators as Butcher tableaux run by one routine: Euler and RK4 with
+//! a fixed step, Dormand–Prince 5(4) with error control. No allocation: stages live in a
+//! fixed array.
+
+use std::fmt;
+use std::str::FromStr;
+
+/// A Butcher tableau with at most 7 stages; `error` holds b − b̂ for embedded pairs.
+struct Tableau {
+    c: &'static [f64],
+    a: &'static [&'static [f64]],
+    b: &'static [f64],
+    error: Option<&'static [f64]>,
+}
+
+const EULER: Tableau = Tableau {
+    c: &[0.0],
+    a: &[&[]],
+    b: &[1.0],
+    error: None,
+};
+
+const RK4: Tableau = Tableau {
+    c: &[0.0, 0.5, 0.5, 1.0],
+    a: &[&[], &[0.5], &[0.0, 0.5], &[0.0, 0.0, 1.0]],
+    b: &[1.0 / 6.0, 1.0 / 3.0, 1.0 / 3.0, 1.0 / 6.0],
+    error: None,
+};
+
+/// Dormand & Prince (1980), the 5th-order solution propagated.
+const DP45: Tableau = Tableau {
+    c: &[0.0, 1.0 / 5.0, 3.0 / 10.0, 4.0 / 5.0, 8.0 / 9.0, 1.0, 1.0],
+    a: &[
+        &[],
+        &[1.0 / 5.0],
+        &[3.0 / 40.0, 9.0 / 40.0],
+        &[44.0 / 45.0, -56.0 / 15.0, 32.0 / 9.0],
+        &[
+            19372.0 / 6561.0,
+            -25360.0 / 2187.0,
+            64448.0 / 6561.0,
+            -212.0 / 729.0,
+        ],
+        &[
+            9017.0 / 3168.0,
+            -355.0 / 33.0,
+            46732.0 / 5247.0,
+            49.0 / 176.0,
+            -5103.0 / 18656.0,
+        ],
+        &[
+            35.0 / 384.0,
+            0.0,
+            500.0 / 1113.0,
+            125.0 / 192.0,
+            -2187.0 / 6784.0,
+            11.0 / 84.0,
+        ],
+    ],
+    b: &[
+        35.0 / 384.0,
+        0.0,
+        500.0 / 1113.0,
+        125.0 / 192.0,
+        -2187.0 / 6784.0,
+        11.0 / 84.0,
+        0.0,
+    ],
+    error: Some(&[
+        71.0 / 57600.0,
+        0.0,
+        -71.0 / 16695.0,
+        71.0 / 1920.0,
+        -17253.0 / 339200.0,
+        22.0 / 525.0,
+        -1.0 / 40.0,
+    ]),
+};
+
+/// Which integrator.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Method {
+    /// Forward Euler, fixed step (order 1).
+    Euler,
+    /// Classical Runge–Kutta, fixed step (order 4).
+    Rk4,
+    /// Dormand–Prince 5(4), adaptive step.
+    Dp45,
+}
+
+impl Method {
+    /// Every method's name, as [`FromStr`] takes it.
+    pub const NAMES: [&'static str; 3] = ["euler", "rk4", "dp45"];
+
+    fn tableau(self) -> &'static Tableau {
+        match self {
+            Method::Euler => &EULER,
+            Method::Rk4 => &RK4,
+            Method::Dp45 => &DP45,
+        }
+    }
+
+    /// True for the adaptive method.
+    pub fn is_adaptive(self) -> bool {
+        self == Method::Dp45
+    }
+}
+
+impl fmt::Display for Method {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
+            Method::Euler => "euler",
+            Method::Rk4 => "rk4",
+            Method::Dp45 => "dp45",
+        })
+    }
+}
+
+impl FromStr for Method {
+    type Err = String;
+
+    /// ```
+    /// use thrust_sim::Method;
+    /// assert_eq!("RK4".parse::<Method>(), Ok(Method::Rk4));
+    /// assert!("leapfrog".parse::<Method>().unwrap_err().contains("euler, rk4, dp45"));
+    /// ```
+    fn from_str(text: &str) -> Result<Method, String> {
+        match text.to_ascii_lowercase().as_str() {
+            "euler" => Ok(Method::Euler),
+            "rk4" => Ok(Method::Rk4),
+            "dp45" | "dopri5" | "rk45" => Ok(Method::Dp45),
+            _ => Err(format!(
+                "unknown integrator \"{text}\"; use one of {}",
+                Method::NAMES.join(", ")
+            )),
+        }
+    }
+}
+
+/// Step counts of a run.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct StepStats {
+    /// Steps kept.
+    pub accepted: u64,
+    /// Steps refused by error control.
+    pub rejected: u64,
+    /// Evaluations of the derivative.
+    pub evaluations: u64,
+}
+
+/// One step of `method` from (t, y) with step h: the new state and, for the adaptive method,
+/// the scaled error norm (≤ 1 means acceptable).
+pub(crate) fn step<const N: usize>(
+    method: Method,
+    derivative: &impl Fn(f64, &[f64; N]) -> [f64; N],
+    t: f64,
+    y: &[f64; N],
+    h: f64,
+    tolerances: (f64, f64),
+    stats: &mut StepStats,
+) -> ([f64; N], f64) {
+    let tableau = method.tableau();
+    let mut stages = [[0.0; N]; 7];
+    for (i, &c) in tableau.c.iter().enumerate() {
+        let mut input = *y;
+        for (j, &a) in tableau.a[i].iter().enumerate() {
+            if a != 0.0 {
+                for (value, stage) in input.iter_mut().zip(&stages[j]) {
+                    *value += h * a * stage;
+                }
+            }
+        }
+        stages[i] = derivative(t + c * h, &input);
+    }
+    stats.evaluations += tableau.c.len() as u64;
+    let mut next = *y;
+    for (i, &b) in tableau.b.iter().enumerate() {
+        for (value, stage) in next.iter_mut().zip(&stages[i]) {
+            *value += h * b * stage;
+        }
+    }
+    let error = match tableau.error {
+        None => 0.0,
+        Some(weights) => {
+            let (rtol, atol) = tolerances;
+            let mut sum = 0.0;
+            for k in 0..N {
+                let estimate: f64 = weights.iter().zip(&stages).map(|(w, s)| h * w * s[k]).sum();
+                let scale = atol + rtol * y[k].abs().max(next[k].abs());
+                sum += (estimate / scale).powi(2);
+            }
+            (sum / N as f64).sqrt()
+        }
+    };
+    (next, error)
+}
+
+/// The next step size after an error norm of `error` (Hairer's controller, order 5).
+pub(crate) fn next_step_size(h: f64, error: f64) -> f64 {
+    let factor = if error == 0.0 {
+        5.0
+    } else {
+        (0.9 * error.powf(-0.2)).clamp(0.2, 5.0)
+    };
+    h * factor
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// y' = y from 0 to 1: e, with each method's order of accuracy.
+    fn exponential(method: Method, steps: u32) -> f64 {
+        let f = |_t: f64, y: &[f64; 1]| [y[0]];
+        let mut y = [1.0];
+        let h = 1.0 / f64::from(steps);
+        let mut stats = StepStats::default();
+        for i in 0..steps {
+            y = step(
+                method,
+                &f,
+                f64::from(i) * h,
+                &y,
+                h,
+                (1e-9, 1e-9),
+                &mut stats,
+            )
+            .0;
+        }
+        y[0]
+    }
+
+    #[test]
+    fn orders_of_accuracy() {
+        let e = std::f64::consts::E;
+        let ratio = |m: Method| (exponential(m, 50) - e).abs() / (exponential(m, 100) - e).abs();
+        assert!((ratio(Method::Euler) - 2.0).abs() < 0.05);
+        assert!((ratio(Method::Rk4) - 16.0).abs() < 0.5);
+        assert!((ratio(Method::Dp45) - 32.0).abs() < 3.0);
+    }
+}

@@ -1,0 +1,116 @@
+//! What flies: the airframe, its drag, its recovery devices and its motor.
+
+use thrust_interp::{AnyThrust, ThrustModel, propellant_mass_kg};
+use thrust_parser::Motor;
+
+/// Drag coefficient of the airframe.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Drag {
+    /// The same C_D at every speed.
+    Constant(f64),
+    /// `(mach, cd)` points, linear between them and constant beyond the ends.
+    MachTable(Vec<(f64, f64)>),
+}
+
+impl Drag {
+    /// C_D at `mach` (`None`, in vacuum, takes the subsonic end).
+    ///
+    /// ```
+    /// use thrust_sim::Drag;
+    /// let table = Drag::MachTable(vec![(0.0, 0.5), (1.0, 0.9), (2.0, 0.7)]);
+    /// assert_eq!(table.cd(Some(0.5)), 0.7);
+    /// assert_eq!(table.cd(Some(3.0)), 0.7);
+    /// assert_eq!(Drag::Constant(0.75).cd(None), 0.75);
+    /// ```
+    pub fn cd(&self, mach: Option<f64>) -> f64 {
+        match self {
+            Drag::Constant(cd) => *cd,
+            Drag::MachTable(table) => {
+                let mach = mach.unwrap_or(0.0);
+                let Some(first) = table.first() else {
+                    return 0.0;
+                };
+                let Some(last) = table.last() else { return 0.0 };
+                if mach <= first.0 {
+                    return first.1;
+                }
+                if mach >= last.0 {
+                    return last.1;
+                }
+                let i = table.partition_point(|p| p.0 <= mach).saturating_sub(1);
+                let ((m0, c0), (m1, c1)) = (table[i], table[i + 1]);
+                if m1 == m0 {
+                    c1
+                } else {
+                    c0 + (c1 - c0) * (mach - m0) / (m1 - m0)
+                }
+            }
+        }
+    }
+}
+
+/// When a recovery device opens.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Deploy {
+    /// At the motor's ejection charge (burnout + delay).
+    Ejection,
+    /// At apogee (an altimeter).
+    Apogee,
+    /// On the way down, when passing this height above the site (m); at apogee if the flight
+    /// never reaches it.
+    Altitude(f64),
+}
+
+/// A parachute or streamer.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RecoveryDevice {
+    /// Its name (`main`, `drogue`).
+    pub name: String,
+    /// C_D · area, m² (a parachute: C_D · π d²/4).
+    pub drag_area_m2: f64,
+    /// When it opens.
+    pub deploy: Deploy,
+}
+
+/// The rocket without its motor, plus recovery.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Vehicle {
+    /// Everything but the motor, kg.
+    pub dry_mass_kg: f64,
+    /// Reference area π d²/4, m².
+    pub reference_area_m2: f64,
+    /// Airframe drag.
+    pub drag: Drag,
+    /// Parachutes and streamers.
+    pub recovery: Vec<RecoveryDevice>,
+}
+
+/// The motor as flown: its thrust model and its ejection delay.
+#[derive(Debug, Clone)]
+pub struct Propulsion {
+    /// The motor (masses, curve).
+    pub motor: Motor,
+    /// Its thrust model.
+    pub model: AnyThrust,
+    /// Ejection delay after burnout, s; `None` for no ejection charge.
+    pub delay_s: Option<f64>,
+}
+
+impl Propulsion {
+    /// Thrust at `time_s`, N.
+    pub fn thrust_n(&self, time_s: f64) -> f64 {
+        self.model.thrust_n(time_s)
+    }
+
+    /// Motor mass at `time_s` (propellant falling with the model's impulse), kg.
+    pub fn mass_kg(&self, time_s: f64) -> f64 {
+        let burned = self.motor.propellant_mass_kg
+            - propellant_mass_kg(&self.model, self.motor.propellant_mass_kg, time_s);
+        self.motor.total_mass_kg - burned
+    }
+
+    /// Time of the last curve point, s.
+    pub fn burnout_s(&self) -> f64 {
+        self.model.burn_end_s()
+    }
+}
