@@ -230,6 +230,10 @@ pub struct Flight {
 enum Crossing {
     RailExit,
     Apogee,
+    /// Acceleration falls through zero while climbing: a speed maximum.
+    SpeedPeak,
+    /// dq/dt falls through zero while climbing: a dynamic-pressure maximum.
+    QPeak,
     Deploy(usize),
     Landing,
 }
@@ -246,6 +250,10 @@ struct Simulator<'a> {
 
 impl Simulator<'_> {
     fn sample(&self, t: f64, y: &[f64; 2]) -> Sample {
+        self.sample_with_thrust_at(t, y, t)
+    }
+
+    fn sample_with_thrust_at(&self, t: f64, y: &[f64; 2], thrust_time: f64) -> Sample {
         let (h, v) = (y[0], y[1]);
         let altitude_asl = self.environment.site_altitude_m + h;
         let air = self.environment.atmosphere.air(altitude_asl);
@@ -255,7 +263,7 @@ impl Simulator<'_> {
             altitude_asl,
         );
         let mass = self.vehicle.dry_mass_kg + self.propulsion.mass_kg(t);
-        let thrust = self.propulsion.thrust_n(t);
+        let thrust = self.propulsion.thrust_n(thrust_time);
         let mach = air.speed_of_sound_mps.map(|a| v.abs() / a);
         let mut drag_area = self.vehicle.drag.cd(mach) * self.vehicle.reference_area_m2;
         for (i, device) in self.vehicle.recovery.iter().enumerate() {
@@ -282,8 +290,12 @@ impl Simulator<'_> {
         }
     }
 
-    fn derivative(&self, t: f64, y: &[f64; 2]) -> [f64; 2] {
-        let s = self.sample(t, y);
+    /// The derivative for a stage of a step over [start, end]: thrust is taken a hair inside
+    /// the step, so a stage at a discontinuity (burnout, a step in the curve) sees the value
+    /// of the side the step lies on.
+    fn derivative(&self, t: f64, y: &[f64; 2], start: f64, end: f64) -> [f64; 2] {
+        let inset = 1e-9 * (end - start);
+        let s = self.sample_with_thrust_at(t, y, t.clamp(start + inset, end - inset));
         let v = if self.ascending && y[0] <= 0.0 && y[1] < 0.0 {
             0.0
         } else {
@@ -292,10 +304,29 @@ impl Simulator<'_> {
         [v, s.acceleration_mps2]
     }
 
-    fn crossing_value(&self, crossing: Crossing, y: &[f64; 2], rail_length_m: f64) -> f64 {
+    fn crossing_value(
+        &self,
+        crossing: Crossing,
+        t: f64,
+        y: &[f64; 2],
+        rail_length_m: f64,
+        step: (f64, f64),
+    ) -> f64 {
         match crossing {
             Crossing::RailExit => y[0] - rail_length_m,
             Crossing::Apogee => y[1],
+            Crossing::SpeedPeak => self.derivative(t, y, step.0, step.1)[1],
+            Crossing::QPeak => {
+                let acceleration = self.derivative(t, y, step.0, step.1)[1];
+                let density = |h: f64| {
+                    self.environment
+                        .atmosphere
+                        .air(self.environment.site_altitude_m + h)
+                        .density_kgpm3
+                };
+                let slope = density(y[0] + 0.5) - density(y[0] - 0.5);
+                0.5 * slope * y[1].powi(3) + density(y[0]) * y[1] * acceleration
+            }
             Crossing::Deploy(i) => match self.vehicle.recovery[i].deploy {
                 Deploy::Altitude(height) => y[0] - height,
                 _ => 1.0,
@@ -484,7 +515,9 @@ pub fn fly(
             settings.dt_s
         };
         let h_step = h_try.min(target - t);
-        let derivative = |time: f64, state: &[f64; 2]| sim.derivative(time, state);
+        let (step_start, step_end) = (t, t + h_step);
+        let derivative =
+            |time: f64, state: &[f64; 2]| sim.derivative(time, state, step_start, step_end);
         let (y_new, error) = step(
             settings.method,
             &derivative,
@@ -503,23 +536,32 @@ pub fn fly(
         // The earliest state event inside the step, root-found on the step length.
         // (Chained, not collected: no allocation in the loop.)
         let deployed = sim.deployed;
-        let watched = [Crossing::RailExit, Crossing::Apogee, Crossing::Landing]
-            .into_iter()
-            .chain((0..vehicle.recovery.len()).map(Crossing::Deploy))
-            .filter(|crossing| match *crossing {
-                Crossing::RailExit => !rail_cleared,
-                Crossing::Apogee => apogee.is_none(),
-                Crossing::Landing => apogee.is_some(),
-                Crossing::Deploy(i) => {
-                    apogee.is_some()
-                        && deployed & (1 << i) == 0
-                        && matches!(vehicle.recovery[i].deploy, Deploy::Altitude(_))
-                }
-            });
+        let watched = [
+            Crossing::RailExit,
+            Crossing::Apogee,
+            Crossing::SpeedPeak,
+            Crossing::QPeak,
+            Crossing::Landing,
+        ]
+        .into_iter()
+        .chain((0..vehicle.recovery.len()).map(Crossing::Deploy))
+        .filter(|crossing| match *crossing {
+            Crossing::RailExit => !rail_cleared,
+            Crossing::Apogee => apogee.is_none(),
+            Crossing::SpeedPeak | Crossing::QPeak => apogee.is_none() && y[1] > 0.0,
+            Crossing::Landing => apogee.is_some(),
+            Crossing::Deploy(i) => {
+                apogee.is_some()
+                    && deployed & (1 << i) == 0
+                    && matches!(vehicle.recovery[i].deploy, Deploy::Altitude(_))
+            }
+        });
         let mut earliest: Option<(Crossing, f64)> = None;
         for crossing in watched {
-            let before = sim.crossing_value(crossing, &y, launch.rail_length_m);
-            let after = sim.crossing_value(crossing, &y_new, launch.rail_length_m);
+            let bounds = (step_start, step_end);
+            let before = sim.crossing_value(crossing, t, &y, launch.rail_length_m, bounds);
+            let after =
+                sim.crossing_value(crossing, step_end, &y_new, launch.rail_length_m, bounds);
             let crossed = match crossing {
                 Crossing::RailExit => before < 0.0 && after >= 0.0,
                 Crossing::Apogee => before > 0.0 && after <= 0.0,
@@ -539,7 +581,7 @@ pub fn fly(
                     tolerances,
                     &mut scratch,
                 );
-                sim.crossing_value(crossing, &state, launch.rail_length_m)
+                sim.crossing_value(crossing, t + tau, &state, launch.rail_length_m, bounds)
             };
             let tau = find_root(value_at, h_step, before, after);
             if earliest.is_none_or(|(_, best)| tau < best) {
@@ -592,6 +634,8 @@ pub fn fly(
             max_descent = Some(max_descent.map_or(-y[1], |m| m.max(-y[1])));
         }
         match earliest {
+            // Cutting the step there was the point: the maxima above saw the peak.
+            Some((Crossing::SpeedPeak | Crossing::QPeak, _)) => {}
             Some((Crossing::RailExit, _)) => {
                 rail_cleared = true;
                 rail_exit_speed = Some(y[1].abs());

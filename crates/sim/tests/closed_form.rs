@@ -1,0 +1,295 @@
+//! The simulator against closed forms derived here, not from its own functions, and the
+//! integrators' orders of convergence.
+
+use thrust_interp::{AnyThrust, ModelKind};
+use thrust_parser::{CurvePoint, Delays, Motor, MotorType, SourceFormat};
+use thrust_sim::*;
+
+const G: f64 = 9.80665;
+
+/// A motor of constant thrust `thrust_n` for `burn_s`, then nothing.
+fn constant_thrust(thrust_n: f64, burn_s: f64, propellant_kg: f64, total_kg: f64) -> Propulsion {
+    let motor = Motor {
+        designation: "K1".into(),
+        common_name: "K1".into(),
+        manufacturer: "Test".into(),
+        diameter_m: 0.05,
+        length_m: 0.5,
+        delays: Delays::default(),
+        propellant_mass_kg: propellant_kg,
+        total_mass_kg: total_kg,
+        points: vec![
+            CurvePoint::new(0.0, thrust_n),
+            CurvePoint::new(burn_s, thrust_n),
+        ],
+        comments: String::new(),
+        motor_type: MotorType::Unknown,
+        source_format: SourceFormat::Eng,
+    };
+    let model = AnyThrust::new(&motor, ModelKind::Linear).unwrap();
+    Propulsion {
+        motor,
+        model,
+        delay_s: None,
+    }
+}
+
+fn environment(atmosphere: Atmosphere) -> Environment {
+    Environment {
+        body: Body::EARTH,
+        gravity: GravityModel::Constant,
+        atmosphere,
+        site_altitude_m: 0.0,
+        wind_mps: 0.0,
+        wind_from_deg: 0.0,
+    }
+}
+
+fn vehicle(dry_kg: f64, cd: f64, area_m2: f64, recovery: Vec<RecoveryDevice>) -> Vehicle {
+    Vehicle {
+        dry_mass_kg: dry_kg,
+        reference_area_m2: area_m2,
+        drag: Drag::Constant(cd),
+        recovery,
+    }
+}
+
+const LAUNCH: Launch = Launch {
+    rail_length_m: 1.0,
+    heading_deg: 0.0,
+};
+
+fn settings(method: Method, dt_s: f64, rtol: f64, stop: Stop) -> Settings {
+    Settings {
+        method,
+        dt_s,
+        rtol,
+        atol: rtol,
+        stop,
+        max_time_s: 3600.0,
+        record: false,
+    }
+}
+
+fn relative(a: f64, b: f64) -> f64 {
+    (a - b).abs() / b.abs()
+}
+
+#[test]
+fn vacuum_rocket_equation() {
+    // 2000 N for 5 s, 4 kg of propellant in a 6 kg motor, 10 kg airframe: m0 16, mb 12 kg.
+    let (thrust, burn, propellant, motor_total, dry) = (2000.0, 5.0, 4.0, 6.0, 10.0);
+    let m0: f64 = dry + motor_total;
+    let mb = m0 - propellant;
+    let mdot = propellant / burn;
+    let ve = thrust / mdot;
+    let vb = ve * (m0 / mb).ln() - G * burn;
+    let zb = ve * ((mb / mdot) * (mb / m0).ln() + burn) - 0.5 * G * burn * burn;
+    let apogee = zb + vb * vb / (2.0 * G);
+    let propulsion = constant_thrust(thrust, burn, propellant, motor_total);
+    let flight = fly(
+        &vehicle(dry, 0.5, 0.01, vec![]),
+        &propulsion,
+        &environment(Atmosphere::Vacuum),
+        &LAUNCH,
+        &settings(Method::Dp45, 1e-3, 1e-12, Stop::Apogee),
+    )
+    .unwrap();
+    assert!(
+        relative(flight.max_speed_mps, vb) < 1e-6,
+        "{} vs {vb}",
+        flight.max_speed_mps
+    );
+    assert!(
+        relative(flight.apogee_m, apogee) < 1e-6,
+        "{} vs {apogee}",
+        flight.apogee_m
+    );
+    assert!(relative(flight.apogee_time_s, burn + vb / G) < 1e-6);
+    assert_eq!(flight.max_mach, None, "no Mach in vacuum");
+}
+
+/// Constant mass (no propellant mass), constant thrust, quadratic drag in constant air.
+fn drag_case() -> (Vehicle, Propulsion, f64, f64, f64) {
+    let (thrust, burn, mass, cd, area) = (60.0, 2.0, 1.5, 0.6, 0.005);
+    let b = 0.5 * 1.225 * cd * area;
+    let beta = (thrust / mass - G).sqrt();
+    let gamma = (b / mass).sqrt();
+    let eta2 = b / (mass * G);
+    let vb = beta / gamma * (beta * gamma * burn).tanh();
+    let zb = (beta * gamma * burn).cosh().ln() / (gamma * gamma);
+    let apogee = zb + (1.0 + eta2 * vb * vb).ln() / (2.0 * G * eta2);
+    // The motor weighs nothing and burns nothing: the whole mass is the airframe.
+    (
+        vehicle(mass, cd, area, vec![]),
+        constant_thrust(thrust, burn, 0.0, 0.0),
+        vb,
+        zb,
+        apogee,
+    )
+}
+
+#[test]
+fn quadratic_drag_tanh_and_coast_apogee() {
+    let (vehicle, propulsion, vb, _zb, apogee) = drag_case();
+    let flight = fly(
+        &vehicle,
+        &propulsion,
+        &environment(Atmosphere::Constant),
+        &LAUNCH,
+        &settings(Method::Dp45, 1e-3, 1e-12, Stop::Apogee),
+    )
+    .unwrap();
+    assert!(
+        relative(flight.max_speed_mps, vb) < 1e-6,
+        "{} vs {vb}",
+        flight.max_speed_mps
+    );
+    assert!(
+        relative(flight.apogee_m, apogee) < 1e-6,
+        "{} vs {apogee}",
+        flight.apogee_m
+    );
+}
+
+#[test]
+fn terminal_speed_under_a_canopy() {
+    // Up on a short burn, down under a 1.2 m parachute (C_D 0.8) opened at apogee.
+    let (mass, cd, diameter) = (2.0, 0.8, 1.2);
+    let area = std::f64::consts::PI * diameter * diameter / 4.0;
+    let chute = RecoveryDevice {
+        name: "main".into(),
+        drag_area_m2: cd * area,
+        deploy: Deploy::Apogee,
+    };
+    let terminal = (2.0 * mass * G / (1.225 * (cd * area + 0.5 * 0.002))).sqrt();
+    let flight = fly(
+        &vehicle(mass, 0.5, 0.002, vec![chute]),
+        &constant_thrust(100.0, 1.5, 0.0, 0.0),
+        &environment(Atmosphere::Constant),
+        &LAUNCH,
+        &settings(Method::Dp45, 1e-3, 1e-10, Stop::Landing),
+    )
+    .unwrap();
+    let landing = flight.landing_speed_mps.unwrap();
+    assert!(
+        relative(landing, terminal) < 1e-6,
+        "{landing} vs {terminal}"
+    );
+    let deployment = flight
+        .events
+        .iter()
+        .find(|e| e.kind == EventKind::Deployment)
+        .unwrap();
+    assert_eq!(deployment.device.as_deref(), Some("main"));
+    assert!((deployment.time_s - flight.apogee_time_s).abs() < 1e-12);
+}
+
+/// The drag case's apogee error with a fixed step.
+fn fixed_step_error(method: Method, dt_s: f64) -> f64 {
+    let (vehicle, propulsion, _, _, apogee) = drag_case();
+    let flight = fly(
+        &vehicle,
+        &propulsion,
+        &environment(Atmosphere::Constant),
+        &LAUNCH,
+        &settings(method, dt_s, 1e-8, Stop::Apogee),
+    )
+    .unwrap();
+    (flight.apogee_m - apogee).abs()
+}
+
+#[test]
+fn euler_converges_at_order_one_and_rk4_at_order_four() {
+    let euler = fixed_step_error(Method::Euler, 0.002) / fixed_step_error(Method::Euler, 0.001);
+    assert!((euler - 2.0).abs() < 0.1, "Euler ratio {euler}");
+    let rk4 = fixed_step_error(Method::Rk4, 0.04) / fixed_step_error(Method::Rk4, 0.02);
+    assert!((rk4 - 16.0).abs() < 2.0, "RK4 ratio {rk4}");
+}
+
+#[test]
+fn dp45_agrees_with_fine_rk4_on_a_real_motor() {
+    let text = std::fs::read(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../motors/Estes_C6_1.eng"
+    ))
+    .unwrap();
+    let motor = thrust_parser::read_motors(&text, SourceFormat::Eng)
+        .unwrap()
+        .remove(0)
+        .value;
+    let model = AnyThrust::new(&motor, ModelKind::Linear).unwrap();
+    let propulsion = Propulsion {
+        motor,
+        model,
+        delay_s: None,
+    };
+    let alpha = vehicle(
+        0.034,
+        0.75,
+        std::f64::consts::PI * 0.0248f64.powi(2) / 4.0,
+        vec![],
+    );
+    let earth = environment(Atmosphere::Us1976 {
+        temperature_offset_k: 0.0,
+    });
+    let fine = fly(
+        &alpha,
+        &propulsion,
+        &earth,
+        &LAUNCH,
+        &settings(Method::Rk4, 1e-5, 1e-8, Stop::Apogee),
+    )
+    .unwrap();
+    let adaptive = fly(
+        &alpha,
+        &propulsion,
+        &earth,
+        &LAUNCH,
+        &settings(Method::Dp45, 1e-3, 1e-10, Stop::Apogee),
+    )
+    .unwrap();
+    assert!(
+        relative(adaptive.apogee_m, fine.apogee_m) < 1e-7,
+        "{} vs {}",
+        adaptive.apogee_m,
+        fine.apogee_m
+    );
+    assert!(relative(adaptive.max_speed_mps, fine.max_speed_mps) < 1e-7);
+}
+
+#[test]
+fn a_rocket_too_heavy_never_leaves_the_pad() {
+    let error = fly(
+        &vehicle(50.0, 0.5, 0.01, vec![]),
+        &constant_thrust(100.0, 1.0, 0.1, 0.2),
+        &environment(Atmosphere::Constant),
+        &LAUNCH,
+        &Settings::default(),
+    )
+    .unwrap_err();
+    assert!(
+        error
+            .to_string()
+            .starts_with("the rocket never leaves the pad: peak thrust 100.00 N < weight 492.29 N"),
+        "{error}"
+    );
+}
+
+#[test]
+fn a_flight_without_end_hits_the_guard() {
+    // In vacuum on the Moon with no recovery a 10 s guard ends it before landing.
+    let mut moon = environment(Atmosphere::Vacuum);
+    moon.body = Body::MOON;
+    let mut guard = settings(Method::Dp45, 1e-3, 1e-8, Stop::Landing);
+    guard.max_time_s = 10.0;
+    let error = fly(
+        &vehicle(1.0, 0.5, 0.01, vec![]),
+        &constant_thrust(100.0, 2.0, 0.0, 0.0),
+        &moon,
+        &LAUNCH,
+        &guard,
+    )
+    .unwrap_err();
+    assert_eq!(error, SimError::DoesNotEnd { max_time_s: 10.0 });
+}
