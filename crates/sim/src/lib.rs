@@ -11,6 +11,7 @@
 mod environment;
 mod flight;
 mod integrator;
+mod rocket;
 mod vehicle;
 
 pub use environment::{Air, Atmosphere, Body, G0_MPS2, GravityModel, gravity_mps2};
@@ -18,6 +19,7 @@ pub use flight::{
     Environment, Event, EventKind, Flight, Launch, Sample, Settings, SimError, Stop, fly,
 };
 pub use integrator::{Method, StepStats};
+pub use rocket::{MotorSource, MotorSpec, RocketFileError, RocketSpec, read_rocket_file};
 pub use vehicle::{Deploy, Drag, Propulsion, RecoveryDevice, Vehicle};
 
 /// The canopy diameter that gives `descent_speed_mps` for `mass_kg` at air density

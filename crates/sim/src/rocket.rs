@@ -1,0 +1,661 @@
+//! The rocket file (TOML): every key of the documented table, unknown keys refused with
+//! their line, every value checked with its position.
+
+use crate::environment::{Atmosphere, Body, GravityModel};
+use crate::flight::Stop;
+use crate::integrator::Method;
+use crate::vehicle::{Deploy, Drag, RecoveryDevice};
+use serde::Deserialize;
+use toml::Spanned;
+
+/// A problem in a rocket file, with its position.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("{line}:{column}: {message}")]
+pub struct RocketFileError {
+    /// Line, from 1.
+    pub line: u32,
+    /// Column, from 1.
+    pub column: u32,
+    /// What is wrong and how to fix it.
+    pub message: String,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawFile {
+    name: Option<String>,
+    rocket: RawRocket,
+    motor: RawMotor,
+    #[serde(default)]
+    launch: RawLaunch,
+    #[serde(default)]
+    environment: RawEnvironment,
+    #[serde(default)]
+    recovery: Vec<Spanned<RawRecovery>>,
+    #[serde(default)]
+    simulation: RawSimulation,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawRocket {
+    dry_mass_kg: Spanned<f64>,
+    diameter_m: Spanned<f64>,
+    cd: Option<Spanned<f64>>,
+    cd_mach: Option<Spanned<Vec<[f64; 2]>>>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawMotor {
+    file: Option<Spanned<String>>,
+    name: Option<Spanned<String>>,
+    designation: Option<String>,
+    manufacturer: Option<String>,
+    delay_s: Option<Spanned<f64>>,
+    mount_diameter_mm: Option<Spanned<f64>>,
+    mount_length_mm: Option<Spanned<f64>>,
+    thrust_model: Option<Spanned<String>>,
+    degree: Option<Spanned<i64>>,
+}
+
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawLaunch {
+    rail_length_m: Option<Spanned<f64>>,
+    elevation_deg: Option<Spanned<f64>>,
+    heading_deg: Option<Spanned<f64>>,
+    site_altitude_m: Option<Spanned<f64>>,
+}
+
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawEnvironment {
+    body: Option<Spanned<String>>,
+    atmosphere: Option<Spanned<String>>,
+    gravity: Option<Spanned<String>>,
+    wind_mps: Option<Spanned<f64>>,
+    wind_from_deg: Option<Spanned<f64>>,
+    temperature_offset_k: Option<Spanned<f64>>,
+    scale_height_m: Option<Spanned<f64>>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawRecovery {
+    name: Option<String>,
+    cd: Option<Spanned<f64>>,
+    diameter_m: Option<Spanned<f64>>,
+    drag_area_m2: Option<Spanned<f64>>,
+    deploy: Option<Spanned<String>>,
+    deploy_altitude_m: Option<Spanned<f64>>,
+}
+
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawSimulation {
+    model: Option<Spanned<String>>,
+    integrator: Option<Spanned<String>>,
+    dt_s: Option<Spanned<f64>>,
+    rtol: Option<Spanned<f64>>,
+    atol: Option<Spanned<f64>>,
+    stop: Option<Spanned<String>>,
+    max_time_s: Option<Spanned<f64>>,
+}
+
+/// Where the motor comes from.
+#[derive(Debug, Clone, PartialEq)]
+pub enum MotorSource {
+    /// A path, relative to the rocket file.
+    File(String),
+    /// A library name (`C6-5`, `Estes C6`).
+    Name(String),
+}
+
+/// The motor table, checked.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MotorSpec {
+    /// File or name.
+    pub source: MotorSource,
+    /// Picks one motor of a multi-motor file, or narrows a name.
+    pub designation: Option<String>,
+    /// Narrows a name or a file to one maker.
+    pub manufacturer: Option<String>,
+    /// Ejection delay, s.
+    pub delay_s: Option<f64>,
+    /// What fits (motor guide), mm.
+    pub mount_diameter_mm: Option<f64>,
+    /// What fits (motor guide), mm.
+    pub mount_length_mm: Option<f64>,
+    /// `linear`, `spline` or `quartic`.
+    pub thrust_model: String,
+    /// Polynomial degree for `quartic`.
+    pub degree: usize,
+}
+
+/// A rocket file, checked: everything `fly` needs except the motor itself.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RocketSpec {
+    /// Label.
+    pub name: Option<String>,
+    /// Everything but the motor, kg.
+    pub dry_mass_kg: f64,
+    /// Reference diameter, m.
+    pub diameter_m: f64,
+    /// Airframe drag.
+    pub drag: Drag,
+    /// The motor table.
+    pub motor: MotorSpec,
+    /// Rail length, m.
+    pub rail_length_m: f64,
+    /// Rail angle above the horizon, degrees.
+    pub elevation_deg: f64,
+    /// Launch azimuth, degrees.
+    pub heading_deg: f64,
+    /// Site above sea level, m.
+    pub site_altitude_m: f64,
+    /// The body.
+    pub body: Body,
+    /// Its name (`earth`, `moon`, `mars`).
+    pub body_name: String,
+    /// Atmosphere model.
+    pub atmosphere: Atmosphere,
+    /// Its name.
+    pub atmosphere_name: String,
+    /// Gravity model.
+    pub gravity: GravityModel,
+    /// Wind speed, m/s.
+    pub wind_mps: f64,
+    /// Wind from, degrees.
+    pub wind_from_deg: f64,
+    /// Recovery devices.
+    pub recovery: Vec<RecoveryDevice>,
+    /// `1dof`.
+    pub flight_model: String,
+    /// Integrator.
+    pub method: Method,
+    /// Step, s.
+    pub dt_s: f64,
+    /// DP45 tolerances.
+    pub rtol: f64,
+    /// DP45 tolerances.
+    pub atol: f64,
+    /// Apogee or landing.
+    pub stop: Stop,
+    /// Time guard, s.
+    pub max_time_s: f64,
+}
+
+fn position(text: &str, offset: usize) -> (u32, u32) {
+    let prefix = &text[..offset.min(text.len())];
+    let line = 1 + prefix.matches('\n').count();
+    let column = 1 + prefix.rsplit('\n').next().map_or(0, |l| l.chars().count());
+    (
+        u32::try_from(line).unwrap_or(u32::MAX),
+        u32::try_from(column).unwrap_or(u32::MAX),
+    )
+}
+
+struct Checker<'a> {
+    text: &'a str,
+}
+
+impl Checker<'_> {
+    fn error<T>(
+        &self,
+        span: std::ops::Range<usize>,
+        message: impl Into<String>,
+    ) -> Result<T, RocketFileError> {
+        let (line, column) = position(self.text, span.start);
+        Err(RocketFileError {
+            line,
+            column,
+            message: message.into(),
+        })
+    }
+
+    /// A number that must lie in `range` (with `what` for the message).
+    fn number(
+        &self,
+        value: &Spanned<f64>,
+        key: &str,
+        low: f64,
+        high: f64,
+        what: &str,
+    ) -> Result<f64, RocketFileError> {
+        let v = *value.get_ref();
+        if v.is_nan() || v < low || v > high {
+            return self.error(value.span(), format!("{key} = {v}: {what}"));
+        }
+        Ok(v)
+    }
+
+    fn positive(
+        &self,
+        value: &Spanned<f64>,
+        key: &str,
+        unit: &str,
+    ) -> Result<f64, RocketFileError> {
+        let v = *value.get_ref();
+        if v.is_nan() || v <= 0.0 || v.is_infinite() {
+            return self.error(value.span(), format!("{key} = {v}: must be above 0 {unit}"));
+        }
+        Ok(v)
+    }
+
+    fn choice<'v>(
+        &self,
+        value: &'v Spanned<String>,
+        key: &str,
+        allowed: &[&str],
+    ) -> Result<&'v str, RocketFileError> {
+        let v = value.get_ref().as_str();
+        if allowed.contains(&v) {
+            Ok(v)
+        } else {
+            self.error(
+                value.span(),
+                format!("{key} = \"{v}\": use one of {}", allowed.join(", ")),
+            )
+        }
+    }
+}
+
+fn optional(
+    value: &Option<Spanned<f64>>,
+    default: f64,
+    check: impl Fn(&Spanned<f64>) -> Result<f64, RocketFileError>,
+) -> Result<f64, RocketFileError> {
+    value.as_ref().map_or(Ok(default), check)
+}
+
+/// Reads and checks a rocket file's text.
+///
+/// ```
+/// let text = "[rocket]\ndry_mass_kg = 0.034\ndiameter_m = 0.0248\ncd = 0.75\n\n[motor]\nname = \"C6-5\"\n";
+/// let spec = thrust_sim::read_rocket_file(text)?;
+/// assert_eq!((spec.dry_mass_kg, spec.rail_length_m, spec.motor.thrust_model.as_str()), (0.034, 1.0, "linear"));
+/// let error = thrust_sim::read_rocket_file(&text.replace("0.034", "-1")).unwrap_err();
+/// assert_eq!((error.line, error.column), (2, 15));
+/// # Ok::<(), thrust_sim::RocketFileError>(())
+/// ```
+pub fn read_rocket_file(text: &str) -> Result<RocketSpec, RocketFileError> {
+    let checker = Checker { text };
+    let raw: RawFile = toml::from_str(text).map_err(|error| {
+        let (line, column) = error
+            .span()
+            .map_or((1, 1), |span| position(text, span.start));
+        let message = error
+            .message()
+            .trim()
+            .replace("unknown field", "unknown key")
+            .replace("missing field", "missing key");
+        RocketFileError {
+            line,
+            column,
+            message,
+        }
+    })?;
+    let c = &checker;
+    // The first value error found, in file order, is reported.
+    let dry_mass_kg = c.positive(&raw.rocket.dry_mass_kg, "dry_mass_kg", "kg")?;
+    if dry_mass_kg > 1e7 {
+        return c.error(
+            raw.rocket.dry_mass_kg.span(),
+            format!("dry_mass_kg = {dry_mass_kg}: above 10,000 t; the unit is kg"),
+        );
+    }
+    let diameter_m = c.positive(&raw.rocket.diameter_m, "diameter_m", "m")?;
+    if diameter_m > 100.0 {
+        return c.error(
+            raw.rocket.diameter_m.span(),
+            format!("diameter_m = {diameter_m}: the unit is metres (24.8 mm is 0.0248)"),
+        );
+    }
+    let drag = match (&raw.rocket.cd, &raw.rocket.cd_mach) {
+        (Some(cd), None) => Drag::Constant(c.number(
+            cd,
+            "cd",
+            0.0,
+            100.0,
+            "a drag coefficient lies between 0 and 100",
+        )?),
+        (None, Some(table)) => {
+            let points = table.get_ref().clone();
+            let sorted = points.windows(2).all(|w| w[1][0] > w[0][0]);
+            let valid = points
+                .iter()
+                .all(|p| p[0] >= 0.0 && p[1] >= 0.0 && p[0].is_finite() && p[1].is_finite());
+            if points.is_empty() || !sorted || !valid {
+                return c.error(
+                    table.span(),
+                    "cd_mach: give [[mach, cd], ...] with increasing Mach numbers and values >= 0",
+                );
+            }
+            Drag::MachTable(points.into_iter().map(|p| (p[0], p[1])).collect())
+        }
+        (Some(cd), Some(_)) => return c.error(cd.span(), "give cd or cd_mach, not both"),
+        (None, None) => {
+            return c.error(
+                raw.rocket.dry_mass_kg.span(),
+                "[rocket] needs cd (a constant) or cd_mach (a Mach table)",
+            );
+        }
+    };
+    let motor = &raw.motor;
+    let source = match (&motor.file, &motor.name) {
+        (Some(file), None) => MotorSource::File(file.get_ref().clone()),
+        (None, Some(name)) => MotorSource::Name(name.get_ref().clone()),
+        (Some(file), Some(_)) => {
+            return c.error(file.span(), "[motor] takes file or name, not both");
+        }
+        (None, None) => {
+            return c.error(0..0, "[motor] needs file = \"path.eng\" or name = \"C6-5\"");
+        }
+    };
+    let delay_s = match &motor.delay_s {
+        Some(value) => Some(c.number(
+            value,
+            "delay_s",
+            0.0,
+            1000.0,
+            "a delay lies between 0 and 1000 s",
+        )?),
+        None => None,
+    };
+    let thrust_model = match &motor.thrust_model {
+        Some(value) => c
+            .choice(value, "thrust_model", &["linear", "spline", "quartic"])?
+            .to_string(),
+        None => "linear".into(),
+    };
+    let degree = match &motor.degree {
+        Some(value) if (1..=8).contains(value.get_ref()) => {
+            usize::try_from(*value.get_ref()).unwrap_or(4)
+        }
+        Some(value) => {
+            return c.error(
+                value.span(),
+                format!("degree = {}: use 1 to 8", value.get_ref()),
+            );
+        }
+        None => 4,
+    };
+    let mount = |value: &Option<Spanned<f64>>, key| {
+        value.as_ref().map(|v| c.positive(v, key, "mm")).transpose()
+    };
+    let motor_spec = MotorSpec {
+        source,
+        designation: motor.designation.clone(),
+        manufacturer: motor.manufacturer.clone(),
+        delay_s,
+        mount_diameter_mm: mount(&motor.mount_diameter_mm, "mount_diameter_mm")?,
+        mount_length_mm: mount(&motor.mount_length_mm, "mount_length_mm")?,
+        thrust_model,
+        degree,
+    };
+    let launch = &raw.launch;
+    let rail_length_m = optional(&launch.rail_length_m, 1.0, |v| {
+        c.number(
+            v,
+            "rail_length_m",
+            0.0,
+            1e4,
+            "a rail length lies between 0 and 10 km",
+        )
+    })?;
+    let elevation_deg = optional(&launch.elevation_deg, 90.0, |v| {
+        c.number(
+            v,
+            "elevation_deg",
+            0.0,
+            90.0,
+            "the rail angle above the horizon lies between 0 and 90",
+        )
+    })?;
+    let heading_deg = optional(&launch.heading_deg, 0.0, |v| {
+        c.number(v, "heading_deg", -360.0, 360.0, "use -360 to 360 degrees")
+    })?;
+    let site_altitude_m = optional(&launch.site_altitude_m, 0.0, |v| {
+        c.number(
+            v,
+            "site_altitude_m",
+            -1000.0,
+            1e5,
+            "a site lies between -1,000 and 100,000 m",
+        )
+    })?;
+    let environment = &raw.environment;
+    let body_name = match &environment.body {
+        Some(value) => c
+            .choice(value, "body", &["earth", "moon", "mars"])?
+            .to_string(),
+        None => "earth".into(),
+    };
+    let body = match body_name.as_str() {
+        "moon" => Body::MOON,
+        "mars" => Body::MARS,
+        _ => Body::EARTH,
+    };
+    let atmosphere_name = match &environment.atmosphere {
+        Some(value) => c
+            .choice(
+                value,
+                "atmosphere",
+                &["us1976", "isothermal", "constant", "mars", "vacuum"],
+            )?
+            .to_string(),
+        None => match body_name.as_str() {
+            "moon" => "vacuum".into(),
+            "mars" => "mars".into(),
+            _ => "us1976".into(),
+        },
+    };
+    let temperature_offset_k = optional(&environment.temperature_offset_k, 0.0, |v| {
+        c.number(
+            v,
+            "temperature_offset_k",
+            -100.0,
+            100.0,
+            "use -100 to 100 K",
+        )
+    })?;
+    let scale_height_m = optional(&environment.scale_height_m, 8500.0, |v| {
+        c.positive(v, "scale_height_m", "m")
+    })?;
+    let atmosphere = match atmosphere_name.as_str() {
+        "isothermal" => Atmosphere::Isothermal { scale_height_m },
+        "constant" => Atmosphere::Constant,
+        "mars" => Atmosphere::Mars,
+        "vacuum" => Atmosphere::Vacuum,
+        _ => Atmosphere::Us1976 {
+            temperature_offset_k,
+        },
+    };
+    let gravity = match &environment.gravity {
+        Some(value) => match c.choice(value, "gravity", &["constant", "inverse-square"])? {
+            "inverse-square" => GravityModel::InverseSquare,
+            _ => GravityModel::Constant,
+        },
+        None => GravityModel::Constant,
+    };
+    let wind_mps = optional(&environment.wind_mps, 0.0, |v| {
+        c.number(
+            v,
+            "wind_mps",
+            0.0,
+            200.0,
+            "a wind speed lies between 0 and 200 m/s",
+        )
+    })?;
+    let wind_from_deg = optional(&environment.wind_from_deg, 0.0, |v| {
+        c.number(v, "wind_from_deg", -360.0, 360.0, "use -360 to 360 degrees")
+    })?;
+    let mut recovery = Vec::new();
+    for (index, device) in raw.recovery.iter().enumerate() {
+        let span = device.span();
+        let device = device.get_ref();
+        let drag_area_m2 = match (&device.cd, &device.diameter_m, &device.drag_area_m2) {
+            (Some(cd), Some(diameter), None) => {
+                let cd = c.number(cd, "cd", 0.0, 10.0, "a canopy drag coefficient lies between 0 and 10")?;
+                let d = c.positive(diameter, "diameter_m", "m")?;
+                cd * std::f64::consts::PI * d * d / 4.0
+            }
+            (None, None, Some(area)) => c.number(area, "drag_area_m2", 0.0, 1e4, "a drag area lies between 0 and 10,000 m²")?,
+            _ => return c.error(span, "a [[recovery]] device needs cd and diameter_m (a parachute) or drag_area_m2 (a streamer)"),
+        };
+        let deploy = match &device.deploy {
+            Some(value) => match c.choice(value, "deploy", &["ejection", "apogee", "altitude"])? {
+                "apogee" => Deploy::Apogee,
+                "altitude" => match &device.deploy_altitude_m {
+                    Some(height) => {
+                        Deploy::Altitude(c.positive(height, "deploy_altitude_m", "m")?)
+                    }
+                    None => {
+                        return c.error(
+                            value.span(),
+                            "deploy = \"altitude\" needs deploy_altitude_m",
+                        );
+                    }
+                },
+                _ => Deploy::Ejection,
+            },
+            None => Deploy::Ejection,
+        };
+        let name = device
+            .name
+            .clone()
+            .unwrap_or_else(|| format!("recovery {}", index + 1));
+        recovery.push(RecoveryDevice {
+            name,
+            drag_area_m2,
+            deploy,
+        });
+    }
+    let simulation = &raw.simulation;
+    let flight_model = match &simulation.model {
+        Some(value) => c.choice(value, "model", &["1dof", "3dof"])?.to_string(),
+        None => "1dof".into(),
+    };
+    if flight_model == "3dof" || elevation_deg != 90.0 {
+        let span = simulation
+            .model
+            .as_ref()
+            .map(Spanned::span)
+            .or(launch.elevation_deg.as_ref().map(Spanned::span))
+            .unwrap_or(0..0);
+        return c.error(span, "a tilted rail or model = \"3dof\" needs the planar 3-DOF model, which this version does not have yet; use elevation_deg = 90 and model = \"1dof\"");
+    }
+    let method = match &simulation.integrator {
+        Some(value) => c
+            .choice(value, "integrator", &Method::NAMES)?
+            .parse::<Method>()
+            .unwrap_or(Method::Dp45),
+        None => Method::Dp45,
+    };
+    let tolerance = |v: &Spanned<f64>, key| {
+        c.number(v, key, 1e-15, 1.0, "a tolerance lies between 1e-15 and 1")
+    };
+    let stop = match &simulation.stop {
+        Some(value) => match c.choice(value, "stop", &["apogee", "landing"])? {
+            "apogee" => Stop::Apogee,
+            _ => Stop::Landing,
+        },
+        None => Stop::Landing,
+    };
+    Ok(RocketSpec {
+        name: raw.name,
+        dry_mass_kg,
+        diameter_m,
+        drag,
+        motor: motor_spec,
+        rail_length_m,
+        elevation_deg,
+        heading_deg,
+        site_altitude_m,
+        body,
+        body_name,
+        atmosphere,
+        atmosphere_name,
+        gravity,
+        wind_mps,
+        wind_from_deg,
+        recovery,
+        flight_model,
+        method,
+        dt_s: optional(&simulation.dt_s, 0.001, |v| {
+            c.number(v, "dt_s", 1e-9, 10.0, "a step lies between 1e-9 and 10 s")
+        })?,
+        rtol: optional(&simulation.rtol, 1e-8, |v| tolerance(v, "rtol"))?,
+        atol: optional(&simulation.atol, 1e-8, |v| tolerance(v, "atol"))?,
+        stop,
+        max_time_s: optional(&simulation.max_time_s, 3600.0, |v| {
+            c.number(
+                v,
+                "max_time_s",
+                1e-3,
+                1e7,
+                "a time guard lies between 0.001 s and 10^7 s",
+            )
+        })?,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const GOOD: &str = "name = \"Alpha\"\n[rocket]\ndry_mass_kg = 0.034\ndiameter_m = 0.0248\ncd = 0.75\n[motor]\nname = \"C6-5\"\n";
+
+    #[test]
+    fn unknown_keys_name_the_key_and_line() {
+        let error = read_rocket_file(&format!("{GOOD}colour = \"red\"\n")).unwrap_err();
+        assert_eq!(error.line, 8);
+        assert!(
+            error.message.contains("unknown key `colour`"),
+            "{}",
+            error.message
+        );
+    }
+
+    #[test]
+    fn values_are_checked_where_they_stand() {
+        let error = read_rocket_file(&GOOD.replace("0.0248", "0")).unwrap_err();
+        assert_eq!((error.line, error.column), (4, 14));
+        assert!(error.message.contains("diameter_m = 0: must be above 0 m"));
+        let error = read_rocket_file(&format!("{GOOD}[[recovery]]\ncd = 0.8\n")).unwrap_err();
+        assert!(
+            error.message.contains("needs cd and diameter_m"),
+            "{}",
+            error.message
+        );
+        let missing = read_rocket_file("[rocket]\ndry_mass_kg = 1\ndiameter_m = 0.1\ncd = 0.5\n")
+            .unwrap_err();
+        assert!(
+            missing.message.contains("missing key `motor`"),
+            "{}",
+            missing.message
+        );
+    }
+
+    #[test]
+    fn defaults_follow_the_table() {
+        let spec = read_rocket_file(GOOD).unwrap();
+        assert_eq!(spec.rail_length_m, 1.0);
+        assert_eq!(spec.elevation_deg, 90.0);
+        assert_eq!(
+            spec.atmosphere,
+            Atmosphere::Us1976 {
+                temperature_offset_k: 0.0
+            }
+        );
+        assert_eq!(spec.method, Method::Dp45);
+        assert_eq!(
+            (spec.dt_s, spec.rtol, spec.atol, spec.max_time_s),
+            (0.001, 1e-8, 1e-8, 3600.0)
+        );
+        assert_eq!(spec.stop, Stop::Landing);
+        let moon = read_rocket_file(&format!("{GOOD}[environment]\nbody = \"moon\"\n")).unwrap();
+        assert_eq!(moon.atmosphere, Atmosphere::Vacuum);
+    }
+}
