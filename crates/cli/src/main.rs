@@ -7,6 +7,7 @@ mod commands;
 mod curve;
 mod library;
 mod output;
+mod sim;
 mod summary;
 
 use clap::{Args, Parser, Subcommand, ValueEnum};
@@ -38,6 +39,69 @@ enum Command {
     Import(ImportArgs),
     /// Sample a thrust model (linear, spline, quartic) with its mass; report the fit.
     Curve(CurveArgs),
+    /// Fly a rocket file.
+    Sim(SimArgs),
+    /// Parachute diameter for a descent speed (or the speed under a diameter).
+    Chute(ChuteArgs),
+}
+
+#[derive(Args)]
+struct SimArgs {
+    /// The rocket file (TOML).
+    rocket: PathBuf,
+    /// Fly this motor instead of the file's (a path or library name).
+    #[arg(long)]
+    motor: Option<String>,
+    #[arg(long, value_enum, default_value = "text")]
+    format: TextOrJson,
+    /// Units of the text output (JSON and CSV are always SI).
+    #[arg(long, value_enum, default_value = "si")]
+    units: Units,
+    /// Write the time series to this CSV file.
+    #[arg(long)]
+    csv: Option<PathBuf>,
+    /// Interval of the CSV rows, s (every event gets a row too).
+    #[arg(long, default_value_t = 0.01)]
+    csv_step: f64,
+    /// Draw altitude, speed and acceleration to this SVG file.
+    #[arg(long)]
+    plot: Option<PathBuf>,
+    /// Replace existing different output files.
+    #[arg(long)]
+    force: bool,
+    /// Integrator: euler, rk4 or dp45.
+    #[arg(long)]
+    integrator: Option<String>,
+    /// Step (euler, rk4) or first step (dp45), s.
+    #[arg(long)]
+    dt: Option<f64>,
+    /// Relative tolerance of dp45.
+    #[arg(long)]
+    rtol: Option<f64>,
+    /// User library folder for names.
+    #[arg(long)]
+    library: Option<PathBuf>,
+}
+
+#[derive(Args)]
+struct ChuteArgs {
+    /// Mass under the canopy, kg.
+    #[arg(long)]
+    mass: f64,
+    /// Wanted descent speed, m/s.
+    #[arg(long)]
+    speed: Option<f64>,
+    /// Canopy diameter, m (gives the descent speed instead).
+    #[arg(long)]
+    diameter: Option<f64>,
+    /// Canopy drag coefficient.
+    #[arg(long, default_value_t = 0.8)]
+    cd: f64,
+    /// Height above sea level where the speed counts, m (US 1976 density).
+    #[arg(long, default_value_t = 0.0)]
+    altitude: f64,
+    #[arg(long, value_enum, default_value = "text")]
+    format: TextOrJson,
 }
 
 /// Output format of `curve`.
@@ -241,6 +305,33 @@ fn main() -> ExitCode {
             &args.curve,
         ),
         Command::Curve(args) => commands::curve(&args),
+        Command::Sim(args) => {
+            let library = library::user_library_dir(args.library.as_deref()).ok();
+            let options = sim::SimOptions {
+                motor: args.motor.as_deref(),
+                integrator: args.integrator.as_deref(),
+                dt_s: args.dt,
+                rtol: args.rtol,
+                library: library.as_deref(),
+            };
+            let outputs = sim::SimOutputs {
+                format: args.format,
+                units: args.units,
+                csv: args.csv.as_deref(),
+                csv_step_s: args.csv_step,
+                plot: args.plot.as_deref(),
+                force: args.force,
+            };
+            sim::sim(&args.rocket, &options, &outputs)
+        }
+        Command::Chute(args) => sim::chute(
+            args.mass,
+            args.speed,
+            args.diameter,
+            args.cd,
+            args.altitude,
+            args.format,
+        ),
         Command::Import(args) => commands::import(
             &args.files,
             args.library.as_deref(),

@@ -146,3 +146,98 @@ pub fn plot_curves(
     }
     Ok(svg)
 }
+
+/// One panel of a stacked plot: a y-axis label and its series.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Panel {
+    /// Y-axis label with its unit.
+    pub y_label: String,
+    /// The series drawn in it.
+    pub series: Vec<Series>,
+}
+
+/// Panels stacked over one time axis, with vertical event markers (labelled in the top
+/// panel); 900 px wide, 260 px a panel.
+///
+/// ```
+/// use thrust_report::{Panel, Series, SeriesStyle, plot_panels};
+/// let line = |label: &str| Series { label: label.into(), points: vec![(0.0, 0.0), (1.0, 2.0)], style: SeriesStyle::Line };
+/// let panels = [Panel { y_label: "altitude (m)".into(), series: vec![line("altitude")] },
+///               Panel { y_label: "speed (m/s)".into(), series: vec![line("speed")] }];
+/// let svg = plot_panels("Flight", "time (s)", &panels, &[(0.5, "burnout".into())])?;
+/// assert!(svg.contains("burnout") && svg.contains("speed (m/s)"));
+/// # Ok::<(), thrust_report::ReportError>(())
+/// ```
+pub fn plot_panels(
+    title: &str,
+    x_label: &str,
+    panels: &[Panel],
+    markers: &[(f64, String)],
+) -> Result<String, ReportError> {
+    let finite = |v: f64| if v.is_finite() { v } else { 0.0 };
+    let x_max = panels
+        .iter()
+        .flat_map(|p| {
+            p.series
+                .iter()
+                .flat_map(|s| s.points.iter().map(|q| finite(q.0)))
+        })
+        .fold(0.0, f64::max);
+    let x_max = if x_max > 0.0 { x_max * 1.02 } else { 1.0 };
+    let height = 60 + 260 * u32::try_from(panels.len().max(1)).unwrap_or(1);
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, (900, height)).into_drawing_area();
+        root.fill(&WHITE).map_err(plot_error)?;
+        let root = root.titled(title, ("sans-serif", 22)).map_err(plot_error)?;
+        let areas = root.split_evenly((panels.len().max(1), 1));
+        for (index, (panel, area)) in panels.iter().zip(areas.iter()).enumerate() {
+            let values = panel
+                .series
+                .iter()
+                .flat_map(|s| s.points.iter().map(|q| finite(q.1)));
+            let (low, high) = values.fold((0.0f64, 0.0f64), |(lo, hi), v| (lo.min(v), hi.max(v)));
+            let pad = ((high - low) * 0.08).max(1e-9);
+            let mut chart = ChartBuilder::on(area)
+                .margin(10)
+                .x_label_area_size(if index + 1 == panels.len() { 40 } else { 20 })
+                .y_label_area_size(70)
+                .build_cartesian_2d(0.0..x_max, (low - pad)..(high + pad))
+                .map_err(plot_error)?;
+            let mut mesh = chart.configure_mesh();
+            mesh.y_desc(panel.y_label.as_str());
+            if index + 1 == panels.len() {
+                mesh.x_desc(x_label);
+            }
+            mesh.draw().map_err(plot_error)?;
+            for (k, (time, label)) in markers.iter().enumerate() {
+                let colour = COLOURS[(k + 3) % COLOURS.len()];
+                chart
+                    .draw_series(std::iter::once(PathElement::new(
+                        vec![(*time, low - pad), (*time, high + pad)],
+                        colour.mix(0.6).stroke_width(1),
+                    )))
+                    .map_err(plot_error)?;
+                if index == 0 {
+                    let y = high + pad - (high - low + 2.0 * pad) * 0.06 * (1 + k % 5) as f64;
+                    chart
+                        .draw_series(std::iter::once(Text::new(
+                            label.clone(),
+                            (*time, y),
+                            ("sans-serif", 12),
+                        )))
+                        .map_err(plot_error)?;
+                }
+            }
+            for (k, one) in panel.series.iter().enumerate() {
+                let colour = COLOURS[k % COLOURS.len()];
+                let points = one.points.iter().map(|&(x, y)| (finite(x), finite(y)));
+                chart
+                    .draw_series(LineSeries::new(points, colour.stroke_width(2)))
+                    .map_err(plot_error)?;
+            }
+        }
+        root.present().map_err(plot_error)?;
+    }
+    Ok(svg)
+}

@@ -633,6 +633,11 @@ pub fn fly(
         } else if y[1] < 0.0 {
             max_descent = Some(max_descent.map_or(-y[1], |m| m.max(-y[1])));
         }
+        if settings.record {
+            // The state just before an event changes the dynamics (the left limit), so that
+            // interpolation never spans a deployment or burnout.
+            samples.push(now);
+        }
         match earliest {
             // Cutting the step there was the point: the maxima above saw the peak.
             Some((Crossing::SpeedPeak | Crossing::QPeak, _)) => {}
@@ -799,4 +804,95 @@ fn find_root(value: impl Fn(f64) -> f64, h: f64, at_zero: f64, at_h: f64) -> f64
     }
     // The end where the crossing has happened.
     if (fb <= 0.0) == (at_h <= 0.0) { b } else { a }
+}
+
+fn hermite(t0: f64, t1: f64, y0: f64, y1: f64, m0: f64, m1: f64, t: f64) -> f64 {
+    let h = t1 - t0;
+    if h <= 0.0 {
+        return y1;
+    }
+    let s = (t - t0) / h;
+    let (s2, s3) = (s * s, s * s * s);
+    (2.0 * s3 - 3.0 * s2 + 1.0) * y0
+        + (s3 - 2.0 * s2 + s) * h * m0
+        + (-2.0 * s3 + 3.0 * s2) * y1
+        + (s3 - s2) * h * m1
+}
+
+impl Flight {
+    /// The recorded flight at a fixed interval from lift-off, plus a row at every event:
+    /// altitude and velocity by cubic Hermite interpolation between steps, the rest linear.
+    /// Empty unless the flight was flown with `record`.
+    ///
+    /// ```
+    /// # use thrust_sim::*;
+    /// let flight = Flight { samples: vec![], ..example_flight() };
+    /// # fn example_flight() -> Flight { Flight { events: vec![], apogee_m: 0.0, apogee_time_s: 0.0, max_speed_mps: 0.0, max_acceleration_mps2: 0.0, max_mach: None, max_q_pa: 0.0, liftoff_time_s: 0.0, burnout_time_s: 0.0, rail_exit_speed_mps: None, optimal_delay_s: 0.0, ejection_time_s: None, landing_time_s: None, landing_speed_mps: None, max_descent_speed_mps: None, downrange_m: 0.0, crossrange_m: 0.0, landing_distance_m: 0.0, stats: StepStats::default(), samples: vec![] } }
+    /// assert!(flight.resample(0.01).is_empty());
+    /// ```
+    pub fn resample(&self, step_s: f64) -> Vec<Sample> {
+        let (Some(first), Some(last)) = (self.samples.first(), self.samples.last()) else {
+            return Vec::new();
+        };
+        if step_s.is_nan() || step_s <= 0.0 {
+            return Vec::new();
+        }
+        let count = ((last.t_s - first.t_s) / step_s).floor().min(1e7) as usize;
+        let mut times: Vec<f64> = (0..=count).map(|i| first.t_s + i as f64 * step_s).collect();
+        times.extend(
+            self.events
+                .iter()
+                .map(|e| e.time_s)
+                .filter(|&t| t >= first.t_s && t <= last.t_s),
+        );
+        times.push(last.t_s);
+        times.sort_by(f64::total_cmp);
+        times.dedup_by(|a, b| (*a - *b).abs() < 1e-12);
+        times
+            .into_iter()
+            .map(|t| {
+                let i = self
+                    .samples
+                    .partition_point(|s| s.t_s <= t)
+                    .clamp(1, self.samples.len().max(2) - 1);
+                let (a, b) = match (self.samples.get(i - 1), self.samples.get(i)) {
+                    (Some(a), Some(b)) => (a, b),
+                    _ => (first, first),
+                };
+                let f = if b.t_s > a.t_s {
+                    ((t - a.t_s) / (b.t_s - a.t_s)).clamp(0.0, 1.0)
+                } else {
+                    1.0
+                };
+                let lerp = |x: f64, y: f64| x + (y - x) * f;
+                Sample {
+                    t_s: t,
+                    altitude_m: hermite(
+                        a.t_s,
+                        b.t_s,
+                        a.altitude_m,
+                        b.altitude_m,
+                        a.velocity_mps,
+                        b.velocity_mps,
+                        t,
+                    ),
+                    velocity_mps: hermite(
+                        a.t_s,
+                        b.t_s,
+                        a.velocity_mps,
+                        b.velocity_mps,
+                        a.acceleration_mps2,
+                        b.acceleration_mps2,
+                        t,
+                    ),
+                    acceleration_mps2: lerp(a.acceleration_mps2, b.acceleration_mps2),
+                    mass_kg: lerp(a.mass_kg, b.mass_kg),
+                    thrust_n: lerp(a.thrust_n, b.thrust_n),
+                    drag_n: lerp(a.drag_n, b.drag_n),
+                    mach: a.mach.zip(b.mach).map(|(x, y)| lerp(x, y)),
+                    dynamic_pressure_pa: lerp(a.dynamic_pressure_pa, b.dynamic_pressure_pa),
+                }
+            })
+            .collect()
+    }
 }
