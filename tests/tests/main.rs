@@ -9,3 +9,5 @@ mod bad_inputs;
 mod cli;
 // curve: sampled models, mass, fit report, plot.
 mod curve;
+// sim and chute: the flight contract, CSV, bad rocket files.
+mod sim;

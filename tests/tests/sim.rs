@@ -1,0 +1,292 @@
+//! `thrust sim` and `thrust chute` end to end: the JSON contract, independent checks of the
+//! numbers, the CSV, and bad rocket files.
+
+use crate::util::{Sandbox, repo};
+
+fn number(value: &serde_json::Value, field: &str) -> f64 {
+    value[field]
+        .as_f64()
+        .unwrap_or_else(|| panic!("{field} missing in {value}"))
+}
+
+fn event<'a>(flight: &'a serde_json::Value, name: &str) -> &'a serde_json::Value {
+    flight["events"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|e| e["name"] == name)
+        .unwrap_or_else(|| panic!("no {name}"))
+}
+
+#[test]
+fn alpha_on_c6_5_json_contract_and_physics() {
+    let sandbox = Sandbox::new();
+    let flight = sandbox.json(&["sim", &repo("examples/alpha_c6.toml"), "--format", "json"]);
+    for field in [
+        "apogee_m",
+        "apogee_time_s",
+        "max_speed_mps",
+        "max_acceleration_mps2",
+        "max_mach",
+        "max_q_pa",
+        "burnout_time_s",
+        "rail_exit_speed_mps",
+        "optimal_delay_s",
+        "ejection_time_s",
+        "landing_time_s",
+        "landing_speed_mps",
+        "max_descent_speed_mps",
+        "downrange_m",
+        "crossrange_m",
+        "landing_distance_m",
+        "events",
+        "inputs",
+    ] {
+        assert!(flight.get(field).is_some(), "{field} missing");
+    }
+    let inputs = &flight["inputs"];
+    assert_eq!(inputs["motor"]["designation"], "C6");
+    assert_eq!(inputs["delay_s"], 5.0);
+    assert_eq!(
+        (
+            inputs["integrator"].as_str(),
+            inputs["thrust_model"].as_str()
+        ),
+        (Some("dp45"), Some("linear"))
+    );
+    assert_eq!(
+        number(&flight, "burnout_time_s"),
+        1.86,
+        "the C6 curve's last point"
+    );
+    assert!((number(&flight, "ejection_time_s") - 6.86).abs() < 1e-12);
+    let optimal = number(&flight, "apogee_time_s") - 1.86;
+    assert!((number(&flight, "optimal_delay_s") - optimal).abs() < 1e-12);
+    for name in [
+        "ignition",
+        "liftoff",
+        "rail_exit",
+        "burnout",
+        "max_q",
+        "max_speed",
+        "apogee",
+        "ejection",
+        "deployment",
+        "landing",
+    ] {
+        event(&flight, name);
+    }
+    assert!(
+        (event(&flight, "apogee")["altitude_m"].as_f64().unwrap() - number(&flight, "apogee_m"))
+            .abs()
+            < 1e-9
+    );
+    // Under the canopy the descent ends at terminal speed: m g = ½ ρ v² (C_D A)_total, with the
+    // burnt-out C6 (23.1 − 10.8 g) and the US 1976 density near the ground.
+    let mass = 0.034 + 0.0231 - 0.0108;
+    let drag_area = 0.8 * std::f64::consts::PI * 0.305f64.powi(2) / 4.0
+        + 0.75 * std::f64::consts::PI * 0.0248f64.powi(2) / 4.0;
+    let terminal = (2.0 * mass * 9.80665 / (1.225 * drag_area)).sqrt();
+    assert!(
+        (number(&flight, "landing_speed_mps") / terminal - 1.0).abs() < 2e-3,
+        "{} vs {terminal}",
+        number(&flight, "landing_speed_mps")
+    );
+    // Speed of sound 340.29 m/s at the ground, less aloft: Mach at least max speed / 340.29.
+    assert!(number(&flight, "max_mach") >= number(&flight, "max_speed_mps") / 340.3);
+    assert_eq!(number(&flight, "landing_distance_m"), 0.0, "no wind");
+}
+
+#[test]
+fn dual_deploy_on_l850_has_no_ejection_and_drifts_with_the_wind() {
+    let sandbox = Sandbox::new();
+    let flight = sandbox.json(&[
+        "sim",
+        &repo("examples/l850_dual_deploy.toml"),
+        "--format",
+        "json",
+    ]);
+    assert!(flight["ejection_time_s"].is_null());
+    let deployments: Vec<&serde_json::Value> = flight["events"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|e| e["name"] == "deployment")
+        .collect();
+    assert_eq!(deployments.len(), 2);
+    assert_eq!(deployments[0]["device"], "drogue");
+    assert!(
+        (deployments[0]["time_s"].as_f64().unwrap() - number(&flight, "apogee_time_s")).abs()
+            < 1e-12
+    );
+    assert_eq!(deployments[1]["device"], "main");
+    assert!((deployments[1]["altitude_m"].as_f64().unwrap() - 150.0).abs() < 1e-6);
+    // A 4 m/s west wind for the whole time under canopy: drift east, crossrange of a north heading.
+    let under_canopy = number(&flight, "landing_time_s") - number(&flight, "apogee_time_s");
+    assert!((number(&flight, "landing_distance_m") - 4.0 * under_canopy).abs() < 1e-6);
+    assert!((number(&flight, "crossrange_m") - 4.0 * under_canopy).abs() < 1e-6);
+    assert!(number(&flight, "downrange_m").abs() < 1e-6);
+}
+
+#[test]
+fn csv_time_series_and_imperial_text() {
+    let sandbox = Sandbox::new();
+    let csv_path = sandbox.path("a8.csv");
+    let run = sandbox.run(&[
+        "sim",
+        &repo("examples/alpha_a8.toml"),
+        "--csv",
+        csv_path.to_str().unwrap(),
+        "--units",
+        "imperial",
+    ]);
+    assert_eq!(run.code, Some(0), "{}", run.stderr);
+    assert!(
+        run.stdout.contains(" ft at ") && run.stdout.contains("ft/s"),
+        "{}",
+        run.stdout
+    );
+    let mut reader = csv::Reader::from_path(&csv_path).unwrap();
+    let header: Vec<String> = reader
+        .headers()
+        .unwrap()
+        .iter()
+        .map(str::to_string)
+        .collect();
+    assert_eq!(
+        header,
+        [
+            "t_s",
+            "altitude_m",
+            "speed_mps",
+            "acceleration_mps2",
+            "mass_kg",
+            "thrust_n",
+            "drag_n",
+            "mach",
+            "dynamic_pressure_pa"
+        ]
+    );
+    let rows: Vec<Vec<f64>> = reader
+        .records()
+        .map(|r| r.unwrap().iter().map(|v| v.parse().unwrap()).collect())
+        .collect();
+    let json = sandbox.json(&["sim", &repo("examples/alpha_a8.toml"), "--format", "json"]);
+    let apogee_time = number(&json, "apogee_time_s");
+    let apogee_row = rows
+        .iter()
+        .find(|r| (r[0] - apogee_time).abs() < 1e-9)
+        .expect("a row at apogee");
+    assert!((apogee_row[1] - number(&json, "apogee_m")).abs() < 1e-6);
+    // 10 ms rows from lift-off to landing, plus the events.
+    let span = number(&json, "landing_time_s") - rows[0][0];
+    assert!(rows.len() as f64 >= span / 0.01, "{} rows", rows.len());
+    assert!(rows.windows(2).all(|w| w[1][0] > w[0][0]));
+    // Mass falls from lift-off to burnout mass and stays.
+    assert!((rows.last().unwrap()[4] - (0.034 + 0.01635 - 0.0033)).abs() < 1e-12);
+}
+
+fn rocket(sandbox: &Sandbox, body: &str) -> String {
+    sandbox.write("rocket.toml", body).display().to_string()
+}
+
+const ALPHA: &str = "[rocket]\ndry_mass_kg = 0.034\ndiameter_m = 0.0248\ncd = 0.75\n[motor]\nname = \"C6-5\"\n[[recovery]]\ncd = 0.8\ndiameter_m = 0.3\n";
+
+#[test]
+fn bad_rocket_files_get_clear_errors() {
+    let sandbox = Sandbox::new();
+    for (body, expected) in [
+        (
+            ALPHA.replace("0.034", "-0.034"),
+            "rocket.toml:2:15: dry_mass_kg = -0.034: must be above 0 kg",
+        ),
+        (
+            ALPHA.replace("0.0248", "0"),
+            "rocket.toml:3:14: diameter_m = 0: must be above 0 m",
+        ),
+        (
+            ALPHA.replace("dry_mass_kg = 0.034\n", ""),
+            "missing key `dry_mass_kg`",
+        ),
+        (ALPHA.replace("C6-5", "Q99"), "no motor named \"Q99\""),
+        (
+            ALPHA.replace("C6-5", "C6"),
+            "comes with delays 0, 3, 5, 7; choose one with [motor] delay_s",
+        ),
+        (
+            format!("{ALPHA}colour = \"red\"\n"),
+            "rocket.toml:10:1: unknown key `colour`",
+        ),
+        (
+            ALPHA.replace("0.034", "5.0"),
+            "never leaves the pad: peak thrust 14.09 N < weight 49.26 N",
+        ),
+        (
+            format!("{ALPHA}[simulation]\nmax_time_s = 2\n"),
+            "had not ended after 2 s",
+        ),
+        (
+            ALPHA.replace("name = \"C6-5\"", "file = \"missing.eng\""),
+            "missing.eng: no such file",
+        ),
+    ] {
+        let path = rocket(&sandbox, &body);
+        let run = sandbox.run(&["sim", &path]);
+        assert_eq!(run.code, Some(1), "{expected}: {}", run.stdout);
+        assert!(
+            run.stderr.contains(expected),
+            "expected {expected:?} in\n{}",
+            run.stderr
+        );
+    }
+}
+
+#[test]
+fn chute_sizes_a_canopy_by_the_formula() {
+    let sandbox = Sandbox::new();
+    let json = sandbox.json(&["chute", "--mass", "1.5", "--speed", "5", "--format", "json"]);
+    // d = sqrt(8 m g / (π ρ C_D v²)) with sea-level 1.225 kg/m³ and the default C_D 0.8.
+    let expected = (8.0 * 1.5 * 9.80665 / (std::f64::consts::PI * 1.225 * 0.8 * 25.0)).sqrt();
+    assert!((number(&json, "diameter_m") - expected).abs() < 1e-5 * expected);
+    assert!((number(&json, "air_density_kgpm3") - 1.225).abs() < 1e-4);
+    let diameter = number(&json, "diameter_m").to_string();
+    let back = sandbox.json(&[
+        "chute",
+        "--mass",
+        "1.5",
+        "--diameter",
+        &diameter,
+        "--format",
+        "json",
+    ]);
+    assert!((number(&back, "descent_speed_mps") - 5.0).abs() < 1e-9);
+    // Thinner air at 1,500 m needs a bigger canopy: ρ 1.0581 kg/m³ (US 1976).
+    let high = sandbox.json(&[
+        "chute",
+        "--mass",
+        "1.5",
+        "--speed",
+        "5",
+        "--altitude",
+        "1500",
+        "--format",
+        "json",
+    ]);
+    assert!((number(&high, "air_density_kgpm3") - 1.0581).abs() < 1e-4);
+    assert!(
+        (number(&high, "diameter_m") / expected
+            - (1.225f64 / number(&high, "air_density_kgpm3")).sqrt())
+        .abs()
+            < 1e-3
+    );
+    assert_eq!(
+        sandbox
+            .run(&["chute", "--mass", "1", "--speed", "5", "--diameter", "1"])
+            .code,
+        Some(1)
+    );
+    assert_eq!(
+        sandbox.run(&["chute", "--mass", "-1", "--speed", "5"]).code,
+        Some(1)
+    );
+}
