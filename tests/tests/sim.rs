@@ -286,7 +286,7 @@ fn chute_sizes_a_canopy_by_the_formula() {
         Some(1)
     );
     assert_eq!(
-        sandbox.run(&["chute", "--mass", "-1", "--speed", "5"]).code,
+        sandbox.run(&["chute", "--mass=-1", "--speed", "5"]).code,
         Some(1)
     );
 }
