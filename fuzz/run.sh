@@ -15,7 +15,7 @@ work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 shared=../../shared/corpus
 status=0
-for target in eng rse csv round_trip; do
+for target in eng rse csv round_trip rocket; do
   seeds=()
   [[ -d "seeds/$target" ]] && seeds+=("seeds/$target")
   case "$target" in
@@ -23,6 +23,7 @@ for target in eng rse csv round_trip; do
     rse) extra=(../motors "$shared/rse"); dict=(-dict=dict/rse.dict) ;;
     round_trip) extra=(../motors "$shared/eng" "$shared/rse"); dict=(-dict=dict/eng.dict) ;;
     csv) extra=(); dict=() ;;
+    rocket) extra=(../examples); dict=(-dict=dict/rocket.dict) ;;
   esac
   for dir in "${extra[@]}"; do [[ -d "$dir" ]] && seeds+=("$dir"); done
   mkdir -p "$work/$target"

@@ -158,24 +158,7 @@ pub fn prepare(rocket_file: &Path, options: &SimOptions<'_>) -> Result<Prepared>
         model,
         delay_s,
     };
-    let vehicle = Vehicle {
-        dry_mass_kg: spec.dry_mass_kg,
-        reference_area_m2: std::f64::consts::PI * spec.diameter_m * spec.diameter_m / 4.0,
-        drag: spec.drag.clone(),
-        recovery: spec.recovery.clone(),
-    };
-    let environment = Environment {
-        body: spec.body,
-        gravity: spec.gravity,
-        atmosphere: spec.atmosphere,
-        site_altitude_m: spec.site_altitude_m,
-        wind_mps: spec.wind_mps,
-        wind_from_deg: spec.wind_from_deg,
-    };
-    let launch = Launch {
-        rail_length_m: spec.rail_length_m,
-        heading_deg: spec.heading_deg,
-    };
+    let (vehicle, environment, launch) = (spec.vehicle(), spec.environment(), spec.launch());
     let method = match options.integrator {
         Some(name) => name.parse::<Method>().map_err(|e| anyhow!(e))?,
         None => spec.method,
@@ -184,10 +167,7 @@ pub fn prepare(rocket_file: &Path, options: &SimOptions<'_>) -> Result<Prepared>
         method,
         dt_s: options.dt_s.unwrap_or(spec.dt_s),
         rtol: options.rtol.unwrap_or(spec.rtol),
-        atol: spec.atol,
-        stop: spec.stop,
-        max_time_s: spec.max_time_s,
-        record: false,
+        ..spec.settings()
     };
     Ok(Prepared {
         spec,

@@ -352,6 +352,10 @@ fn collapse_equal_times(points: Vec<RawPoint>, warnings: &mut Vec<Warning>) -> V
                 ),
             ));
             kept.pop();
+            // Back to the run's first value: no step at all, one point.
+            if kept[run_start].point.thrust_n == raw.point.thrust_n {
+                continue;
+            }
         } else {
             warnings.push(Warning::new(
                 WarningKind::StepInCurve,
@@ -535,6 +539,23 @@ mod tests {
         let curve = raw(&[(0.0, 0.0), (0.0, 1.0), (0.0, 2.0), (1.0, 0.0)]);
         let points = normalise_curve(curve, "X1", Some(Span::new(1, 1)), &mut warnings).unwrap();
         assert_eq!(times_thrusts(&points), [(0.0, 0.0), (0.0, 2.0), (1.0, 0.0)]);
+    }
+
+    #[test]
+    fn a_run_that_returns_to_its_first_value_is_one_point() {
+        let mut warnings = Vec::new();
+        let curve = raw(&[
+            (0.0, 0.0),
+            (0.8, 648.0),
+            (0.8, 610.0),
+            (0.8, 648.0),
+            (1.0, 0.0),
+        ]);
+        let points = normalise_curve(curve, "X1", Some(Span::new(1, 1)), &mut warnings).unwrap();
+        assert_eq!(
+            times_thrusts(&points),
+            [(0.0, 0.0), (0.8, 648.0), (1.0, 0.0)]
+        );
     }
 
     #[test]

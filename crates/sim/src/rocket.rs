@@ -601,6 +601,51 @@ pub fn read_rocket_file(text: &str) -> Result<RocketSpec, RocketFileError> {
     })
 }
 
+impl RocketSpec {
+    /// The airframe and recovery of this file.
+    pub fn vehicle(&self) -> crate::vehicle::Vehicle {
+        crate::vehicle::Vehicle {
+            dry_mass_kg: self.dry_mass_kg,
+            reference_area_m2: std::f64::consts::PI * self.diameter_m * self.diameter_m / 4.0,
+            drag: self.drag.clone(),
+            recovery: self.recovery.clone(),
+        }
+    }
+
+    /// Body, atmosphere, gravity, site and wind of this file.
+    pub fn environment(&self) -> crate::flight::Environment {
+        crate::flight::Environment {
+            body: self.body,
+            gravity: self.gravity,
+            atmosphere: self.atmosphere,
+            site_altitude_m: self.site_altitude_m,
+            wind_mps: self.wind_mps,
+            wind_from_deg: self.wind_from_deg,
+        }
+    }
+
+    /// The launch rail of this file.
+    pub fn launch(&self) -> crate::flight::Launch {
+        crate::flight::Launch {
+            rail_length_m: self.rail_length_m,
+            heading_deg: self.heading_deg,
+        }
+    }
+
+    /// The integration settings of this file (no recording).
+    pub fn settings(&self) -> crate::flight::Settings {
+        crate::flight::Settings {
+            method: self.method,
+            dt_s: self.dt_s,
+            rtol: self.rtol,
+            atol: self.atol,
+            stop: self.stop,
+            max_time_s: self.max_time_s,
+            record: false,
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -1,0 +1,46 @@
+//! Inputs the fuzzers found, kept as plain regression tests: each must read (or fail with a
+//! position) and round-trip through both writers to the same motors.
+
+use thrust_parser::{
+    Motor, SourceFormat, eng_token, motor_difference, read_eng, read_motors, read_rse, write_eng,
+    write_rse,
+};
+
+fn round_trips(bytes: &[u8]) {
+    let Ok(motors) =
+        read_motors(bytes, SourceFormat::Eng).or_else(|_| read_motors(bytes, SourceFormat::Rse))
+    else {
+        return;
+    };
+    let motors: Vec<Motor> = motors.into_iter().map(|m| m.value).collect();
+    let eng = read_eng(&write_eng(&motors).text).unwrap();
+    let rse = read_rse(&write_rse(&motors).text).unwrap();
+    for ((motor, from_eng), from_rse) in motors.iter().zip(&eng).zip(&rse) {
+        let mut as_eng = motor.clone();
+        as_eng.designation = eng_token(&motor.designation);
+        as_eng.manufacturer = eng_token(&motor.manufacturer);
+        assert_eq!(motor_difference(&as_eng, &from_eng.value, 1e-6), None);
+        assert_eq!(motor_difference(motor, &from_rse.value, 1e-6), None);
+    }
+}
+
+#[test]
+fn every_committed_fuzz_finding() {
+    let folder = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/fuzz_regressions");
+    let mut count = 0;
+    for entry in std::fs::read_dir(folder).unwrap() {
+        round_trips(&std::fs::read(entry.unwrap().path()).unwrap());
+        count += 1;
+    }
+    assert!(count >= 1);
+}
+
+/// round_trip fuzzer: a run of equal times 648, 610, 648 was kept as two equal points, which
+/// the reader then dropped as a duplicate on the way back.
+#[test]
+fn step_that_returns_to_its_first_value() {
+    let bytes = include_bytes!("fuzz_regressions/round_trip_step_back_to_first.eng");
+    round_trips(bytes);
+    let motor = &read_motors(bytes, SourceFormat::Eng).unwrap()[0].value;
+    assert_eq!(motor.points.iter().filter(|p| p.time_s == 0.8).count(), 1);
+}

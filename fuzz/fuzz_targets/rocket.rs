@@ -1,0 +1,11 @@
+//! Any bytes read as a rocket file (TOML): never a panic; an error always has a position.
+#![no_main]
+
+use libfuzzer_sys::fuzz_target;
+
+fuzz_target!(|data: &[u8]| {
+    let text = String::from_utf8_lossy(data);
+    if let Err(error) = thrust_sim::read_rocket_file(&text) {
+        assert!(error.line >= 1 && error.column >= 1, "{error}");
+    }
+});
