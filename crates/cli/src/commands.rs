@@ -158,6 +158,48 @@ pub fn info(
     Ok(all_good)
 }
 
+fn file_report(origin: &str, problems: &[Problem]) -> Value {
+    let problems: Vec<Value> = problems
+        .iter()
+        .map(|p| {
+            json!({
+                "severity": p.severity,
+                "line": p.span.map(|s| s.line),
+                "column": p.span.map(|s| s.column),
+                "message": p.message,
+                "hint": p.hint,
+            })
+        })
+        .collect();
+    json!({"file": origin, "problems": problems})
+}
+
+/// A rocket file's problems: its first error, with position.
+fn lint_rocket_file(path: &Path, origin: &str) -> Vec<Problem> {
+    let text = match std::fs::read(path) {
+        Ok(bytes) => String::from_utf8_lossy(&bytes).into_owned(),
+        Err(error) => {
+            return vec![Problem {
+                severity: "error",
+                origin: origin.into(),
+                span: None,
+                message: format!("cannot read: {error}"),
+                hint: None,
+            }];
+        }
+    };
+    match thrust_sim::read_rocket_file(&text) {
+        Ok(_) => Vec::new(),
+        Err(error) => vec![Problem {
+            severity: "error",
+            origin: origin.into(),
+            span: Some(thrust_parser::Span::new(error.line, error.column)),
+            message: error.message,
+            hint: Some("the rocket-file keys, units and defaults are listed in the README".into()),
+        }],
+    }
+}
+
 /// One problem found by `lint`.
 struct Problem {
     severity: &'static str,
@@ -179,6 +221,11 @@ pub fn lint(
     for path in files {
         let origin = path.display().to_string();
         let start = problems.len();
+        if origin.to_ascii_lowercase().ends_with(".toml") {
+            problems.extend(lint_rocket_file(path, &origin));
+            reports.push(file_report(&origin, &problems[start..]));
+            continue;
+        }
         let loaded = if is_csv(&origin) {
             read_csv_file(path, flags)
         } else {
@@ -226,17 +273,7 @@ pub fn lint(
                 });
             }
         }
-        let file_problems = &problems[start..];
-        reports.push(json!({
-            "file": origin,
-            "problems": file_problems.iter().map(|p| json!({
-                "severity": p.severity,
-                "line": p.span.map(|s| s.line),
-                "column": p.span.map(|s| s.column),
-                "message": p.message,
-                "hint": p.hint,
-            })).collect::<Vec<_>>(),
-        }));
+        reports.push(file_report(&origin, &problems[start..]));
     }
     for problem in &problems {
         if problem.severity == "error" {

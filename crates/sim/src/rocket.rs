@@ -289,7 +289,9 @@ pub fn read_rocket_file(text: &str) -> Result<RocketSpec, RocketFileError> {
             .message()
             .trim()
             .replace("unknown field", "unknown key")
-            .replace("missing field", "missing key");
+            .replace("missing field", "missing key")
+            .replace("expected f64", "expected a number")
+            .replace("expected i64", "expected a whole number");
         RocketFileError {
             line,
             column,
