@@ -288,7 +288,7 @@ pub fn write_eng(motors: &[Motor]) -> Written {
     let mut written = Written::default();
     for motor in motors {
         let name = &motor.designation;
-        for line in motor.comments.lines() {
+        for line in motor.comments.split(['\r', '\n']) {
             written.text.push(';');
             written.text.push_str(line);
             written.text.push('\n');

@@ -44,3 +44,12 @@ fn step_that_returns_to_its_first_value() {
     let motor = &read_motors(bytes, SourceFormat::Eng).unwrap()[0].value;
     assert_eq!(motor.points.iter().filter(|p| p.time_s == 0.8).count(), 1);
 }
+
+/// round_trip fuzzer: a lone CR inside an .rse comment became a line break in the written
+/// .eng comment, leaving text outside the `;`.
+#[test]
+fn carriage_return_inside_a_comment() {
+    round_trips(include_bytes!(
+        "fuzz_regressions/round_trip_cr_in_comment.rse"
+    ));
+}
