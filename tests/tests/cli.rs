@@ -364,3 +364,51 @@ fn import_of_a_csv_curve_takes_metadata_from_flags_and_stores_eng() {
     assert_eq!(json[0]["delays_s"], serde_json::json!([4.0, 7.0]));
     assert!((number(&json[0], "diameter_mm") - 29.0).abs() < 1e-9);
 }
+
+#[test]
+fn import_into_a_folder_it_cannot_write_fails_cleanly_and_keeps_earlier_imports() {
+    use std::os::unix::fs::PermissionsExt;
+    let sandbox = Sandbox::new();
+    let library = sandbox.library();
+    std::fs::create_dir_all(&library).unwrap();
+    let a8 = corpus("eng/Estes_A8.eng");
+    assert_eq!(sandbox.run(&["import", &a8]).code, Some(0));
+    std::fs::set_permissions(&library, std::fs::Permissions::from_mode(0o555)).unwrap();
+    let writable = std::fs::File::create(library.join("probe")).is_ok();
+    let _ = std::fs::remove_file(library.join("probe"));
+    if writable {
+        // Root ignores permission bits: make the target unusable another way, a file where
+        // the library folder should be.
+        std::fs::set_permissions(&library, std::fs::Permissions::from_mode(0o755)).unwrap();
+    }
+    let blocked = if writable {
+        sandbox.write("not-a-folder", "x")
+    } else {
+        library.clone()
+    };
+    let target = if writable {
+        blocked.join("inner")
+    } else {
+        library.clone()
+    };
+    let run = sandbox.run(&[
+        "import",
+        "--library",
+        target.to_str().unwrap(),
+        &corpus("rse/Estes_B6.rse"),
+        &corpus("eng/Estes_C6_1.eng"),
+    ]);
+    assert_eq!(run.code, Some(1), "{}", run.stderr);
+    assert!(
+        run.stderr.contains("cannot create") || run.stderr.contains("cannot"),
+        "{}",
+        run.stderr
+    );
+    std::fs::set_permissions(&library, std::fs::Permissions::from_mode(0o755)).unwrap();
+    // The earlier import is intact, nothing half-written is left.
+    assert_eq!(files_in(&library), ["Estes_A8.eng"]);
+    assert_eq!(
+        std::fs::read(library.join("Estes_A8.eng")).unwrap(),
+        std::fs::read(&a8).unwrap()
+    );
+}

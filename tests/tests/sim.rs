@@ -290,3 +290,27 @@ fn chute_sizes_a_canopy_by_the_formula() {
         Some(1)
     );
 }
+
+#[test]
+fn a_plugged_motor_cannot_fire_an_ejection_parachute() {
+    let sandbox = Sandbox::new();
+    sandbox.write(
+        "plugged.eng",
+        "K1000T-P 54 400 P 0.9 1.5 Test\n0.1 1100\n2.0 900\n2.1 0\n",
+    );
+    let body = "[rocket]\ndry_mass_kg = 5\ndiameter_m = 0.1\ncd = 0.5\n[motor]\nfile = \"plugged.eng\"\n[[recovery]]\ncd = 0.8\ndiameter_m = 1.0\n";
+    let path = sandbox.write("rocket.toml", body);
+    let run = sandbox.run(&["sim", path.to_str().unwrap()]);
+    assert_eq!(run.code, Some(1));
+    assert!(
+        run.stderr
+            .contains("plugged (no ejection charge) but a recovery device deploys at ejection"),
+        "{}",
+        run.stderr
+    );
+    // At apogee instead, it flies.
+    let path = sandbox.write("rocket.toml", &format!("{body}deploy = \"apogee\"\n"));
+    let flight = sandbox.json(&["sim", path.to_str().unwrap(), "--format", "json"]);
+    assert!(flight["ejection_time_s"].is_null());
+    assert_eq!(flight["inputs"]["delay_from"], "no device deploys at ejection");
+}
