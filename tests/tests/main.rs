@@ -8,6 +8,8 @@ mod bad_inputs;
 // info, lint, convert, import: exit codes, JSON, no overwrite.
 mod cli;
 // curve: sampled models, mass, fit report, plot.
+// compare and motors: every format.
+mod compare;
 mod curve;
 // sim and chute: the flight contract, CSV, bad rocket files.
 mod sim;

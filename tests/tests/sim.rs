@@ -312,5 +312,8 @@ fn a_plugged_motor_cannot_fire_an_ejection_parachute() {
     let path = sandbox.write("rocket.toml", &format!("{body}deploy = \"apogee\"\n"));
     let flight = sandbox.json(&["sim", path.to_str().unwrap(), "--format", "json"]);
     assert!(flight["ejection_time_s"].is_null());
-    assert_eq!(flight["inputs"]["delay_from"], "no device deploys at ejection");
+    assert_eq!(
+        flight["inputs"]["delay_from"],
+        "no device deploys at ejection"
+    );
 }

@@ -571,3 +571,29 @@ pub fn curve(args: &crate::CurveArgs) -> Result<bool> {
     )?;
     Ok(file.errors.is_empty())
 }
+
+pub fn compare(
+    arguments: &[String],
+    library: Option<&Path>,
+    _model: &str,
+    out: &crate::compare::CompareOutput<'_>,
+) -> Result<bool> {
+    let library = library_dir_if_any(library);
+    let mut all_good = true;
+    let mut motors = Vec::new();
+    for argument in arguments {
+        match load(argument, &CurveFlags::default(), library.as_deref()) {
+            Ok(file) => {
+                all_good &= file.errors.is_empty();
+                report_errors(&file.errors);
+                motors.extend(file.motors);
+            }
+            Err(error) => {
+                all_good = false;
+                eprintln!("{error:#}");
+            }
+        }
+    }
+    crate::compare::compare(&motors, out)?;
+    Ok(all_good)
+}

@@ -4,6 +4,7 @@
 //! resolve, a refused overwrite), 2 usage errors (from clap).
 
 mod commands;
+mod compare;
 mod curve;
 mod library;
 mod output;
@@ -39,10 +40,56 @@ enum Command {
     Import(ImportArgs),
     /// Sample a thrust model (linear, spline, quartic) with its mass; report the fit.
     Curve(CurveArgs),
+    /// Compare motors: a table (text, Markdown, CSV, JSON, HTML) and overlaid curves.
+    Compare(CompareArgs),
+    /// List and search the motor library (bundled and user).
+    Motors(MotorsArgs),
     /// Fly a rocket file.
     Sim(SimArgs),
     /// Parachute diameter for a descent speed (or the speed under a diameter).
     Chute(ChuteArgs),
+}
+
+#[derive(Args)]
+struct CompareArgs {
+    /// Motor files or library names, mixed; a multi-motor file gives all its motors.
+    #[arg(required = true)]
+    motors: Vec<String>,
+    #[arg(long, value_enum, default_value = "text")]
+    format: compare::ReportFormat,
+    /// Draw the thrust curves overlaid to this SVG file.
+    #[arg(long)]
+    plot: Option<PathBuf>,
+    /// Thrust model for the curves.
+    #[arg(long, default_value = "linear", value_parser = ["linear", "spline", "quartic"])]
+    model: String,
+    /// Write the report to this file instead of standard output.
+    #[arg(short, long)]
+    output: Option<PathBuf>,
+    /// Replace existing different output files.
+    #[arg(long)]
+    force: bool,
+    /// User library folder for names.
+    #[arg(long)]
+    library: Option<PathBuf>,
+}
+
+#[derive(Args)]
+struct MotorsArgs {
+    /// Impulse class (computed): a letter (C) or a range (C..G).
+    #[arg(long)]
+    class: Option<String>,
+    /// Casing diameter, mm (within 0.5 mm).
+    #[arg(long)]
+    diameter: Option<f64>,
+    /// Manufacturer (aliases such as AT, CTI work).
+    #[arg(long)]
+    manufacturer: Option<String>,
+    #[arg(long, value_enum, default_value = "text")]
+    format: compare::ReportFormat,
+    /// User library folder.
+    #[arg(long)]
+    library: Option<PathBuf>,
 }
 
 #[derive(Args)]
@@ -323,6 +370,29 @@ fn main() -> ExitCode {
                 force: args.force,
             };
             sim::sim(&args.rocket, &options, &outputs)
+        }
+        Command::Compare(args) => commands::compare(
+            &args.motors,
+            args.library.as_deref(),
+            &args.model,
+            &compare::CompareOutput {
+                format: args.format,
+                kind: thrust_interp::ModelKind::from_name(&args.model, 4)
+                    .unwrap_or(thrust_interp::ModelKind::Linear),
+                plot: args.plot.as_deref(),
+                output: args.output.as_deref(),
+                force: args.force,
+            },
+        ),
+        Command::Motors(args) => {
+            let library = library::user_library_dir(args.library.as_deref()).ok();
+            compare::motors(
+                args.class.as_deref(),
+                args.diameter,
+                args.manufacturer.as_deref(),
+                args.format,
+                library.as_deref(),
+            )
         }
         Command::Chute(args) => sim::chute(
             args.mass,

@@ -16,6 +16,10 @@
 
 use plotters::prelude::*;
 
+mod table;
+
+pub use table::{MotorRow, html_page, table_csv, table_markdown, table_text};
+
 /// Why a report could not be made.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum ReportError {
@@ -89,7 +93,11 @@ pub fn plot_curves(
         .flat_map(|s| s.points.iter().map(|p| finite(p.1)))
         .fold(0.0, f64::max);
     let x_max = if x_max > 0.0 { x_max * 1.05 } else { 1.0 };
-    let y_max = if y_max > 0.0 { y_max * 1.1 } else { 1.0 };
+    let y_max = if y_max > 0.0 {
+        y_max * (1.1 + 0.03 * spans.len() as f64)
+    } else {
+        1.0
+    };
     let mut svg = String::new();
     {
         let root = SVGBackend::with_string(&mut svg, (900, 500)).into_drawing_area();
@@ -107,11 +115,14 @@ pub fn plot_curves(
             .y_desc(y_label)
             .draw()
             .map_err(plot_error)?;
+        // A span is a bar along the top in its series' colour: shading the whole height
+        // would hide the curves where windows overlap.
         for (index, span) in spans.iter().enumerate() {
-            let colour = COLOURS[index % COLOURS.len()].mix(0.12);
+            let colour = COLOURS[index % COLOURS.len()].mix(0.7);
+            let top = y_max * (0.985 - 0.03 * index as f64);
             chart
                 .draw_series(std::iter::once(Rectangle::new(
-                    [(span.from, 0.0), (span.to, y_max)],
+                    [(span.from, top - 0.015 * y_max), (span.to, top)],
                     colour.filled(),
                 )))
                 .map_err(plot_error)?
@@ -137,7 +148,7 @@ pub fn plot_curves(
         }
         chart
             .configure_series_labels()
-            .position(SeriesLabelPosition::UpperRight)
+            .position(SeriesLabelPosition::MiddleRight)
             .background_style(WHITE.mix(0.85))
             .border_style(BLACK)
             .draw()
