@@ -304,6 +304,22 @@ impl Simulator<'_> {
         [v, s.acceleration_mps2]
     }
 
+    /// Acceleration and dq/dt (q = ½ρv²) at a state, for the speed and q maxima.
+    fn peak_values(&self, t: f64, y: &[f64; 2], step: (f64, f64)) -> (f64, f64) {
+        let acceleration = self.derivative(t, y, step.0, step.1)[1];
+        let density = |h: f64| {
+            self.environment
+                .atmosphere
+                .air(self.environment.site_altitude_m + h)
+                .density_kgpm3
+        };
+        let slope = density(y[0] + 0.5) - density(y[0] - 0.5);
+        (
+            acceleration,
+            0.5 * slope * y[1].powi(3) + density(y[0]) * y[1] * acceleration,
+        )
+    }
+
     fn crossing_value(
         &self,
         crossing: Crossing,
@@ -315,18 +331,8 @@ impl Simulator<'_> {
         match crossing {
             Crossing::RailExit => y[0] - rail_length_m,
             Crossing::Apogee => y[1],
-            Crossing::SpeedPeak => self.derivative(t, y, step.0, step.1)[1],
-            Crossing::QPeak => {
-                let acceleration = self.derivative(t, y, step.0, step.1)[1];
-                let density = |h: f64| {
-                    self.environment
-                        .atmosphere
-                        .air(self.environment.site_altitude_m + h)
-                        .density_kgpm3
-                };
-                let slope = density(y[0] + 0.5) - density(y[0] - 0.5);
-                0.5 * slope * y[1].powi(3) + density(y[0]) * y[1] * acceleration
-            }
+            Crossing::SpeedPeak => self.peak_values(t, y, step).0,
+            Crossing::QPeak => self.peak_values(t, y, step).1,
             Crossing::Deploy(i) => match self.vehicle.recovery[i].deploy {
                 Deploy::Altitude(height) => y[0] - height,
                 _ => 1.0,
@@ -557,11 +563,28 @@ pub fn fly(
             }
         });
         let mut earliest: Option<(Crossing, f64)> = None;
+        let bounds = (step_start, step_end);
+        // The two maxima share one evaluation at each end of the step.
+        let climbing = apogee.is_none() && y[1] > 0.0;
+        let peaks_before = if climbing {
+            sim.peak_values(t, &y, bounds)
+        } else {
+            (0.0, 0.0)
+        };
+        let peaks_after = if climbing {
+            sim.peak_values(step_end, &y_new, bounds)
+        } else {
+            (0.0, 0.0)
+        };
         for crossing in watched {
-            let bounds = (step_start, step_end);
-            let before = sim.crossing_value(crossing, t, &y, launch.rail_length_m, bounds);
-            let after =
-                sim.crossing_value(crossing, step_end, &y_new, launch.rail_length_m, bounds);
+            let (before, after) = match crossing {
+                Crossing::SpeedPeak => (peaks_before.0, peaks_after.0),
+                Crossing::QPeak => (peaks_before.1, peaks_after.1),
+                _ => (
+                    sim.crossing_value(crossing, t, &y, launch.rail_length_m, bounds),
+                    sim.crossing_value(crossing, step_end, &y_new, launch.rail_length_m, bounds),
+                ),
+            };
             let crossed = match crossing {
                 Crossing::RailExit => before < 0.0 && after >= 0.0,
                 Crossing::Apogee => before > 0.0 && after <= 0.0,
