@@ -412,3 +412,21 @@ fn import_into_a_folder_it_cannot_write_fails_cleanly_and_keeps_earlier_imports(
         std::fs::read(&a8).unwrap()
     );
 }
+
+#[test]
+fn written_files_are_readable_by_others_like_any_new_file() {
+    use std::os::unix::fs::PermissionsExt;
+    let sandbox = Sandbox::new();
+    assert_eq!(
+        sandbox
+            .run(&["convert", "C6", "--to", "rse", "-o", "c6.rse"])
+            .code,
+        Some(0)
+    );
+    let mode = std::fs::metadata(sandbox.path("c6.rse"))
+        .unwrap()
+        .permissions()
+        .mode()
+        & 0o777;
+    assert_eq!(mode, 0o644);
+}

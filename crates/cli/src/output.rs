@@ -45,6 +45,19 @@ pub fn write_atomically(target: &Path, bytes: &[u8], force: bool) -> Result<Outc
     temporary
         .write_all(bytes)
         .with_context(|| format!("{}: cannot write", folder.display()))?;
+    // A temporary file is private (0600); the result gets the replaced file's permissions,
+    // or the usual 0644 for a new one.
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::PermissionsExt;
+        let mode = std::fs::metadata(target)
+            .map(|m| m.permissions().mode())
+            .unwrap_or(0o644);
+        temporary
+            .as_file()
+            .set_permissions(std::fs::Permissions::from_mode(mode))
+            .with_context(|| format!("{}: cannot set permissions", folder.display()))?;
+    }
     temporary
         .as_file()
         .sync_all()

@@ -215,7 +215,7 @@ pub fn html_page(title: &str, rows: &[MotorRow], svg: &str) -> String {
         "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\"/>\n<title>{0}</title>\n<style>\n\
          body {{ font-family: sans-serif; margin: 2em; }}\n\
          table {{ border-collapse: collapse; margin-bottom: 2em; }}\n\
-         th, td {{ border: 1px solid #ccc; padding: 4px 8px; text-align: right; }}\n\
+         th, td {{ border: 1px solid #ccc; padding: 4px 8px; text-align: right; white-space: nowrap; }}\n\
          th {{ background: #f0f0f0; }}\n\
          td:first-child, th:first-child {{ text-align: left; }}\n\
          </style>\n</head>\n<body>\n<h1>{0}</h1>\n<table>\n<thead><tr>",
