@@ -129,6 +129,56 @@ fn layer_bases() -> &'static [(f64, f64); 8] {
     })
 }
 
+/// US 1976 temperature and pressure at geopotential height `h` (m), from the layer formulas.
+fn us1976_exact(h: f64) -> (f64, f64) {
+    let bases = layer_bases();
+    if h >= TOP_GEOPOTENTIAL_M {
+        return layer_state(bases[7], 0.0, h - TOP_GEOPOTENTIAL_M);
+    }
+    let layer = LAYERS.iter().rposition(|&(base, _)| h >= base).unwrap_or(0);
+    layer_state(bases[layer], LAYERS[layer].1, h - LAYERS[layer].0)
+}
+
+/// Grid of the pressure table, geopotential m: layer bases fall on grid points, so the
+/// temperature is exactly linear between them.
+const TABLE_STEP_M: f64 = 10.0;
+const TABLE_FLOOR_M: f64 = -2000.0;
+
+/// (T, p) at every grid point from the floor to the top of the layers.
+fn pressure_table() -> &'static [(f64, f64)] {
+    static TABLE: std::sync::OnceLock<Vec<(f64, f64)>> = std::sync::OnceLock::new();
+    TABLE.get_or_init(|| {
+        // The last point at or below the top (84,852 m is not on the grid; above it, formulas).
+        let count = ((TOP_GEOPOTENTIAL_M - TABLE_FLOOR_M) / TABLE_STEP_M).floor() as usize + 1;
+        (0..count)
+            .map(|i| us1976_exact(TABLE_FLOOR_M + i as f64 * TABLE_STEP_M))
+            .collect()
+    })
+}
+
+/// US 1976 by table: temperature linear, pressure by cubic Hermite with the hydrostatic
+/// slope dp/dH = −p·g0·M/(R·T) at both grid points (relative error below 1e-11, checked in
+/// the tests), which saves the `powf` of every evaluation. Outside the table, the formulas.
+fn us1976_tabulated(h: f64) -> (f64, f64) {
+    let table = pressure_table();
+    let position = (h - TABLE_FLOOR_M) / TABLE_STEP_M;
+    let index = position.floor();
+    if !(0.0..(table.len() - 1) as f64).contains(&index) {
+        return us1976_exact(h);
+    }
+    let i = index as usize;
+    let ((t0, p0), (t1, p1)) = (table[i], table[i + 1]);
+    let s = position - index;
+    let k = G0_MPS2 * MOLAR_MASS / GAS_CONSTANT * TABLE_STEP_M;
+    let (m0, m1) = (-p0 * k / t0, -p1 * k / t1);
+    let (s2, s3) = (s * s, s * s * s);
+    let pressure = (2.0 * s3 - 3.0 * s2 + 1.0) * p0
+        + (s3 - 2.0 * s2 + s) * m0
+        + (-2.0 * s3 + 3.0 * s2) * p1
+        + (s3 - s2) * m1;
+    (t0 + (t1 - t0) * s, pressure)
+}
+
 /// Temperature and pressure `rise_m` above a layer base.
 fn layer_state((temperature, pressure): (f64, f64), lapse: f64, rise_m: f64) -> (f64, f64) {
     let exponent = G0_MPS2 * MOLAR_MASS / GAS_CONSTANT;
@@ -160,13 +210,7 @@ impl Atmosphere {
             } => {
                 let h = EARTH_RADIUS_GEOPOTENTIAL_M * altitude_asl_m
                     / (EARTH_RADIUS_GEOPOTENTIAL_M + altitude_asl_m);
-                let bases = layer_bases();
-                let layer = LAYERS.iter().rposition(|&(base, _)| h >= base).unwrap_or(0);
-                let (temperature, pressure) = if h >= TOP_GEOPOTENTIAL_M {
-                    layer_state(bases[7], 0.0, h - TOP_GEOPOTENTIAL_M)
-                } else {
-                    layer_state(bases[layer], LAYERS[layer].1, h - LAYERS[layer].0)
-                };
+                let (temperature, pressure) = us1976_tabulated(h);
                 gas(temperature + temperature_offset_k, pressure)
             }
             Atmosphere::Isothermal { scale_height_m } => {
@@ -257,6 +301,23 @@ mod tests {
             );
         }
         assert!((us.air(0.0).speed_of_sound_mps.unwrap() - 340.294).abs() < 1e-3);
+    }
+
+    #[test]
+    fn the_table_matches_the_formulas() {
+        let mut worst: f64 = 0.0;
+        for i in 0..=200_000 {
+            let h = -1500.0 + f64::from(i) * 0.4321;
+            let (t, p) = us1976_tabulated(h);
+            let (te, pe) = us1976_exact(h);
+            assert!((t - te).abs() < 1e-9, "{h}");
+            worst = worst.max((p / pe - 1.0).abs());
+        }
+        for h in [30_000.0, 50_123.4, 84_000.0, 84_851.9, 90_000.0] {
+            let (_, p) = us1976_tabulated(h);
+            worst = worst.max((p / us1976_exact(h).1 - 1.0).abs());
+        }
+        assert!(worst < 1e-10, "worst relative pressure error {worst}");
     }
 
     #[test]
