@@ -3,7 +3,7 @@
 use crate::library::LoadedMotor;
 use serde_json::{Value, json};
 use thrust_interp::{MotorStatistics, designation_warning};
-use thrust_parser::{Motor, SelectedDelay, SourceFormat, Warning};
+use thrust_parser::{Motor, SelectedDelay, Warning};
 
 /// Units for human-readable output.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
@@ -42,43 +42,18 @@ impl<'a> Summary<'a> {
 
     /// The stable JSON object (SI units, units in every field name).
     pub fn to_json(&self) -> Value {
-        let motor = self.motor();
-        let s = &self.stats;
         let selected_delay = match self.loaded.delay {
             Some(SelectedDelay::Seconds(seconds)) => json!(seconds),
             Some(SelectedDelay::Plugged) => json!("plugged"),
             None => Value::Null,
         };
-        json!({
-            "designation": motor.designation,
-            "common_name": motor.common_name,
-            "manufacturer": motor.manufacturer,
-            "source": self.loaded.origin,
-            "source_format": format_name(motor.source_format),
-            "motor_type": motor.motor_type.as_str(),
-            "diameter_mm": motor.diameter_m * 1000.0,
-            "length_mm": motor.length_m * 1000.0,
-            "delays_s": motor.delays.seconds,
-            "plugged": motor.delays.plugged,
-            "selected_delay_s": selected_delay,
-            "propellant_mass_kg": motor.propellant_mass_kg,
-            "total_mass_kg": motor.total_mass_kg,
-            "burnout_mass_kg": motor.burnout_mass_kg(),
-            "total_impulse_ns": s.total_impulse_ns,
-            "average_thrust_n": s.average_thrust_n,
-            "peak_thrust_n": s.peak_thrust_n,
-            "peak_time_s": s.peak_time_s,
-            "burn_time_s": s.burn_time_s,
-            "burn_start_s": s.burn_start_s,
-            "burn_stop_s": s.burn_stop_s,
-            "burn_end_s": motor.burn_end_s(),
-            "impulse_class": s.impulse_class.to_string(),
-            "class_percent": s.class_percent,
-            "isp_s": s.isp_s,
-            "comments": motor.comments,
-            "points": motor.points.iter().map(|p| [p.time_s, p.thrust_n]).collect::<Vec<_>>(),
-            "warnings": self.warnings.iter().map(ToString::to_string).collect::<Vec<_>>(),
-        })
+        thrust_report::motor_json(
+            self.motor(),
+            &self.stats,
+            &self.warnings,
+            &self.loaded.origin,
+            selected_delay,
+        )
     }
 
     /// A few aligned lines for a terminal.
@@ -156,10 +131,6 @@ impl<'a> Summary<'a> {
         }
         text
     }
-}
-
-pub fn format_name(format: SourceFormat) -> &'static str {
-    format.extension()
 }
 
 /// `file:line:col: message`, or `file: message` without a position.

@@ -16,7 +16,10 @@
 
 use plotters::prelude::*;
 
+mod json;
 mod table;
+
+pub use json::motor_json;
 
 pub use table::{MotorRow, html_page, table_csv, table_markdown, table_text};
 
