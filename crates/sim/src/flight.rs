@@ -359,34 +359,33 @@ fn liftoff_time(
     if excess(0.0) > 0.0 {
         return Ok(0.0);
     }
-    // Scan finely (the spline and polynomial are curved between points), then bisect.
-    let end = propulsion.burnout_s();
-    let mut grid: Vec<f64> = (0..=2000)
-        .map(|i| end * f64::from(i) / 2000.0)
-        .chain(times)
-        .collect();
-    grid.sort_by(f64::total_cmp);
-    for pair in grid.windows(2) {
-        let (mut low, mut high) = (pair[0], pair[1]);
-        if excess(high) > 0.0 {
-            for _ in 0..200 {
-                let middle = 0.5 * (low + high);
-                if excess(middle) > 0.0 {
-                    high = middle
-                } else {
-                    low = middle
+    // Each curve interval in 16 parts (the spline and polynomial curve between points): the
+    // first sample above weight brackets lift-off with the one before; then bisect. The same
+    // samples give the peak thrust for the error message.
+    let mut previous = 0.0;
+    let mut peak: f64 = 0.0;
+    for pair in times.windows(2) {
+        for k in 1..=16 {
+            let sample = pair[0] + (pair[1] - pair[0]) * f64::from(k) / 16.0;
+            peak = peak.max(propulsion.thrust_n(sample));
+            if excess(sample) > 0.0 {
+                let (mut low, mut high) = (previous, sample);
+                for _ in 0..200 {
+                    let middle = 0.5 * (low + high);
+                    if excess(middle) > 0.0 {
+                        high = middle
+                    } else {
+                        low = middle
+                    }
+                    if high - low < 1e-13 {
+                        break;
+                    }
                 }
-                if high - low < 1e-13 {
-                    break;
-                }
+                return Ok(high);
             }
-            return Ok(high);
+            previous = sample;
         }
     }
-    let peak = grid
-        .iter()
-        .map(|&t| propulsion.thrust_n(t))
-        .fold(0.0, f64::max);
     Err(SimError::NeverLeavesPad {
         peak_thrust_n: peak,
         weight_n: (vehicle.dry_mass_kg + propulsion.motor.total_mass_kg) * g,
