@@ -120,17 +120,12 @@ fn library_dir_if_any(flag: Option<&Path>) -> Option<PathBuf> {
     user_library_dir(flag).ok()
 }
 
-pub fn info(
-    arguments: &[String],
-    format: TextOrJson,
-    units: Units,
-    library: Option<&Path>,
-) -> Result<bool> {
-    let library = library_dir_if_any(library);
+/// Every motor of every argument; bad ones are reported on stderr (the flag says if any).
+fn load_all(arguments: &[String], library: Option<&Path>) -> (Vec<LoadedMotor>, bool) {
     let mut all_good = true;
     let mut motors = Vec::new();
     for argument in arguments {
-        match load(argument, &CurveFlags::default(), library.as_deref()) {
+        match load(argument, &CurveFlags::default(), library) {
             Ok(file) => {
                 all_good &= file.errors.is_empty();
                 report_errors(&file.errors);
@@ -142,6 +137,17 @@ pub fn info(
             }
         }
     }
+    (motors, all_good)
+}
+
+pub fn info(
+    arguments: &[String],
+    format: TextOrJson,
+    units: Units,
+    library: Option<&Path>,
+) -> Result<bool> {
+    let library = library_dir_if_any(library);
+    let (motors, all_good) = load_all(arguments, library.as_deref());
     let summaries: Vec<Summary<'_>> = motors.iter().map(Summary::new).collect();
     match format {
         TextOrJson::Json => {
@@ -579,21 +585,7 @@ pub fn compare(
     out: &crate::compare::CompareOutput<'_>,
 ) -> Result<bool> {
     let library = library_dir_if_any(library);
-    let mut all_good = true;
-    let mut motors = Vec::new();
-    for argument in arguments {
-        match load(argument, &CurveFlags::default(), library.as_deref()) {
-            Ok(file) => {
-                all_good &= file.errors.is_empty();
-                report_errors(&file.errors);
-                motors.extend(file.motors);
-            }
-            Err(error) => {
-                all_good = false;
-                eprintln!("{error:#}");
-            }
-        }
-    }
+    let (motors, all_good) = load_all(arguments, library.as_deref());
     crate::compare::compare(&motors, out)?;
     Ok(all_good)
 }

@@ -29,20 +29,6 @@ pub enum ReportFormat {
     Html,
 }
 
-fn delays_text(summary: &Summary<'_>) -> String {
-    let motor = &summary.loaded.parsed.value;
-    let mut list: Vec<String> = motor
-        .delays
-        .seconds
-        .iter()
-        .map(|d| format!("{d}"))
-        .collect();
-    if motor.delays.plugged {
-        list.push("P".into());
-    }
-    list.join(", ")
-}
-
 fn rows(summaries: &[Summary<'_>]) -> Vec<MotorRow> {
     let first = summaries
         .first()
@@ -74,7 +60,7 @@ fn rows(summaries: &[Summary<'_>]) -> Vec<MotorRow> {
                 isp_s: s.stats.isp_s,
                 propellant_mass_kg: motor.propellant_mass_kg,
                 total_mass_kg: motor.total_mass_kg,
-                delays: delays_text(s),
+                delays: s.loaded.parsed.value.delays.listed("P"),
                 total_impulse_ratio: ratio(s.stats.total_impulse_ns, impulse0),
                 average_thrust_ratio: ratio(s.stats.average_thrust_n, thrust0),
             }

@@ -91,18 +91,7 @@ fn pick_motor(
 fn resolve_delay(spec: &RocketSpec, loaded: &LoadedMotor) -> Result<(Option<f64>, &'static str)> {
     let motor = &loaded.parsed.value;
     let at_ejection = spec.recovery.iter().any(|d| d.deploy == Deploy::Ejection);
-    let listed = || {
-        let mut list: Vec<String> = motor
-            .delays
-            .seconds
-            .iter()
-            .map(|s| format!("{s}"))
-            .collect();
-        if motor.delays.plugged {
-            list.push("P".into());
-        }
-        list.join(", ")
-    };
+    let listed = || motor.delays.listed("P");
     if let Some(delay) = spec.motor.delay_s {
         return Ok((Some(delay), "[motor] delay_s"));
     }

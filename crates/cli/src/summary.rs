@@ -82,19 +82,11 @@ impl<'a> Summary<'a> {
                 format!("{:.2} lbf·s", s.total_impulse_ns / 4.4482216152605),
             ),
         };
-        let mut delays: Vec<String> = motor
-            .delays
-            .seconds
-            .iter()
-            .map(|d| format!("{d}"))
-            .collect();
-        if motor.delays.plugged {
-            delays.push("plugged".into());
-        }
+        let delays = motor.delays.listed("plugged");
         let delays = if delays.is_empty() {
             "none listed".into()
         } else {
-            delays.join(", ")
+            delays
         };
         let selected = match self.loaded.delay {
             Some(SelectedDelay::Seconds(d)) => format!(" (selected: {d} s)"),

@@ -47,10 +47,34 @@ const MAX_DENSITY_KG_M3: f64 = 20_000.0;
 impl RawMotor {
     /// Validates and normalises; fix-ups are appended to `warnings`.
     pub fn build(self, warnings: &mut Vec<Warning>) -> Result<Motor> {
-        check_dimension("diameter", self.diameter_mm, warnings)?;
-        check_dimension("length", self.length_mm, warnings)?;
-        check_mass("propellant mass", self.propellant_kg, warnings)?;
-        check_mass("total mass", self.total_kg, warnings)?;
+        check_range(
+            "diameter",
+            self.diameter_mm,
+            MAX_DIMENSION_MM,
+            "millimetres",
+            warnings,
+        )?;
+        check_range(
+            "length",
+            self.length_mm,
+            MAX_DIMENSION_MM,
+            "millimetres",
+            warnings,
+        )?;
+        check_range(
+            "propellant mass",
+            self.propellant_kg,
+            MAX_MOTOR_MASS_KG,
+            "kilograms",
+            warnings,
+        )?;
+        check_range(
+            "total mass",
+            self.total_kg,
+            MAX_MOTOR_MASS_KG,
+            "kilograms",
+            warnings,
+        )?;
         if self.propellant_kg.value > self.total_kg.value {
             return Err(Error::new(
                 ErrorKind::PropellantAboveTotal {
@@ -118,34 +142,20 @@ impl RawMotor {
     }
 }
 
-fn check_dimension(field: &'static str, value: At<f64>, warnings: &mut Vec<Warning>) -> Result<()> {
-    if value.value < 0.0 || value.value > MAX_DIMENSION_MM {
+/// Refuses a value outside 0..=`max` (in `unit`) and warns about a zero.
+fn check_range(
+    field: &'static str,
+    value: At<f64>,
+    max: f64,
+    unit: &str,
+    warnings: &mut Vec<Warning>,
+) -> Result<()> {
+    if value.value < 0.0 || value.value > max {
         return Err(Error::new(
             ErrorKind::OutOfRange {
                 field,
                 value: value.value,
-                reason: format!("a {field} in millimetres lies between 0 and {MAX_DIMENSION_MM}"),
-            },
-            value.span,
-        ));
-    }
-    if value.value == 0.0 {
-        warnings.push(Warning::new(
-            WarningKind::ZeroValue,
-            value.span,
-            format!("{field} is 0"),
-        ));
-    }
-    Ok(())
-}
-
-fn check_mass(field: &'static str, value: At<f64>, warnings: &mut Vec<Warning>) -> Result<()> {
-    if value.value < 0.0 || value.value > MAX_MOTOR_MASS_KG {
-        return Err(Error::new(
-            ErrorKind::OutOfRange {
-                field,
-                value: value.value,
-                reason: format!("a {field} in kilograms lies between 0 and {MAX_MOTOR_MASS_KG}"),
+                reason: format!("a {field} in {unit} lies between 0 and {max}"),
             },
             value.span,
         ));

@@ -252,17 +252,14 @@ fn check_delay(motor: &Motor, token: &str) -> Result<SelectedDelay, LookupError>
             .map(SelectedDelay::Seconds)
     };
     selected.ok_or_else(|| {
-        let mut available: Vec<String> = delays.seconds.iter().map(|s| format!("{s}")).collect();
-        if delays.plugged {
-            available.push("P".into());
-        }
+        let available = delays.listed("P");
         LookupError::NoSuchDelay {
             motor: label(motor),
             delay: token.into(),
             available: if available.is_empty() {
                 "no delays".into()
             } else {
-                available.join(", ")
+                available
             },
         }
     })

@@ -91,6 +91,20 @@ impl Delays {
     pub fn is_empty(&self) -> bool {
         self.seconds.is_empty() && !self.plugged
     }
+
+    /// The delays as text, `plugged` standing for the plugged version (empty when none).
+    ///
+    /// ```
+    /// let delays = thrust_parser::Delays { seconds: vec![3.0, 5.0], plugged: true };
+    /// assert_eq!(delays.listed("P"), "3, 5, P");
+    /// ```
+    pub fn listed(&self, plugged: &str) -> String {
+        let mut list: Vec<String> = self.seconds.iter().map(|d| format!("{d}")).collect();
+        if self.plugged {
+            list.push(plugged.to_string());
+        }
+        list.join(", ")
+    }
 }
 
 /// One sample of a thrust curve, after normalisation.
