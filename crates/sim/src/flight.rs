@@ -656,10 +656,9 @@ pub fn fly(
             max_descent = Some(max_descent.map_or(-y[1], |m| m.max(-y[1])));
         }
         if settings.record {
-            // The state just before an event changes the dynamics (the left limit), so that
-            // interpolation never spans a deployment or burnout.
             samples.push(now);
         }
+        let deployed_before = sim.deployed;
         match earliest {
             // Cutting the step there was the point: the maxima above saw the peak.
             Some((Crossing::SpeedPeak | Crossing::QPeak, _)) => {}
@@ -726,7 +725,9 @@ pub fn fly(
                 }
             }
         }
-        if settings.record {
+        if settings.record && sim.deployed != deployed_before {
+            // A device opened: the sample above is the left limit, this the right one, so
+            // interpolation never spans a deployment.
             samples.push(sim.sample(t, &y));
         }
     }
