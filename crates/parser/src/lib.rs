@@ -125,3 +125,49 @@ pub fn decode_text(bytes: &[u8]) -> (String, Vec<Warning>) {
         Err(_) => (String::new(), Vec::new()),
     }
 }
+
+/// Writes `motors` as `.eng` and as `.rse`, reads each back and returns the first way the
+/// result differs from the original (numbers to `relative`; `.eng` names compared as the
+/// writer must spell them, see [`eng_token`]); `None` when both round trips are faithful.
+///
+/// ```
+/// let text = "A8 18 70 3-5 0.0033 0.01635 Estes\n0.1 5\n0.5 0\n";
+/// let motors: Vec<_> = thrust_parser::read_eng(text)?.into_iter().map(|m| m.value).collect();
+/// assert_eq!(thrust_parser::round_trip_difference(&motors, 1e-6), None);
+/// # Ok::<(), thrust_parser::Error>(())
+/// ```
+pub fn round_trip_difference(motors: &[Motor], relative: f64) -> Option<String> {
+    let as_eng = |motor: &Motor| Motor {
+        designation: eng_token(&motor.designation),
+        manufacturer: eng_token(&motor.manufacturer),
+        ..motor.clone()
+    };
+    let written = [
+        ("eng", read_eng(&write_eng(motors).text)),
+        ("rse", read_rse(&write_rse(motors).text)),
+    ];
+    for (writer, again) in written {
+        let again = match again {
+            Ok(again) if again.len() == motors.len() => again,
+            Ok(again) => {
+                return Some(format!(
+                    "via {writer}: {} motors, not {}",
+                    again.len(),
+                    motors.len()
+                ));
+            }
+            Err(error) => return Some(format!("via {writer}: {error}")),
+        };
+        for (motor, back) in motors.iter().zip(&again) {
+            let expected = if writer == "eng" {
+                as_eng(motor)
+            } else {
+                motor.clone()
+            };
+            if let Some(why) = motor_difference(&expected, &back.value, relative) {
+                return Some(format!("via {writer}: {why}"));
+            }
+        }
+    }
+    None
+}

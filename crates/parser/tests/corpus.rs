@@ -4,10 +4,7 @@
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
-use thrust_parser::{
-    Motor, SourceFormat, eng_token, motor_difference, read_eng, read_motor_entries, read_rse,
-    write_eng, write_rse,
-};
+use thrust_parser::{Motor, SourceFormat, read_motor_entries, round_trip_difference};
 
 fn corpus_dir() -> PathBuf {
     match std::env::var_os("THRUST_CORPUS") {
@@ -30,16 +27,6 @@ fn corpus_files() -> Vec<(String, PathBuf)> {
     }
     files.sort();
     files
-}
-
-/// `.eng` fields cannot hold spaces: the writer puts `_` for them (and says so).
-fn same_motor_via(writer: &str, a: &Motor, b: &Motor) -> Result<(), String> {
-    let mut a = a.clone();
-    if writer == "eng" {
-        a.designation = eng_token(&a.designation);
-        a.manufacturer = eng_token(&a.manufacturer);
-    }
-    motor_difference(&a, b, 1e-6).map_or(Ok(()), Err)
 }
 
 fn expected_failures() -> BTreeMap<String, String> {
@@ -81,21 +68,8 @@ fn every_corpus_file_parses_or_fails_as_expected_and_round_trips() {
                 if motors.is_empty() {
                     continue;
                 }
-                let eng = read_eng(&write_eng(&motors).text);
-                let rse = read_rse(&write_rse(&motors).text);
-                for (writer, again) in [("eng", eng), ("rse", rse)] {
-                    match again {
-                        Ok(again) if again.len() == motors.len() => {
-                            for (a, b) in motors.iter().zip(&again) {
-                                if let Err(why) = same_motor_via(writer, a, &b.value) {
-                                    round_trip_problems.push(format!("{name} via {writer}: {why}"));
-                                }
-                            }
-                        }
-                        Ok(again) => round_trip_problems
-                            .push(format!("{name} via {writer}: {} motors", again.len())),
-                        Err(e) => round_trip_problems.push(format!("{name} via {writer}: {e}")),
-                    }
+                if let Some(why) = round_trip_difference(&motors, 1e-6) {
+                    round_trip_problems.push(format!("{name} {why}"));
                 }
             }
             Err(error) => {

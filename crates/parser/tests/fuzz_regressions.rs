@@ -1,10 +1,7 @@
 //! Inputs the fuzzers found, kept as plain regression tests: each must read (or fail with a
 //! position) and round-trip through both writers to the same motors.
 
-use thrust_parser::{
-    Motor, SourceFormat, eng_token, motor_difference, read_eng, read_motors, read_rse, write_eng,
-    write_rse,
-};
+use thrust_parser::{Motor, SourceFormat, read_motors, round_trip_difference};
 
 fn round_trips(bytes: &[u8]) {
     let Ok(motors) =
@@ -13,15 +10,7 @@ fn round_trips(bytes: &[u8]) {
         return;
     };
     let motors: Vec<Motor> = motors.into_iter().map(|m| m.value).collect();
-    let eng = read_eng(&write_eng(&motors).text).unwrap();
-    let rse = read_rse(&write_rse(&motors).text).unwrap();
-    for ((motor, from_eng), from_rse) in motors.iter().zip(&eng).zip(&rse) {
-        let mut as_eng = motor.clone();
-        as_eng.designation = eng_token(&motor.designation);
-        as_eng.manufacturer = eng_token(&motor.manufacturer);
-        assert_eq!(motor_difference(&as_eng, &from_eng.value, 1e-6), None);
-        assert_eq!(motor_difference(motor, &from_rse.value, 1e-6), None);
-    }
+    assert_eq!(round_trip_difference(&motors, 1e-6), None);
 }
 
 #[test]
