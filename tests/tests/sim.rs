@@ -164,7 +164,10 @@ fn csv_time_series_and_imperial_text() {
             "thrust_n",
             "drag_n",
             "mach",
-            "dynamic_pressure_pa"
+            "dynamic_pressure_pa",
+            "downrange_m",
+            "horizontal_velocity_mps",
+            "vertical_velocity_mps"
         ]
     );
     let rows: Vec<Vec<f64>> = reader

@@ -2,6 +2,7 @@
 //!
 //! Exit codes: 0 success, 1 bad input (a file that does not read, a name that does not
 //! resolve, a refused overwrite), 2 usage errors (from clap).
+#![recursion_limit = "256"]
 
 mod commands;
 mod compare;

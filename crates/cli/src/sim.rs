@@ -11,8 +11,9 @@ use thrust_interp::{AnyThrust, ModelKind};
 use thrust_parser::{Motor, SelectedDelay, manufacturer_matches};
 use thrust_report::{Panel, Series, SeriesStyle, plot_panels};
 use thrust_sim::{
-    Atmosphere, Deploy, Environment, EventKind, Flight, G0_MPS2, GravityModel, Launch, Method,
-    MotorSource, Propulsion, RocketSpec, Settings, Stop, Vehicle, descent_speed_mps, fly,
+    Atmosphere, Deploy, Environment, EventKind, Flight, G0_MPS2, GravityModel, Guidance, Launch,
+    Method, MotorSource, MotorSpec, Propulsion, PropulsionSpec, RecoveryDevice, RocketSpec,
+    Settings, SimError, Stage, StagePropulsion, Stop, descent_speed_mps, fly, fly_planar,
     parachute_diameter_m, read_rocket_file,
 };
 
@@ -25,27 +26,68 @@ pub struct SimOptions<'a> {
     pub library: Option<&'a Path>,
 }
 
-/// A rocket file read, its motor found, ready to fly.
-pub struct Prepared {
-    pub spec: RocketSpec,
-    pub motor: LoadedMotor,
-    pub propulsion: Propulsion,
-    pub vehicle: Vehicle,
-    pub environment: Environment,
-    pub launch: Launch,
-    pub settings: Settings,
+/// A stage's motor as found: the file it came from and where its delay came from.
+pub struct StageMotor {
+    pub loaded: LoadedMotor,
+    pub delay_s: Option<f64>,
     pub delay_reason: &'static str,
 }
 
+/// A rocket file read, its motors found, ready to fly.
+pub struct Prepared {
+    pub spec: RocketSpec,
+    /// The motor of each stage that has motors, by stage.
+    pub motors: Vec<Option<StageMotor>>,
+    pub stages: Vec<Stage>,
+    pub environment: Environment,
+    pub launch: Launch,
+    pub settings: Settings,
+}
+
+impl Prepared {
+    /// The first motor (a model rocket's only one).
+    pub fn first_motor(&self) -> Option<&StageMotor> {
+        self.motors.iter().flatten().next()
+    }
+
+    /// Flies it with the model the file asks for.
+    pub fn fly(&self) -> Result<Flight, SimError> {
+        match (self.spec.flight_model.as_str(), self.stages.as_slice()) {
+            (
+                "1dof",
+                [
+                    Stage {
+                        propulsion: StagePropulsion::Motors { propulsion, .. },
+                        ..
+                    },
+                ],
+            ) => fly(
+                &self.spec.vehicle(),
+                propulsion,
+                &self.environment,
+                &self.launch,
+                &self.settings,
+            ),
+            _ => fly_planar(
+                &self.stages,
+                self.spec.guidance,
+                &self.environment,
+                &self.launch,
+                &self.settings,
+            ),
+        }
+    }
+}
+
 fn pick_motor(
-    spec: &RocketSpec,
+    spec: &MotorSpec,
     rocket_dir: &Path,
     options: &SimOptions<'_>,
 ) -> Result<LoadedMotor> {
-    let argument = match (options.motor, &spec.motor.source) {
+    let argument = match (options.motor, &spec.source) {
         (Some(motor), _) => motor.to_string(),
         (None, MotorSource::File(file)) => rocket_dir.join(file).display().to_string(),
-        (None, MotorSource::Name(name)) => match &spec.motor.manufacturer {
+        (None, MotorSource::Name(name)) => match &spec.manufacturer {
             Some(maker) if !name.contains(' ') => format!("{maker} {name}"),
             _ => name.clone(),
         },
@@ -55,14 +97,14 @@ fn pick_motor(
         bail!("{error}");
     }
     let mut motors = file.motors;
-    if let Some(designation) = &spec.motor.designation {
+    if let Some(designation) = &spec.designation {
         motors.retain(|m| {
             let motor = &m.parsed.value;
             motor.designation.eq_ignore_ascii_case(designation)
                 || motor.common_name.eq_ignore_ascii_case(designation)
         });
     }
-    if let Some(maker) = &spec.motor.manufacturer {
+    if let Some(maker) = &spec.manufacturer {
         motors.retain(|m| manufacturer_matches(maker, &m.parsed.value.manufacturer));
     }
     match motors.len() {
@@ -88,11 +130,15 @@ fn pick_motor(
 
 /// The ejection delay by the rocket-file rules: `delay_s`; else the delay in the name; else
 /// the motor's only delay; else (only when a device opens at ejection) an error.
-fn resolve_delay(spec: &RocketSpec, loaded: &LoadedMotor) -> Result<(Option<f64>, &'static str)> {
+fn resolve_delay(
+    spec: &MotorSpec,
+    recovery: &[RecoveryDevice],
+    loaded: &LoadedMotor,
+) -> Result<(Option<f64>, &'static str)> {
     let motor = &loaded.parsed.value;
-    let at_ejection = spec.recovery.iter().any(|d| d.deploy == Deploy::Ejection);
+    let at_ejection = recovery.iter().any(|d| d.deploy == Deploy::Ejection);
     let listed = || motor.delays.listed("P");
-    if let Some(delay) = spec.motor.delay_s {
+    if let Some(delay) = spec.delay_s {
         return Ok((Some(delay), "[motor] delay_s"));
     }
     match loaded.delay {
@@ -135,19 +181,68 @@ pub fn prepare(rocket_file: &Path, options: &SimOptions<'_>) -> Result<Prepared>
         std::fs::read_to_string(rocket_file).with_context(|| format!("{origin}: cannot read"))?;
     let spec = read_rocket_file(&text).map_err(|e| anyhow!("{origin}:{e}"))?;
     let rocket_dir = rocket_file.parent().unwrap_or(Path::new("."));
-    let motor = pick_motor(&spec, rocket_dir, options).with_context(|| origin.to_string())?;
-    let (delay_s, delay_reason) =
-        resolve_delay(&spec, &motor).with_context(|| origin.to_string())?;
-    let kind = ModelKind::from_name(&spec.motor.thrust_model, spec.motor.degree)
-        .map_err(|e| anyhow!(e))?;
-    let model =
-        AnyThrust::new(&motor.parsed.value, kind).map_err(|e| anyhow!("{}: {e}", motor.origin))?;
-    let propulsion = Propulsion {
-        motor: motor.parsed.value.clone(),
-        model,
-        delay_s,
-    };
-    let (vehicle, environment, launch) = (spec.vehicle(), spec.environment(), spec.launch());
+    if options.motor.is_some() && spec.single_motor().is_none() {
+        bail!(
+            "{origin}: --motor replaces the motor of a one-motor rocket; this file has stages, an engine or a cluster"
+        );
+    }
+    let mut motors = Vec::new();
+    let mut stages = Vec::new();
+    for stage in &spec.stages {
+        let (propulsion, motor) = match &stage.propulsion {
+            PropulsionSpec::Unpowered => (StagePropulsion::Unpowered, None),
+            PropulsionSpec::Liquid {
+                engine,
+                propellant_kg,
+                landing_reserve_kg,
+            } => (
+                StagePropulsion::Liquid {
+                    engine: engine.clone(),
+                    propellant_kg: *propellant_kg,
+                    landing_reserve_kg: *landing_reserve_kg,
+                },
+                None,
+            ),
+            PropulsionSpec::Motors { motor, count } => {
+                let loaded =
+                    pick_motor(motor, rocket_dir, options).with_context(|| origin.to_string())?;
+                let (delay_s, delay_reason) = resolve_delay(motor, &stage.recovery, &loaded)
+                    .with_context(|| origin.to_string())?;
+                let kind = ModelKind::from_name(&motor.thrust_model, motor.degree)
+                    .map_err(|e| anyhow!(e))?;
+                let model = AnyThrust::new(&loaded.parsed.value, kind)
+                    .map_err(|e| anyhow!("{}: {e}", loaded.origin))?;
+                let propulsion = Propulsion {
+                    motor: loaded.parsed.value.clone(),
+                    model,
+                    delay_s,
+                };
+                (
+                    StagePropulsion::Motors {
+                        propulsion,
+                        count: *count,
+                    },
+                    Some(StageMotor {
+                        loaded,
+                        delay_s,
+                        delay_reason,
+                    }),
+                )
+            }
+        };
+        motors.push(motor);
+        stages.push(Stage {
+            name: stage.name.clone(),
+            dry_mass_kg: stage.dry_mass_kg,
+            reference_area_m2: stage.reference_area_m2,
+            drag: stage.drag.clone(),
+            recovery: stage.recovery.clone(),
+            propulsion,
+            ignition_delay_s: stage.ignition_delay_s,
+            separation_delay_s: stage.separation_delay_s,
+        });
+    }
+    let (environment, launch) = (spec.environment(), spec.launch());
     let method = match options.integrator {
         Some(name) => name.parse::<Method>().map_err(|e| anyhow!(e))?,
         None => spec.method,
@@ -160,13 +255,11 @@ pub fn prepare(rocket_file: &Path, options: &SimOptions<'_>) -> Result<Prepared>
     };
     Ok(Prepared {
         spec,
-        motor,
-        propulsion,
-        vehicle,
+        motors,
+        stages,
         environment,
         launch,
         settings,
-        delay_reason,
     })
 }
 
@@ -183,13 +276,14 @@ fn warnings(prepared: &Prepared, flight: &Flight) -> Vec<String> {
         ));
     }
     let ejection_devices: Vec<&str> = prepared
-        .vehicle
-        .recovery
+        .stages
         .iter()
+        .flat_map(|stage| &stage.recovery)
         .filter(|d| d.deploy == Deploy::Ejection)
         .map(|d| d.name.as_str())
         .collect();
-    if prepared.propulsion.delay_s == Some(0.0) && !ejection_devices.is_empty() {
+    let delay_s = prepared.first_motor().and_then(|m| m.delay_s);
+    if delay_s == Some(0.0) && !ejection_devices.is_empty() {
         warnings
             .push("a 0-second delay with a parachute: it opens at burnout, at full speed".into());
     }
@@ -216,11 +310,8 @@ fn warnings(prepared: &Prepared, flight: &Flight) -> Vec<String> {
     warnings
 }
 
-fn json_of(prepared: &Prepared, flight: &Flight, warnings: &[String]) -> Value {
-    let spec = &prepared.spec;
-    let settings = &prepared.settings;
-    let events: Vec<Value> = flight
-        .events
+fn events_json(events: &[thrust_sim::Event]) -> Vec<Value> {
+    events
         .iter()
         .map(|e| {
             let mut object = json!({"name": e.kind.name(), "time_s": e.time_s, "altitude_m": e.altitude_m, "speed_mps": e.speed_mps});
@@ -229,7 +320,86 @@ fn json_of(prepared: &Prepared, flight: &Flight, warnings: &[String]) -> Value {
             }
             object
         })
+        .collect()
+}
+
+fn stage_inputs_json(prepared: &Prepared) -> Vec<Value> {
+    prepared
+        .spec
+        .stages
+        .iter()
+        .zip(&prepared.motors)
+        .map(|(stage, motor)| {
+            let propulsion = match &stage.propulsion {
+                PropulsionSpec::Unpowered => json!(null),
+                PropulsionSpec::Motors { motor: spec, count } => json!({
+                    "kind": "motor",
+                    "count": count,
+                    "designation": motor.as_ref().map(|m| &m.loaded.parsed.value.designation),
+                    "manufacturer": motor.as_ref().map(|m| &m.loaded.parsed.value.manufacturer),
+                    "source": motor.as_ref().map(|m| &m.loaded.origin),
+                    "thrust_model": spec.thrust_model,
+                    "delay_s": motor.as_ref().and_then(|m| m.delay_s),
+                }),
+                PropulsionSpec::Liquid {
+                    engine,
+                    propellant_kg,
+                    landing_reserve_kg,
+                } => json!({
+                    "kind": "liquid",
+                    "mass_flow_kgps": engine.mass_flow_kgps,
+                    "isp_sea_level_s": engine.isp_sea_level_s,
+                    "isp_vacuum_s": engine.isp_vacuum_s,
+                    "throttle": engine.throttle.iter().map(|p| [p.0, p.1]).collect::<Vec<_>>(),
+                    "propellant_kg": propellant_kg,
+                    "landing_reserve_kg": landing_reserve_kg,
+                }),
+            };
+            json!({
+                "name": stage.name,
+                "dry_mass_kg": stage.dry_mass_kg,
+                "reference_area_m2": stage.reference_area_m2,
+                "propulsion": propulsion,
+                "separation_delay_s": stage.separation_delay_s,
+                "ignition_delay_s": stage.ignition_delay_s,
+            })
+        })
+        .collect()
+}
+
+fn json_of(prepared: &Prepared, flight: &Flight, warnings: &[String]) -> Value {
+    let spec = &prepared.spec;
+    let settings = &prepared.settings;
+    let first = prepared.first_motor();
+    let delay_s = first.and_then(|m| m.delay_s);
+    let stages: Vec<Value> = flight
+        .stages
+        .iter()
+        .map(|stage| {
+            json!({
+                "name": stage.name,
+                "separation_time_s": stage.separation_time_s,
+                "apogee_m": stage.apogee_m,
+                "landing_time_s": stage.landing_time_s,
+                "landing_speed_mps": stage.landing_speed_mps,
+                "downrange_m": stage.downrange_m,
+                "crossrange_m": stage.crossrange_m,
+                "events": events_json(&stage.events),
+            })
+        })
         .collect();
+    let guidance = match spec.guidance {
+        Guidance::GravityTurn => json!({"mode": "gravity-turn"}),
+        Guidance::PitchProgram {
+            initial_deg,
+            start_s,
+            final_deg,
+            end_s,
+        } => json!({
+            "mode": "pitch-programme", "initial_pitch_deg": initial_deg, "start_s": start_s,
+            "final_pitch_deg": final_deg, "end_s": end_s,
+        }),
+    };
     json!({
         "name": spec.name,
         "apogee_m": flight.apogee_m,
@@ -239,12 +409,17 @@ fn json_of(prepared: &Prepared, flight: &Flight, warnings: &[String]) -> Value {
         "max_acceleration_mps2": flight.max_acceleration_mps2,
         "max_mach": flight.max_mach,
         "max_q_pa": flight.max_q_pa,
+        "max_q_time_s": flight.max_q_time_s,
         "liftoff_time_s": flight.liftoff_time_s,
         "burnout_time_s": flight.burnout_time_s,
+        "burnout_altitude_m": flight.burnout_altitude_m,
+        "burnout_speed_mps": flight.burnout_speed_mps,
+        "burnout_flight_path_deg": flight.burnout_flight_path_deg,
+        "specific_energy_jpkg": flight.specific_energy_jpkg,
         "rail_exit_speed_mps": flight.rail_exit_speed_mps,
         "optimal_delay_s": flight.optimal_delay_s,
-        "delay_s": prepared.propulsion.delay_s,
-        "delay_error_s": prepared.propulsion.delay_s.map(|d| d - flight.optimal_delay_s),
+        "delay_s": delay_s,
+        "delay_error_s": delay_s.map(|d| d - flight.optimal_delay_s),
         "ejection_time_s": flight.ejection_time_s,
         "landing_time_s": flight.landing_time_s,
         "landing_speed_mps": flight.landing_speed_mps,
@@ -252,16 +427,19 @@ fn json_of(prepared: &Prepared, flight: &Flight, warnings: &[String]) -> Value {
         "downrange_m": flight.downrange_m,
         "crossrange_m": flight.crossrange_m,
         "landing_distance_m": flight.landing_distance_m,
-        "events": events,
+        "events": events_json(&flight.events),
+        "stages": stages,
         "inputs": {
-            "motor": {
-                "designation": prepared.propulsion.motor.designation,
-                "manufacturer": prepared.propulsion.motor.manufacturer,
-                "source": prepared.motor.origin,
-            },
-            "delay_s": prepared.propulsion.delay_s,
-            "delay_from": prepared.delay_reason,
-            "thrust_model": spec.motor.thrust_model,
+            "motor": first.map(|m| json!({
+                "designation": m.loaded.parsed.value.designation,
+                "manufacturer": m.loaded.parsed.value.manufacturer,
+                "source": m.loaded.origin,
+            })),
+            "delay_s": delay_s,
+            "delay_from": first.map(|m| m.delay_reason),
+            "thrust_model": spec.single_motor().map(|m| m.thrust_model.as_str()),
+            "stages": stage_inputs_json(prepared),
+            "guidance": guidance,
             "flight_model": spec.flight_model,
             "integrator": settings.method.to_string(),
             "dt_s": settings.dt_s,
@@ -273,6 +451,8 @@ fn json_of(prepared: &Prepared, flight: &Flight, warnings: &[String]) -> Value {
             "gravity": match spec.gravity { GravityModel::Constant => "constant", GravityModel::InverseSquare => "inverse-square" },
             "site_altitude_m": spec.site_altitude_m,
             "rail_length_m": spec.rail_length_m,
+            "elevation_deg": spec.elevation_deg,
+            "heading_deg": spec.heading_deg,
         },
         "stats": {
             "accepted_steps": flight.stats.accepted,
@@ -281,6 +461,21 @@ fn json_of(prepared: &Prepared, flight: &Flight, warnings: &[String]) -> Value {
         },
         "warnings": warnings,
     })
+}
+
+/// "Alpha on Estes C6-5" or "Launcher (2 stages, liquid)".
+fn vehicle_label(prepared: &Prepared) -> String {
+    let name = prepared.spec.name.as_deref().unwrap_or("rocket");
+    match (prepared.spec.single_motor(), prepared.first_motor()) {
+        (Some(_), Some(motor)) => format!("{name} on {}", motor_label(&motor.loaded.parsed.value)),
+        _ => {
+            let count = prepared.stages.len();
+            format!(
+                "{name} ({count} stage{})",
+                if count == 1 { "" } else { "s" }
+            )
+        }
+    }
 }
 
 fn text_of(prepared: &Prepared, flight: &Flight, warnings: &[String], units: Units) -> String {
@@ -294,10 +489,12 @@ fn text_of(prepared: &Prepared, flight: &Flight, warnings: &[String], units: Uni
     let option =
         |value: Option<f64>, f: &dyn Fn(f64) -> String| value.map_or("none".to_string(), f);
     let mut text = format!(
-        "{} on {}  [{} model, {} {}, {}]\n",
-        prepared.spec.name.as_deref().unwrap_or("rocket"),
-        motor_label(&prepared.propulsion.motor),
-        prepared.spec.motor.thrust_model,
+        "{}  [{} model, {} {}, {}]\n",
+        vehicle_label(prepared),
+        prepared
+            .spec
+            .single_motor()
+            .map_or("engine", |m| m.thrust_model.as_str()),
         prepared.spec.flight_model,
         prepared.settings.method,
         prepared.spec.atmosphere_name,
@@ -324,13 +521,32 @@ fn text_of(prepared: &Prepared, flight: &Flight, warnings: &[String], units: Uni
         "  burnout        {:.3} s\n",
         flight.burnout_time_s
     ));
-    let delay = match prepared.propulsion.delay_s {
-        Some(d) => format!(
-            "{d} s ({}), {:+.2} s from the optimum",
-            prepared.delay_reason,
+    if let (Some(h), Some(speed), Some(gamma)) = (
+        flight.burnout_altitude_m,
+        flight.burnout_speed_mps,
+        flight.burnout_flight_path_deg,
+    ) && prepared.spec.flight_model == "3dof"
+    {
+        text.push_str(&format!(
+            "  at burnout     {} altitude, {}, flight path {gamma:.1}°, energy {:.3} MJ/kg\n",
+            l(h),
+            v(speed),
+            flight.specific_energy_jpkg.unwrap_or(f64::NAN) / 1e6
+        ));
+        text.push_str(&format!(
+            "  max q at       {:.1} s; downrange {}\n",
+            flight.max_q_time_s,
+            l(flight.downrange_m)
+        ));
+    }
+    let first = prepared.first_motor();
+    let delay = match first.map(|m| (m.delay_s, m.delay_reason)) {
+        Some((Some(d), reason)) => format!(
+            "{d} s ({reason}), {:+.2} s from the optimum",
             d - flight.optimal_delay_s
         ),
-        None => format!("none ({})", prepared.delay_reason),
+        Some((None, reason)) => format!("none ({reason})"),
+        None => "none (no motor)".into(),
     };
     text.push_str(&format!(
         "  optimum delay  {:.2} s; chosen {delay}\n",
@@ -347,6 +563,22 @@ fn text_of(prepared: &Prepared, flight: &Flight, warnings: &[String], units: Uni
             l(flight.landing_distance_m),
             l(flight.downrange_m),
             l(flight.crossrange_m)
+        ));
+    }
+    for stage in &flight.stages {
+        text.push_str(&format!(
+            "  stage {:<9} dropped at {:.1} s, apogee {}, {}\n",
+            stage.name,
+            stage.separation_time_s,
+            l(stage.apogee_m),
+            match (stage.landing_time_s, stage.landing_speed_mps) {
+                (Some(t), Some(speed)) => format!(
+                    "lands at {t:.1} s, {}, {} downrange",
+                    v(speed),
+                    l(stage.downrange_m)
+                ),
+                _ => "not landed by the time guard".into(),
+            }
         ));
     }
     text.push_str("  events:\n");
@@ -372,46 +604,104 @@ fn text_of(prepared: &Prepared, flight: &Flight, warnings: &[String], units: Uni
 
 fn csv_of(flight: &Flight, step_s: f64) -> String {
     let mut text = String::from(
-        "t_s,altitude_m,speed_mps,acceleration_mps2,mass_kg,thrust_n,drag_n,mach,dynamic_pressure_pa\n",
+        "t_s,altitude_m,speed_mps,acceleration_mps2,mass_kg,thrust_n,drag_n,mach,dynamic_pressure_pa,downrange_m,horizontal_velocity_mps,vertical_velocity_mps\n",
     );
     for s in flight.resample(step_s) {
         let mach = s.mach.map(|m| m.to_string()).unwrap_or_default();
         text.push_str(&format!(
-            "{},{},{},{},{},{},{},{mach},{}\n",
+            "{},{},{},{},{},{},{},{mach},{},{},{},{}\n",
             s.t_s,
             s.altitude_m,
-            s.velocity_mps.abs(),
+            s.horizontal_velocity_mps.hypot(s.velocity_mps),
             s.acceleration_mps2,
             s.mass_kg,
             s.thrust_n,
             s.drag_n,
-            s.dynamic_pressure_pa
+            s.dynamic_pressure_pa,
+            s.downrange_m,
+            s.horizontal_velocity_mps,
+            s.velocity_mps
         ));
     }
     text
 }
 
 fn plot_of(prepared: &Prepared, flight: &Flight) -> Result<String> {
-    let samples = flight.resample(0.01);
+    // About 2,000 points per curve: 10 ms for a model rocket, coarser for a long flight.
+    let duration_s = flight.samples.last().map_or(0.0, |s| s.t_s);
+    let samples = flight.resample((duration_s / 2000.0).max(0.01));
     let series = |label: &str, f: &dyn Fn(&thrust_sim::Sample) -> f64| Series {
         label: label.into(),
         points: samples.iter().map(|s| (s.t_s, f(s))).collect(),
         style: SeriesStyle::Line,
     };
-    let panels = [
-        Panel {
-            y_label: "altitude (m)".into(),
-            series: vec![series("altitude", &|s| s.altitude_m)],
-        },
-        Panel {
-            y_label: "speed (m/s)".into(),
-            series: vec![series("speed", &|s| s.velocity_mps.abs())],
-        },
-        Panel {
-            y_label: "acceleration (m/s²)".into(),
-            series: vec![series("acceleration", &|s| s.acceleration_mps2)],
-        },
-    ];
+    let panels = if prepared.spec.flight_model == "3dof" {
+        let body = prepared.environment.body;
+        let site = prepared.environment.site_altitude_m;
+        vec![
+            Panel {
+                y_label: "altitude (km)".into(),
+                series: vec![series("altitude", &|s| s.altitude_m / 1e3)],
+            },
+            Panel {
+                y_label: "speed (m/s)".into(),
+                series: vec![series("speed", &|s| {
+                    s.horizontal_velocity_mps.hypot(s.velocity_mps)
+                })],
+            },
+            Panel {
+                y_label: "Mach".into(),
+                series: vec![series("Mach", &|s| s.mach.unwrap_or(0.0))],
+            },
+            Panel {
+                y_label: "downrange (km)".into(),
+                series: vec![series("downrange", &|s| s.downrange_m / 1e3)],
+            },
+            Panel {
+                y_label: "flight path (deg)".into(),
+                series: vec![series("flight-path angle", &|s| {
+                    if s.horizontal_velocity_mps == 0.0 && s.velocity_mps == 0.0 {
+                        90.0
+                    } else {
+                        s.velocity_mps.atan2(s.horizontal_velocity_mps).to_degrees()
+                    }
+                })],
+            },
+            Panel {
+                y_label: "mass (t)".into(),
+                series: vec![series("mass", &|s| s.mass_kg / 1e3)],
+            },
+            Panel {
+                y_label: "dynamic pressure (kPa)".into(),
+                series: vec![series("q", &|s| s.dynamic_pressure_pa / 1e3)],
+            },
+            Panel {
+                y_label: "specific energy (MJ/kg)".into(),
+                series: vec![series("v²/2 − μ/r", &|s| {
+                    thrust_sim::specific_energy_jpkg(
+                        body,
+                        site + s.altitude_m,
+                        s.horizontal_velocity_mps.hypot(s.velocity_mps),
+                    ) / 1e6
+                })],
+            },
+        ]
+    } else {
+        vec![
+            Panel {
+                y_label: "altitude (m)".into(),
+                series: vec![series("altitude", &|s| s.altitude_m)],
+            },
+            Panel {
+                y_label: "speed (m/s)".into(),
+                series: vec![series("speed", &|s| s.velocity_mps.abs())],
+            },
+            Panel {
+                y_label: "acceleration (m/s²)".into(),
+                series: vec![series("acceleration", &|s| s.acceleration_mps2)],
+            },
+        ]
+    };
     let markers: Vec<(f64, String)> = flight
         .events
         .iter()
@@ -425,11 +715,7 @@ fn plot_of(prepared: &Prepared, flight: &Flight) -> Result<String> {
             )
         })
         .collect();
-    let title = format!(
-        "{} on {}",
-        prepared.spec.name.as_deref().unwrap_or("rocket"),
-        motor_label(&prepared.propulsion.motor)
-    );
+    let title = vehicle_label(prepared);
     Ok(plot_panels(&title, "time (s)", &panels, &markers)?)
 }
 
@@ -449,14 +735,9 @@ pub fn sim(rocket_file: &Path, options: &SimOptions<'_>, outputs: &SimOutputs<'_
     if outputs.csv_step_s.is_nan() || outputs.csv_step_s <= 0.0 {
         bail!("--csv-step must be above 0 s");
     }
-    let flight = fly(
-        &prepared.vehicle,
-        &prepared.propulsion,
-        &prepared.environment,
-        &prepared.launch,
-        &prepared.settings,
-    )
-    .map_err(|e| anyhow!("{}: {e}", rocket_file.display()))?;
+    let flight = prepared
+        .fly()
+        .map_err(|e| anyhow!("{}: {e}", rocket_file.display()))?;
     let warnings = warnings(&prepared, &flight);
     match outputs.format {
         TextOrJson::Json => emit(&format!(

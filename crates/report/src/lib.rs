@@ -210,7 +210,12 @@ pub fn plot_panels(
                 .series
                 .iter()
                 .flat_map(|s| s.points.iter().map(|q| finite(q.1)));
-            let (low, high) = values.fold((0.0f64, 0.0f64), |(lo, hi), v| (lo.min(v), hi.max(v)));
+            // The data's own range (a specific energy near −60 MJ/kg should not be squeezed
+            // against zero).
+            let (low, high) = values.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
+                (lo.min(v), hi.max(v))
+            });
+            let (low, high) = if low <= high { (low, high) } else { (0.0, 1.0) };
             let pad = ((high - low) * 0.08).max(1e-9);
             let mut chart = ChartBuilder::on(area)
                 .margin(10)

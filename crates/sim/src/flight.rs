@@ -26,6 +26,8 @@ pub struct Environment {
 pub struct Launch {
     /// Rail length, m.
     pub rail_length_m: f64,
+    /// Rail angle above the horizon, degrees (90: vertical; the 1-DOF model needs 90).
+    pub elevation_deg: f64,
     /// Azimuth of the launch plane, degrees (downrange direction).
     pub heading_deg: f64,
 }
@@ -82,8 +84,16 @@ pub enum EventKind {
     Liftoff,
     /// The rocket leaves the rail.
     RailExit,
-    /// The last curve point.
+    /// The last curve point of a stage's motors.
     Burnout,
+    /// Main engine cut-off: a liquid stage's usable propellant is spent.
+    Meco,
+    /// A spent stage drops.
+    StageSeparation,
+    /// 100 km above sea level, climbing.
+    KarmanLine,
+    /// 80 km above sea level, climbing (the US astronaut-wings boundary).
+    Altitude80Km,
     /// Highest dynamic pressure (lift-off to apogee).
     MaxQ,
     /// Highest speed (lift-off to apogee).
@@ -106,6 +116,10 @@ impl EventKind {
             EventKind::Liftoff => "liftoff",
             EventKind::RailExit => "rail_exit",
             EventKind::Burnout => "burnout",
+            EventKind::Meco => "meco",
+            EventKind::StageSeparation => "stage_separation",
+            EventKind::KarmanLine => "karman_line",
+            EventKind::Altitude80Km => "altitude_80km",
             EventKind::MaxQ => "max_q",
             EventKind::MaxSpeed => "max_speed",
             EventKind::Apogee => "apogee",
@@ -152,6 +166,10 @@ pub struct Sample {
     pub mach: Option<f64>,
     /// ½ ρ v², Pa.
     pub dynamic_pressure_pa: f64,
+    /// Distance along the surface in the launch plane (3-DOF; 0 in 1-DOF), m.
+    pub downrange_m: f64,
+    /// Horizontal velocity in the launch plane (3-DOF; 0 in 1-DOF), m/s.
+    pub horizontal_velocity_mps: f64,
 }
 
 /// Why a flight could not be simulated.
@@ -180,8 +198,29 @@ pub enum SimError {
     Input(String),
 }
 
+/// A spent stage flown on its own from separation (3-DOF).
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct StageFlight {
+    /// The stage's name.
+    pub name: String,
+    /// When it dropped, s.
+    pub separation_time_s: f64,
+    /// Its highest point above the site, m.
+    pub apogee_m: f64,
+    /// Its landing time; `None` if it had not landed by the time guard.
+    pub landing_time_s: Option<f64>,
+    /// Its speed at landing, m/s.
+    pub landing_speed_mps: Option<f64>,
+    /// Where it came down, along the launch heading, m.
+    pub downrange_m: f64,
+    /// Where it came down, across the heading (right positive), m.
+    pub crossrange_m: f64,
+    /// Its own events (apogee, deployments, landing).
+    pub events: Vec<Event>,
+}
+
 /// A flown flight: summary figures, events and (when recorded) every step.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Default)]
 pub struct Flight {
     /// Events in time order.
     pub events: Vec<Event>,
@@ -197,10 +236,20 @@ pub struct Flight {
     pub max_mach: Option<f64>,
     /// Highest dynamic pressure, Pa.
     pub max_q_pa: f64,
+    /// When, s.
+    pub max_q_time_s: f64,
     /// Lift-off time, s.
     pub liftoff_time_s: f64,
-    /// Burnout time (the last curve point), s.
+    /// Burnout time (the end of powered flight: the last stage's last curve point or cut-off), s.
     pub burnout_time_s: f64,
+    /// Height above the site at burnout, m; `None` if the flight ended first.
+    pub burnout_altitude_m: Option<f64>,
+    /// Speed at burnout, m/s.
+    pub burnout_speed_mps: Option<f64>,
+    /// Flight-path angle γ = atan2(w, u) at burnout, degrees.
+    pub burnout_flight_path_deg: Option<f64>,
+    /// Specific orbital energy v²/2 − μ/r at burnout, J/kg.
+    pub specific_energy_jpkg: Option<f64>,
     /// Speed leaving the rail; `None` if it never did.
     pub rail_exit_speed_mps: Option<f64>,
     /// Burnout to apogee, s.
@@ -223,6 +272,8 @@ pub struct Flight {
     pub stats: StepStats,
     /// Every accepted step and event (when `record` was set).
     pub samples: Vec<Sample>,
+    /// Spent stages flown on from their separation (3-DOF).
+    pub stages: Vec<StageFlight>,
 }
 
 /// A state event watched inside each step.
@@ -287,6 +338,8 @@ impl Simulator<'_> {
             drag_n: drag,
             mach,
             dynamic_pressure_pa: q,
+            downrange_m: 0.0,
+            horizontal_velocity_mps: 0.0,
         }
     }
 
@@ -353,43 +406,56 @@ fn liftoff_time(
         environment.gravity,
         environment.site_altitude_m,
     );
-    let excess =
-        |t: f64| propulsion.thrust_n(t) - (vehicle.dry_mass_kg + propulsion.mass_kg(t)) * g;
     let times: Vec<f64> = propulsion.motor.points.iter().map(|p| p.time_s).collect();
-    if excess(0.0) > 0.0 {
-        return Ok(0.0);
-    }
-    // Each curve interval in 16 parts (the spline and polynomial curve between points): the
-    // first sample above weight brackets lift-off with the one before; then bisect. The same
-    // samples give the peak thrust for the error message.
-    let mut previous = 0.0;
-    let mut peak: f64 = 0.0;
-    for pair in times.windows(2) {
-        for k in 1..=16 {
-            let sample = pair[0] + (pair[1] - pair[0]) * f64::from(k) / 16.0;
-            peak = peak.max(propulsion.thrust_n(sample));
-            if excess(sample) > 0.0 {
-                let (mut low, mut high) = (previous, sample);
-                for _ in 0..200 {
-                    let middle = 0.5 * (low + high);
-                    if excess(middle) > 0.0 {
-                        high = middle
-                    } else {
-                        low = middle
-                    }
-                    if high - low < 1e-13 {
-                        break;
-                    }
-                }
-                return Ok(high);
-            }
-            previous = sample;
-        }
-    }
-    Err(SimError::NeverLeavesPad {
-        peak_thrust_n: peak,
+    first_positive(
+        |t| propulsion.thrust_n(t) - (vehicle.dry_mass_kg + propulsion.mass_kg(t)) * g,
+        &times,
+    )
+    .ok_or_else(|| SimError::NeverLeavesPad {
+        peak_thrust_n: peak_between(|t| propulsion.thrust_n(t), &times),
         weight_n: (vehicle.dry_mass_kg + propulsion.motor.total_mass_kg) * g,
     })
+}
+
+/// The sample instants of the lift-off search: each interval of `times` in 16 parts (the
+/// spline and polynomial curves bend between points).
+fn search_grid(times: &[f64]) -> impl Iterator<Item = f64> + '_ {
+    times
+        .windows(2)
+        .flat_map(|pair| (1..=16).map(move |k| pair[0] + (pair[1] - pair[0]) * f64::from(k) / 16.0))
+}
+
+/// The first time `excess` turns positive, from 0 through `times`: the first grid sample above
+/// zero brackets it with the one before, then bisection to 1e-13 s. `None` if it never does.
+pub(crate) fn first_positive(excess: impl Fn(f64) -> f64, times: &[f64]) -> Option<f64> {
+    if excess(0.0) > 0.0 {
+        return Some(0.0);
+    }
+    let mut previous = 0.0;
+    for sample in search_grid(times) {
+        if excess(sample) > 0.0 {
+            let (mut low, mut high) = (previous, sample);
+            for _ in 0..200 {
+                let middle = 0.5 * (low + high);
+                if excess(middle) > 0.0 {
+                    high = middle
+                } else {
+                    low = middle
+                }
+                if high - low < 1e-13 {
+                    break;
+                }
+            }
+            return Some(high);
+        }
+        previous = sample;
+    }
+    None
+}
+
+/// The highest value of `thrust` on the lift-off search grid, N (for the error message).
+pub(crate) fn peak_between(thrust: impl Fn(f64) -> f64, times: &[f64]) -> f64 {
+    search_grid(times).map(thrust).fold(0.0, f64::max)
 }
 
 /// Flies the rocket. Burnout, each curve point and ejection end a step exactly; rail exit,
@@ -416,7 +482,7 @@ fn liftoff_time(
 ///     atmosphere: Atmosphere::Us1976 { temperature_offset_k: 0.0 },
 ///     site_altitude_m: 0.0, wind_mps: 0.0, wind_from_deg: 0.0,
 /// };
-/// let launch = Launch { rail_length_m: 1.0, heading_deg: 0.0 };
+/// let launch = Launch { rail_length_m: 1.0, elevation_deg: 90.0, heading_deg: 0.0 };
 /// let flight = fly(&vehicle, &propulsion, &environment, &launch, &Settings::default())?;
 /// assert!(flight.apogee_m > 200.0 && flight.apogee_m < 400.0);
 /// assert!(flight.landing_time_s.is_some());
@@ -431,6 +497,12 @@ pub fn fly(
 ) -> Result<Flight, SimError> {
     if vehicle.recovery.len() > 64 {
         return Err(SimError::Input("at most 64 recovery devices".into()));
+    }
+    if launch.elevation_deg != 90.0 {
+        return Err(SimError::Input(format!(
+            "the 1-DOF model flies off a vertical rail only (elevation {} degrees); use the 3-DOF model",
+            launch.elevation_deg
+        )));
     }
     for (what, value) in [
         ("dry mass", vehicle.dry_mass_kg),
@@ -480,6 +552,7 @@ pub fn fly(
     let mut max_descent: Option<f64> = None;
     let (mut landing, mut canopy_since) = (None::<(f64, f64)>, None::<f64>);
     let mut ejection_time = None;
+    let mut burnout_state = None::<[f64; 2]>;
     let event_at = |kind, device: Option<String>, t: f64, y: &[f64; 2]| Event {
         kind,
         device,
@@ -705,6 +778,7 @@ pub fn fly(
             }
             None => {
                 if t == burnout {
+                    burnout_state = Some(y);
                     events.push(event_at(EventKind::Burnout, None, t, &y));
                 }
                 if Some(t) == ejection {
@@ -770,8 +844,15 @@ pub fn fly(
         max_acceleration_mps2: max_accel,
         max_mach,
         max_q_pa: max_q.0,
+        max_q_time_s: max_q.1,
         liftoff_time_s: t0,
         burnout_time_s: burnout,
+        burnout_altitude_m: burnout_state.map(|y| y[0]),
+        burnout_speed_mps: burnout_state.map(|y| y[1].abs()),
+        burnout_flight_path_deg: burnout_state.map(|y| flight_path_deg(0.0, y[1])),
+        specific_energy_jpkg: burnout_state.map(|y| {
+            specific_energy_jpkg(environment.body, environment.site_altitude_m + y[0], y[1])
+        }),
         rail_exit_speed_mps: rail_exit_speed,
         optimal_delay_s: apogee_time_s - burnout,
         ejection_time_s: ejection_time,
@@ -783,12 +864,38 @@ pub fn fly(
         landing_distance_m: drift.abs(),
         stats,
         samples,
+        stages: Vec::new(),
     })
+}
+
+/// The flight-path angle γ = atan2(w, u), degrees (straight up, 90, when at rest).
+pub(crate) fn flight_path_deg(u_mps: f64, w_mps: f64) -> f64 {
+    if u_mps == 0.0 && w_mps == 0.0 {
+        90.0
+    } else {
+        w_mps.atan2(u_mps).to_degrees()
+    }
+}
+
+/// Specific orbital energy v²/2 − μ/r at `altitude_asl_m`, with μ = g_s·R², J/kg.
+///
+/// ```
+/// use thrust_sim::{Body, specific_energy_jpkg};
+/// let surface = specific_energy_jpkg(Body::EARTH, 0.0, 0.0);
+/// assert!((surface + 9.80665 * 6_371_000.0).abs() < 1e-6);
+/// ```
+pub fn specific_energy_jpkg(
+    body: crate::environment::Body,
+    altitude_asl_m: f64,
+    speed_mps: f64,
+) -> f64 {
+    let mu = body.surface_gravity_mps2 * body.radius_m * body.radius_m;
+    0.5 * speed_mps * speed_mps - mu / (body.radius_m + altitude_asl_m)
 }
 
 /// The step fraction τ in (0, h] where `value` crosses zero, by the Illinois method, to
 /// 1e-10 s.
-fn find_root(value: impl Fn(f64) -> f64, h: f64, at_zero: f64, at_h: f64) -> f64 {
+pub(crate) fn find_root(value: impl Fn(f64) -> f64, h: f64, at_zero: f64, at_h: f64) -> f64 {
     let (mut a, mut fa, mut b, mut fb) = (0.0, at_zero, h, at_h);
     let mut side = 0;
     for _ in 0..200 {
@@ -829,7 +936,7 @@ fn find_root(value: impl Fn(f64) -> f64, h: f64, at_zero: f64, at_h: f64) -> f64
     if (fb <= 0.0) == (at_h <= 0.0) { b } else { a }
 }
 
-fn hermite(t0: f64, t1: f64, y0: f64, y1: f64, m0: f64, m1: f64, t: f64) -> f64 {
+pub(crate) fn hermite(t0: f64, t1: f64, y0: f64, y1: f64, m0: f64, m1: f64, t: f64) -> f64 {
     let h = t1 - t0;
     if h <= 0.0 {
         return y1;
@@ -850,7 +957,7 @@ impl Flight {
     /// ```
     /// # use thrust_sim::*;
     /// let flight = Flight { samples: vec![], ..example_flight() };
-    /// # fn example_flight() -> Flight { Flight { events: vec![], apogee_m: 0.0, apogee_time_s: 0.0, max_speed_mps: 0.0, max_acceleration_mps2: 0.0, max_mach: None, max_q_pa: 0.0, liftoff_time_s: 0.0, burnout_time_s: 0.0, rail_exit_speed_mps: None, optimal_delay_s: 0.0, ejection_time_s: None, landing_time_s: None, landing_speed_mps: None, max_descent_speed_mps: None, downrange_m: 0.0, crossrange_m: 0.0, landing_distance_m: 0.0, stats: StepStats::default(), samples: vec![] } }
+    /// # fn example_flight() -> Flight { Flight::default() }
     /// assert!(flight.resample(0.01).is_empty());
     /// ```
     pub fn resample(&self, step_s: f64) -> Vec<Sample> {
@@ -914,6 +1021,11 @@ impl Flight {
                     drag_n: lerp(a.drag_n, b.drag_n),
                     mach: a.mach.zip(b.mach).map(|(x, y)| lerp(x, y)),
                     dynamic_pressure_pa: lerp(a.dynamic_pressure_pa, b.dynamic_pressure_pa),
+                    downrange_m: lerp(a.downrange_m, b.downrange_m),
+                    horizontal_velocity_mps: lerp(
+                        a.horizontal_velocity_mps,
+                        b.horizontal_velocity_mps,
+                    ),
                 }
             })
             .collect()

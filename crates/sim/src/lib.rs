@@ -11,15 +11,24 @@
 mod environment;
 mod flight;
 mod integrator;
+mod planar;
 mod rocket;
 mod vehicle;
 
 pub use environment::{Air, Atmosphere, Body, G0_MPS2, GravityModel, gravity_mps2};
 pub use flight::{
-    Environment, Event, EventKind, Flight, Launch, Sample, Settings, SimError, Stop, fly,
+    Environment, Event, EventKind, Flight, Launch, Sample, Settings, SimError, StageFlight, Stop,
+    fly, specific_energy_jpkg,
 };
 pub use integrator::{Method, StepStats};
-pub use rocket::{MotorSource, MotorSpec, RocketFileError, RocketSpec, read_rocket_file};
+pub use planar::{
+    Guidance, LiquidEngine, PlanarState, STANDARD_PRESSURE_PA, Stage, StagePropulsion, fly_planar,
+    fly_planar_from,
+};
+pub use rocket::{
+    MotorSource, MotorSpec, PropulsionSpec, RocketFileError, RocketSpec, StageSpec,
+    read_rocket_file,
+};
 pub use vehicle::{Deploy, Drag, Propulsion, RecoveryDevice, Vehicle};
 
 /// The canopy diameter that gives `descent_speed_mps` for `mass_kg` at air density

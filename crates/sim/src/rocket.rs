@@ -4,6 +4,7 @@
 use crate::environment::{Atmosphere, Body, GravityModel};
 use crate::flight::Stop;
 use crate::integrator::Method;
+use crate::planar::{Guidance, LiquidEngine};
 use crate::vehicle::{Deploy, Drag, RecoveryDevice};
 use serde::Deserialize;
 use toml::Spanned;
@@ -24,8 +25,12 @@ pub struct RocketFileError {
 #[serde(deny_unknown_fields)]
 struct RawFile {
     name: Option<String>,
-    rocket: RawRocket,
-    motor: RawMotor,
+    rocket: Option<Spanned<RawStage>>,
+    motor: Option<Spanned<RawMotor>>,
+    engine: Option<Spanned<RawEngine>>,
+    #[serde(default)]
+    stage: Vec<Spanned<RawStage>>,
+    guidance: Option<Spanned<RawGuidance>>,
     #[serde(default)]
     launch: RawLaunch,
     #[serde(default)]
@@ -36,13 +41,45 @@ struct RawFile {
     simulation: RawSimulation,
 }
 
+/// `[rocket]` (a one-stage vehicle) and each `[[stage]]`.
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
-struct RawRocket {
+struct RawStage {
+    name: Option<String>,
     dry_mass_kg: Spanned<f64>,
-    diameter_m: Spanned<f64>,
+    diameter_m: Option<Spanned<f64>>,
+    reference_area_m2: Option<Spanned<f64>>,
     cd: Option<Spanned<f64>>,
     cd_mach: Option<Spanned<Vec<[f64; 2]>>>,
+    motor: Option<Spanned<RawMotor>>,
+    engine: Option<Spanned<RawEngine>>,
+    #[serde(default)]
+    recovery: Vec<Spanned<RawRecovery>>,
+    ignition_delay_s: Option<Spanned<f64>>,
+    separation_delay_s: Option<Spanned<f64>>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawEngine {
+    mass_flow_kgps: Option<Spanned<f64>>,
+    thrust_n: Option<Spanned<f64>>,
+    isp_s: Option<Spanned<f64>>,
+    isp_sea_level_s: Option<Spanned<f64>>,
+    isp_vacuum_s: Option<Spanned<f64>>,
+    throttle: Option<Spanned<Vec<[f64; 2]>>>,
+    propellant_kg: Spanned<f64>,
+    landing_reserve_kg: Option<Spanned<f64>>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawGuidance {
+    mode: Option<Spanned<String>>,
+    initial_pitch_deg: Option<Spanned<f64>>,
+    start_s: Option<Spanned<f64>>,
+    final_pitch_deg: Option<Spanned<f64>>,
+    end_s: Option<Spanned<f64>>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -57,6 +94,7 @@ struct RawMotor {
     mount_length_mm: Option<Spanned<f64>>,
     thrust_model: Option<Spanned<String>>,
     degree: Option<Spanned<i64>>,
+    count: Option<Spanned<i64>>,
 }
 
 #[derive(Debug, Default, Deserialize)]
@@ -133,19 +171,59 @@ pub struct MotorSpec {
     pub degree: usize,
 }
 
-/// A rocket file, checked: everything `fly` needs except the motor itself.
+/// What drives a stage, as the file gives it (motors are found by the caller).
+#[derive(Debug, Clone, PartialEq)]
+pub enum PropulsionSpec {
+    /// Nothing (a capsule).
+    Unpowered,
+    /// `count` identical solid motors.
+    Motors {
+        /// The motor table.
+        motor: MotorSpec,
+        /// How many, lit together.
+        count: u32,
+    },
+    /// A liquid engine and its tanks.
+    Liquid {
+        /// The engine.
+        engine: LiquidEngine,
+        /// Propellant loaded, kg.
+        propellant_kg: f64,
+        /// Kept back at cut-off, kg.
+        landing_reserve_kg: f64,
+    },
+}
+
+/// One stage of the file (`[rocket]` is a one-stage vehicle).
+#[derive(Debug, Clone, PartialEq)]
+pub struct StageSpec {
+    /// Its name (`[[stage]] name`, else `stage N`; `rocket` for `[rocket]`).
+    pub name: String,
+    /// Everything but propellant and motors, kg.
+    pub dry_mass_kg: f64,
+    /// Reference area (π d²/4 from `diameter_m`, or `reference_area_m2`), m².
+    pub reference_area_m2: f64,
+    /// Drag.
+    pub drag: Drag,
+    /// Motors, engine or nothing.
+    pub propulsion: PropulsionSpec,
+    /// Recovery devices.
+    pub recovery: Vec<RecoveryDevice>,
+    /// Ignition after the stage below separates, s.
+    pub ignition_delay_s: f64,
+    /// Separation after this stage's burnout, s.
+    pub separation_delay_s: f64,
+}
+
+/// A rocket file, checked: everything a flight needs except the motors themselves.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RocketSpec {
     /// Label.
     pub name: Option<String>,
-    /// Everything but the motor, kg.
-    pub dry_mass_kg: f64,
-    /// Reference diameter, m.
-    pub diameter_m: f64,
-    /// Airframe drag.
-    pub drag: Drag,
-    /// The motor table.
-    pub motor: MotorSpec,
+    /// The stages, first to fire first.
+    pub stages: Vec<StageSpec>,
+    /// Thrust direction off the rail (3-DOF).
+    pub guidance: Guidance,
     /// Rail length, m.
     pub rail_length_m: f64,
     /// Rail angle above the horizon, degrees.
@@ -168,9 +246,7 @@ pub struct RocketSpec {
     pub wind_mps: f64,
     /// Wind from, degrees.
     pub wind_from_deg: f64,
-    /// Recovery devices.
-    pub recovery: Vec<RecoveryDevice>,
-    /// `1dof`.
+    /// `1dof` or `3dof`.
     pub flight_model: String,
     /// Integrator.
     pub method: Method,
@@ -269,6 +345,402 @@ fn optional(
     value.as_ref().map_or(Ok(default), check)
 }
 
+/// The table given in one of two places (under `[rocket]` or at the top), not both.
+fn one_of<'r, T>(
+    c: &Checker<'_>,
+    inner: &'r Option<Spanned<T>>,
+    outer: &'r Option<Spanned<T>>,
+    what: &str,
+) -> Result<Option<&'r Spanned<T>>, RocketFileError> {
+    match (inner, outer) {
+        (Some(table), Some(_)) => c.error(
+            table.span(),
+            format!("{what} is given twice: at the top and under [rocket]"),
+        ),
+        (Some(table), None) | (None, Some(table)) => Ok(Some(table)),
+        (None, None) => Ok(None),
+    }
+}
+
+fn check_stage(
+    c: &Checker<'_>,
+    raw: &Spanned<RawStage>,
+    name: String,
+    motor: Option<&Spanned<RawMotor>>,
+    engine: Option<&Spanned<RawEngine>>,
+    recovery: &[Spanned<RawRecovery>],
+    first: bool,
+) -> Result<StageSpec, RocketFileError> {
+    let stage = raw.get_ref();
+    let dry_mass_kg = c.positive(&stage.dry_mass_kg, "dry_mass_kg", "kg")?;
+    if dry_mass_kg > 1e7 {
+        return c.error(
+            stage.dry_mass_kg.span(),
+            format!("dry_mass_kg = {dry_mass_kg}: above 10,000 t; the unit is kg"),
+        );
+    }
+    let reference_area_m2 = match (&stage.diameter_m, &stage.reference_area_m2) {
+        (Some(diameter), None) => {
+            let d = c.positive(diameter, "diameter_m", "m")?;
+            if d > 100.0 {
+                return c.error(
+                    diameter.span(),
+                    format!("diameter_m = {d}: the unit is metres (24.8 mm is 0.0248)"),
+                );
+            }
+            std::f64::consts::PI * d * d / 4.0
+        }
+        (None, Some(area)) => c.number(
+            area,
+            "reference_area_m2",
+            1e-8,
+            1e4,
+            "a reference area lies between 1e-8 and 10,000 m²",
+        )?,
+        (Some(diameter), Some(_)) => {
+            return c.error(
+                diameter.span(),
+                "give diameter_m or reference_area_m2, not both",
+            );
+        }
+        (None, None) => {
+            return c.error(
+                raw.span(),
+                format!("{name}: needs diameter_m (or reference_area_m2)"),
+            );
+        }
+    };
+    let drag = match (&stage.cd, &stage.cd_mach) {
+        (Some(cd), None) => Drag::Constant(c.number(
+            cd,
+            "cd",
+            0.0,
+            100.0,
+            "a drag coefficient lies between 0 and 100",
+        )?),
+        (None, Some(table)) => {
+            let points = table.get_ref().clone();
+            let sorted = points.windows(2).all(|w| w[1][0] > w[0][0]);
+            let valid = points
+                .iter()
+                .all(|p| p[0] >= 0.0 && p[1] >= 0.0 && p[0].is_finite() && p[1].is_finite());
+            if points.is_empty() || !sorted || !valid {
+                return c.error(
+                    table.span(),
+                    "cd_mach: give [[mach, cd], ...] with increasing Mach numbers and values >= 0",
+                );
+            }
+            Drag::MachTable(points.into_iter().map(|p| (p[0], p[1])).collect())
+        }
+        (Some(cd), Some(_)) => return c.error(cd.span(), "give cd or cd_mach, not both"),
+        (None, None) => {
+            return c.error(
+                stage.dry_mass_kg.span(),
+                format!("{name}: needs cd (a constant) or cd_mach (a Mach table)"),
+            );
+        }
+    };
+    let propulsion = match (motor, engine) {
+        (Some(motor), None) => check_motor(c, motor)?,
+        (None, Some(engine)) => check_engine(c, engine)?,
+        (Some(motor), Some(_)) => {
+            return c.error(motor.span(), "a stage takes [motor] or [engine], not both");
+        }
+        (None, None) if first => {
+            return c.error(
+                raw.span(),
+                "[motor] needs file = \"path.eng\" or name = \"C6-5\" (or give a liquid [engine])",
+            );
+        }
+        (None, None) => PropulsionSpec::Unpowered,
+    };
+    let delay = |value: &Option<Spanned<f64>>, key: &str| {
+        optional(value, 0.0, |v| {
+            c.number(v, key, 0.0, 1e5, "a delay lies between 0 and 100,000 s")
+        })
+    };
+    if first && let Some(value) = &stage.ignition_delay_s {
+        return c.error(
+            value.span(),
+            "the first stage lights at 0 s: ignition_delay_s belongs to upper stages",
+        );
+    }
+    let devices = check_recovery(c, recovery)?;
+    if !matches!(propulsion, PropulsionSpec::Motors { .. })
+        && let Some((raw_device, _)) = recovery
+            .iter()
+            .zip(&devices)
+            .find(|(_, device)| device.deploy == Deploy::Ejection)
+    {
+        return c.error(
+            raw_device.span(),
+            format!("{name}: deploy = \"ejection\" (the default) needs a motor with an ejection charge; use \"apogee\" or \"altitude\""),
+        );
+    }
+    Ok(StageSpec {
+        name,
+        dry_mass_kg,
+        reference_area_m2,
+        drag,
+        propulsion,
+        recovery: devices,
+        ignition_delay_s: delay(&stage.ignition_delay_s, "ignition_delay_s")?,
+        separation_delay_s: delay(&stage.separation_delay_s, "separation_delay_s")?,
+    })
+}
+
+fn check_recovery(
+    c: &Checker<'_>,
+    list: &[Spanned<RawRecovery>],
+) -> Result<Vec<RecoveryDevice>, RocketFileError> {
+    let mut recovery = Vec::new();
+    for (index, device) in list.iter().enumerate() {
+        let span = device.span();
+        let device = device.get_ref();
+        let drag_area_m2 = match (&device.cd, &device.diameter_m, &device.drag_area_m2) {
+            (Some(cd), Some(diameter), None) => {
+                let cd = c.number(cd, "cd", 0.0, 10.0, "a canopy drag coefficient lies between 0 and 10")?;
+                let d = c.positive(diameter, "diameter_m", "m")?;
+                cd * std::f64::consts::PI * d * d / 4.0
+            }
+            (None, None, Some(area)) => c.number(area, "drag_area_m2", 0.0, 1e4, "a drag area lies between 0 and 10,000 m²")?,
+            _ => return c.error(span, "a [[recovery]] device needs cd and diameter_m (a parachute) or drag_area_m2 (a streamer)"),
+        };
+        let deploy = match &device.deploy {
+            Some(value) => match c.choice(value, "deploy", &["ejection", "apogee", "altitude"])? {
+                "apogee" => Deploy::Apogee,
+                "altitude" => match &device.deploy_altitude_m {
+                    Some(height) => {
+                        Deploy::Altitude(c.positive(height, "deploy_altitude_m", "m")?)
+                    }
+                    None => {
+                        return c.error(
+                            value.span(),
+                            "deploy = \"altitude\" needs deploy_altitude_m",
+                        );
+                    }
+                },
+                _ => Deploy::Ejection,
+            },
+            None => Deploy::Ejection,
+        };
+        let name = device
+            .name
+            .clone()
+            .unwrap_or_else(|| format!("recovery {}", index + 1));
+        recovery.push(RecoveryDevice {
+            name,
+            drag_area_m2,
+            deploy,
+        });
+    }
+    Ok(recovery)
+}
+
+fn check_motor(
+    c: &Checker<'_>,
+    table: &Spanned<RawMotor>,
+) -> Result<PropulsionSpec, RocketFileError> {
+    let motor = table.get_ref();
+    let source = match (&motor.file, &motor.name) {
+        (Some(file), None) => MotorSource::File(file.get_ref().clone()),
+        (None, Some(name)) => MotorSource::Name(name.get_ref().clone()),
+        (Some(file), Some(_)) => {
+            return c.error(file.span(), "[motor] takes file or name, not both");
+        }
+        (None, None) => {
+            return c.error(
+                table.span(),
+                "[motor] needs file = \"path.eng\" or name = \"C6-5\"",
+            );
+        }
+    };
+    let delay_s = match &motor.delay_s {
+        Some(value) => Some(c.number(
+            value,
+            "delay_s",
+            0.0,
+            1000.0,
+            "a delay lies between 0 and 1000 s",
+        )?),
+        None => None,
+    };
+    let thrust_model = match &motor.thrust_model {
+        Some(value) => c
+            .choice(value, "thrust_model", &["linear", "spline", "quartic"])?
+            .to_string(),
+        None => "linear".into(),
+    };
+    let whole = |value: &Option<Spanned<i64>>,
+                 key: &str,
+                 range: std::ops::RangeInclusive<i64>,
+                 default: i64| match value {
+        Some(v) if range.contains(v.get_ref()) => Ok(*v.get_ref()),
+        Some(v) => c.error(
+            v.span(),
+            format!(
+                "{key} = {}: use {} to {}",
+                v.get_ref(),
+                range.start(),
+                range.end()
+            ),
+        ),
+        None => Ok(default),
+    };
+    let degree = usize::try_from(whole(&motor.degree, "degree", 1..=8, 4)?).unwrap_or(4);
+    let count = u32::try_from(whole(&motor.count, "count", 1..=64, 1)?).unwrap_or(1);
+    let mount = |value: &Option<Spanned<f64>>, key| {
+        value.as_ref().map(|v| c.positive(v, key, "mm")).transpose()
+    };
+    Ok(PropulsionSpec::Motors {
+        motor: MotorSpec {
+            source,
+            designation: motor.designation.clone(),
+            manufacturer: motor.manufacturer.clone(),
+            delay_s,
+            mount_diameter_mm: mount(&motor.mount_diameter_mm, "mount_diameter_mm")?,
+            mount_length_mm: mount(&motor.mount_length_mm, "mount_length_mm")?,
+            thrust_model,
+            degree,
+        },
+        count,
+    })
+}
+
+fn check_engine(
+    c: &Checker<'_>,
+    table: &Spanned<RawEngine>,
+) -> Result<PropulsionSpec, RocketFileError> {
+    let engine = table.get_ref();
+    let isp = |value: &Spanned<f64>, key: &str| {
+        c.number(
+            value,
+            key,
+            1.0,
+            10_000.0,
+            "a specific impulse lies between 1 and 10,000 s",
+        )
+    };
+    let (isp_sea_level_s, isp_vacuum_s) =
+        match (&engine.isp_s, &engine.isp_sea_level_s, &engine.isp_vacuum_s) {
+            (Some(one), None, None) => {
+                let value = isp(one, "isp_s")?;
+                (value, value)
+            }
+            (None, Some(sea_level), Some(vacuum)) => (
+                isp(sea_level, "isp_sea_level_s")?,
+                isp(vacuum, "isp_vacuum_s")?,
+            ),
+            _ => {
+                return c.error(
+                    table.span(),
+                    "[engine] needs isp_s, or isp_sea_level_s and isp_vacuum_s",
+                );
+            }
+        };
+    let mass_flow_kgps = match (&engine.mass_flow_kgps, &engine.thrust_n) {
+        (Some(flow), None) => c.positive(flow, "mass_flow_kgps", "kg/s")?,
+        (None, Some(thrust)) => {
+            c.positive(thrust, "thrust_n", "N")? / (crate::environment::G0_MPS2 * isp_sea_level_s)
+        }
+        _ => {
+            return c.error(
+                table.span(),
+                "[engine] needs mass_flow_kgps or thrust_n (sea-level thrust), one of them",
+            );
+        }
+    };
+    let throttle = match &engine.throttle {
+        Some(points) => {
+            let list = points.get_ref().clone();
+            let sorted = list.windows(2).all(|w| w[1][0] >= w[0][0]);
+            let valid = list.iter().all(|p| {
+                p[0].is_finite() && p[0] >= 0.0 && p[1].is_finite() && (0.0..=2.0).contains(&p[1])
+            });
+            if list.is_empty() || list.len() > 10_000 || !sorted || !valid {
+                return c.error(
+                    points.span(),
+                    "throttle: give [[time_s, fraction], ...] with times >= 0 in order and fractions from 0 to 2",
+                );
+            }
+            list.into_iter().map(|p| (p[0], p[1])).collect()
+        }
+        None => Vec::new(),
+    };
+    let propellant_kg = c.positive(&engine.propellant_kg, "propellant_kg", "kg")?;
+    let landing_reserve_kg = optional(&engine.landing_reserve_kg, 0.0, |v| {
+        c.number(
+            v,
+            "landing_reserve_kg",
+            0.0,
+            propellant_kg,
+            "the reserve lies between 0 and the propellant loaded",
+        )
+    })?;
+    Ok(PropulsionSpec::Liquid {
+        engine: LiquidEngine {
+            mass_flow_kgps,
+            isp_sea_level_s,
+            isp_vacuum_s,
+            throttle,
+        },
+        propellant_kg,
+        landing_reserve_kg,
+    })
+}
+
+fn check_guidance(
+    c: &Checker<'_>,
+    table: &Spanned<RawGuidance>,
+    elevation_deg: f64,
+) -> Result<Guidance, RocketFileError> {
+    let guidance = table.get_ref();
+    let mode = match &guidance.mode {
+        Some(value) => c.choice(value, "mode", &["pitch-programme", "gravity-turn"])?,
+        None => "pitch-programme",
+    };
+    if mode == "gravity-turn" {
+        return Ok(Guidance::GravityTurn);
+    }
+    let angle = |value: &Spanned<f64>, key: &str| {
+        c.number(
+            value,
+            key,
+            -90.0,
+            90.0,
+            "a pitch lies between -90 and 90 degrees",
+        )
+    };
+    let time = |value: &Spanned<f64>, key: &str| {
+        c.number(value, key, 0.0, 1e6, "a time lies between 0 and 10^6 s")
+    };
+    let (Some(start), Some(end), Some(final_pitch)) = (
+        &guidance.start_s,
+        &guidance.end_s,
+        &guidance.final_pitch_deg,
+    ) else {
+        return c.error(
+            table.span(),
+            "a pitch programme needs start_s, end_s and final_pitch_deg (initial_pitch_deg defaults to the rail's elevation)",
+        );
+    };
+    let (start_s, end_s) = (time(start, "start_s")?, time(end, "end_s")?);
+    if end_s <= start_s {
+        return c.error(
+            end.span(),
+            format!("end_s = {end_s}: must come after start_s = {start_s}"),
+        );
+    }
+    Ok(Guidance::PitchProgram {
+        initial_deg: optional(&guidance.initial_pitch_deg, elevation_deg, |v| {
+            angle(v, "initial_pitch_deg")
+        })?,
+        start_s,
+        final_deg: angle(final_pitch, "final_pitch_deg")?,
+        end_s,
+    })
+}
+
 /// Reads and checks a rocket file's text.
 ///
 /// ```
@@ -300,101 +772,77 @@ pub fn read_rocket_file(text: &str) -> Result<RocketSpec, RocketFileError> {
     })?;
     let c = &checker;
     // The first value error found, in file order, is reported.
-    let dry_mass_kg = c.positive(&raw.rocket.dry_mass_kg, "dry_mass_kg", "kg")?;
-    if dry_mass_kg > 1e7 {
-        return c.error(
-            raw.rocket.dry_mass_kg.span(),
-            format!("dry_mass_kg = {dry_mass_kg}: above 10,000 t; the unit is kg"),
-        );
-    }
-    let diameter_m = c.positive(&raw.rocket.diameter_m, "diameter_m", "m")?;
-    if diameter_m > 100.0 {
-        return c.error(
-            raw.rocket.diameter_m.span(),
-            format!("diameter_m = {diameter_m}: the unit is metres (24.8 mm is 0.0248)"),
-        );
-    }
-    let drag = match (&raw.rocket.cd, &raw.rocket.cd_mach) {
-        (Some(cd), None) => Drag::Constant(c.number(
-            cd,
-            "cd",
-            0.0,
-            100.0,
-            "a drag coefficient lies between 0 and 100",
-        )?),
-        (None, Some(table)) => {
-            let points = table.get_ref().clone();
-            let sorted = points.windows(2).all(|w| w[1][0] > w[0][0]);
-            let valid = points
-                .iter()
-                .all(|p| p[0] >= 0.0 && p[1] >= 0.0 && p[0].is_finite() && p[1].is_finite());
-            if points.is_empty() || !sorted || !valid {
+    let stages = match (&raw.rocket, raw.stage.is_empty()) {
+        (Some(rocket), true) => {
+            let motor = one_of(c, &rocket.get_ref().motor, &raw.motor, "[motor]")?;
+            let engine = one_of(c, &rocket.get_ref().engine, &raw.engine, "[engine]")?;
+            let recovery = if rocket.get_ref().recovery.is_empty() {
+                &raw.recovery
+            } else if raw.recovery.is_empty() {
+                &rocket.get_ref().recovery
+            } else {
                 return c.error(
-                    table.span(),
-                    "cd_mach: give [[mach, cd], ...] with increasing Mach numbers and values >= 0",
+                    raw.recovery[0].span(),
+                    "[[recovery]] is given twice: at the top and under [rocket]",
                 );
+            };
+            vec![check_stage(
+                c,
+                rocket,
+                "rocket".into(),
+                motor,
+                engine,
+                recovery,
+                true,
+            )?]
+        }
+        (None, false) => {
+            for (table, what) in [
+                (raw.motor.as_ref().map(Spanned::span), "[motor]"),
+                (raw.engine.as_ref().map(Spanned::span), "[engine]"),
+                (raw.recovery.first().map(Spanned::span), "[[recovery]]"),
+            ] {
+                if let Some(span) = table {
+                    return c.error(
+                        span,
+                        format!("with [[stage]] tables, give {what} inside a stage ([stage.motor], [stage.engine], [[stage.recovery]])"),
+                    );
+                }
             }
-            Drag::MachTable(points.into_iter().map(|p| (p[0], p[1])).collect())
+            if raw.stage.len() > 16 {
+                return c.error(raw.stage[16].span(), "at most 16 stages");
+            }
+            let mut stages = Vec::new();
+            for (index, stage) in raw.stage.iter().enumerate() {
+                let inner = stage.get_ref();
+                let name = inner
+                    .name
+                    .clone()
+                    .unwrap_or_else(|| format!("stage {}", index + 1));
+                stages.push(check_stage(
+                    c,
+                    stage,
+                    name,
+                    inner.motor.as_ref(),
+                    inner.engine.as_ref(),
+                    &inner.recovery,
+                    index == 0,
+                )?);
+            }
+            stages
         }
-        (Some(cd), Some(_)) => return c.error(cd.span(), "give cd or cd_mach, not both"),
-        (None, None) => {
+        (Some(rocket), false) => {
             return c.error(
-                raw.rocket.dry_mass_kg.span(),
-                "[rocket] needs cd (a constant) or cd_mach (a Mach table)",
+                rocket.span(),
+                "give [rocket] (one stage) or [[stage]] tables, not both",
             );
         }
-    };
-    let motor = &raw.motor;
-    let source = match (&motor.file, &motor.name) {
-        (Some(file), None) => MotorSource::File(file.get_ref().clone()),
-        (None, Some(name)) => MotorSource::Name(name.get_ref().clone()),
-        (Some(file), Some(_)) => {
-            return c.error(file.span(), "[motor] takes file or name, not both");
-        }
-        (None, None) => {
-            return c.error(0..0, "[motor] needs file = \"path.eng\" or name = \"C6-5\"");
-        }
-    };
-    let delay_s = match &motor.delay_s {
-        Some(value) => Some(c.number(
-            value,
-            "delay_s",
-            0.0,
-            1000.0,
-            "a delay lies between 0 and 1000 s",
-        )?),
-        None => None,
-    };
-    let thrust_model = match &motor.thrust_model {
-        Some(value) => c
-            .choice(value, "thrust_model", &["linear", "spline", "quartic"])?
-            .to_string(),
-        None => "linear".into(),
-    };
-    let degree = match &motor.degree {
-        Some(value) if (1..=8).contains(value.get_ref()) => {
-            usize::try_from(*value.get_ref()).unwrap_or(4)
-        }
-        Some(value) => {
+        (None, true) => {
             return c.error(
-                value.span(),
-                format!("degree = {}: use 1 to 8", value.get_ref()),
+                0..0,
+                "missing key `rocket`: describe the vehicle in [rocket] (one stage) or in [[stage]] tables",
             );
         }
-        None => 4,
-    };
-    let mount = |value: &Option<Spanned<f64>>, key| {
-        value.as_ref().map(|v| c.positive(v, key, "mm")).transpose()
-    };
-    let motor_spec = MotorSpec {
-        source,
-        designation: motor.designation.clone(),
-        manufacturer: motor.manufacturer.clone(),
-        delay_s,
-        mount_diameter_mm: mount(&motor.mount_diameter_mm, "mount_diameter_mm")?,
-        mount_length_mm: mount(&motor.mount_length_mm, "mount_length_mm")?,
-        thrust_model,
-        degree,
     };
     let launch = &raw.launch;
     let rail_length_m = optional(&launch.rail_length_m, 1.0, |v| {
@@ -493,61 +941,39 @@ pub fn read_rocket_file(text: &str) -> Result<RocketSpec, RocketFileError> {
     let wind_from_deg = optional(&environment.wind_from_deg, 0.0, |v| {
         c.number(v, "wind_from_deg", -360.0, 360.0, "use -360 to 360 degrees")
     })?;
-    let mut recovery = Vec::new();
-    for (index, device) in raw.recovery.iter().enumerate() {
-        let span = device.span();
-        let device = device.get_ref();
-        let drag_area_m2 = match (&device.cd, &device.diameter_m, &device.drag_area_m2) {
-            (Some(cd), Some(diameter), None) => {
-                let cd = c.number(cd, "cd", 0.0, 10.0, "a canopy drag coefficient lies between 0 and 10")?;
-                let d = c.positive(diameter, "diameter_m", "m")?;
-                cd * std::f64::consts::PI * d * d / 4.0
-            }
-            (None, None, Some(area)) => c.number(area, "drag_area_m2", 0.0, 1e4, "a drag area lies between 0 and 10,000 m²")?,
-            _ => return c.error(span, "a [[recovery]] device needs cd and diameter_m (a parachute) or drag_area_m2 (a streamer)"),
-        };
-        let deploy = match &device.deploy {
-            Some(value) => match c.choice(value, "deploy", &["ejection", "apogee", "altitude"])? {
-                "apogee" => Deploy::Apogee,
-                "altitude" => match &device.deploy_altitude_m {
-                    Some(height) => {
-                        Deploy::Altitude(c.positive(height, "deploy_altitude_m", "m")?)
-                    }
-                    None => {
-                        return c.error(
-                            value.span(),
-                            "deploy = \"altitude\" needs deploy_altitude_m",
-                        );
-                    }
-                },
-                _ => Deploy::Ejection,
-            },
-            None => Deploy::Ejection,
-        };
-        let name = device
-            .name
-            .clone()
-            .unwrap_or_else(|| format!("recovery {}", index + 1));
-        recovery.push(RecoveryDevice {
-            name,
-            drag_area_m2,
-            deploy,
-        });
-    }
     let simulation = &raw.simulation;
+    let guidance = match &raw.guidance {
+        Some(table) => check_guidance(c, table, elevation_deg)?,
+        None => Guidance::GravityTurn,
+    };
+    let single_motor = stages.len() == 1
+        && matches!(
+            stages[0].propulsion,
+            PropulsionSpec::Motors { count: 1, .. }
+        );
+    let needs_plane = if !single_motor {
+        Some("a vehicle with stages, an engine or a cluster")
+    } else if elevation_deg != 90.0 {
+        Some("a tilted rail")
+    } else if raw.guidance.is_some() {
+        Some("[guidance]")
+    } else {
+        None
+    };
     let flight_model = match &simulation.model {
-        Some(value) => c.choice(value, "model", &["1dof", "3dof"])?.to_string(),
+        Some(value) => {
+            let model = c.choice(value, "model", &["1dof", "3dof"])?;
+            if let (Some(reason), "1dof") = (needs_plane, model) {
+                return c.error(
+                    value.span(),
+                    format!("{reason} needs the planar model: use model = \"3dof\""),
+                );
+            }
+            model.to_string()
+        }
+        None if needs_plane.is_some() => "3dof".into(),
         None => "1dof".into(),
     };
-    if flight_model == "3dof" || elevation_deg != 90.0 {
-        let span = simulation
-            .model
-            .as_ref()
-            .map(Spanned::span)
-            .or(launch.elevation_deg.as_ref().map(Spanned::span))
-            .unwrap_or(0..0);
-        return c.error(span, "a tilted rail or model = \"3dof\" needs the planar 3-DOF model, which this version does not have yet; use elevation_deg = 90 and model = \"1dof\"");
-    }
     let method = match &simulation.integrator {
         Some(value) => c
             .choice(value, "integrator", &Method::NAMES)?
@@ -567,10 +993,8 @@ pub fn read_rocket_file(text: &str) -> Result<RocketSpec, RocketFileError> {
     };
     Ok(RocketSpec {
         name: raw.name,
-        dry_mass_kg,
-        diameter_m,
-        drag,
-        motor: motor_spec,
+        stages,
+        guidance,
         rail_length_m,
         elevation_deg,
         heading_deg,
@@ -582,7 +1006,6 @@ pub fn read_rocket_file(text: &str) -> Result<RocketSpec, RocketFileError> {
         gravity,
         wind_mps,
         wind_from_deg,
-        recovery,
         flight_model,
         method,
         dt_s: optional(&simulation.dt_s, 0.001, |v| {
@@ -603,15 +1026,38 @@ pub fn read_rocket_file(text: &str) -> Result<RocketSpec, RocketFileError> {
     })
 }
 
-impl RocketSpec {
-    /// The airframe and recovery of this file.
+impl StageSpec {
+    /// This stage's airframe and recovery.
     pub fn vehicle(&self) -> crate::vehicle::Vehicle {
         crate::vehicle::Vehicle {
             dry_mass_kg: self.dry_mass_kg,
-            reference_area_m2: std::f64::consts::PI * self.diameter_m * self.diameter_m / 4.0,
+            reference_area_m2: self.reference_area_m2,
             drag: self.drag.clone(),
             recovery: self.recovery.clone(),
         }
+    }
+}
+
+impl RocketSpec {
+    /// The motor table of a one-stage rocket with one motor (what the 1-DOF model, the
+    /// motor guide and the Monte Carlo fly); `None` for stages, engines and clusters.
+    pub fn single_motor(&self) -> Option<&MotorSpec> {
+        match self.stages.as_slice() {
+            [
+                StageSpec {
+                    propulsion: PropulsionSpec::Motors { motor, count: 1 },
+                    ..
+                },
+            ] => Some(motor),
+            _ => None,
+        }
+    }
+
+    /// The first stage's airframe and recovery.
+    pub fn vehicle(&self) -> crate::vehicle::Vehicle {
+        self.stages
+            .first()
+            .map_or_else(crate::vehicle::Vehicle::default, StageSpec::vehicle)
     }
 
     /// Body, atmosphere, gravity, site and wind of this file.
@@ -630,6 +1076,7 @@ impl RocketSpec {
     pub fn launch(&self) -> crate::flight::Launch {
         crate::flight::Launch {
             rail_length_m: self.rail_length_m,
+            elevation_deg: self.elevation_deg,
             heading_deg: self.heading_deg,
         }
     }
@@ -679,10 +1126,11 @@ mod tests {
         let missing = read_rocket_file("[rocket]\ndry_mass_kg = 1\ndiameter_m = 0.1\ncd = 0.5\n")
             .unwrap_err();
         assert!(
-            missing.message.contains("missing key `motor`"),
+            missing.message.contains("[motor] needs file"),
             "{}",
             missing.message
         );
+        assert_eq!((missing.line, missing.column), (1, 1));
     }
 
     #[test]

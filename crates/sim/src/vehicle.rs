@@ -12,6 +12,13 @@ pub enum Drag {
     MachTable(Vec<(f64, f64)>),
 }
 
+impl Default for Drag {
+    /// No drag.
+    fn default() -> Drag {
+        Drag::Constant(0.0)
+    }
+}
+
 impl Drag {
     /// C_D at `mach` (`None`, in vacuum, takes the subsonic end).
     ///
@@ -73,7 +80,7 @@ pub struct RecoveryDevice {
 }
 
 /// The rocket without its motor, plus recovery.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Default)]
 pub struct Vehicle {
     /// Everything but the motor, kg.
     pub dry_mass_kg: f64,
