@@ -320,3 +320,151 @@ fn a_plugged_motor_cannot_fire_an_ejection_parachute() {
         "no device deploys at ejection"
     );
 }
+
+#[test]
+fn the_launcher_reports_burnout_state_max_q_energy_and_downrange() {
+    let sandbox = Sandbox::new();
+    let flight = sandbox.json(&[
+        "sim",
+        &repo("examples/launcher-3dof.toml"),
+        "--format",
+        "json",
+    ]);
+    assert_eq!(flight["inputs"]["flight_model"], "3dof");
+    for field in [
+        "burnout_altitude_m",
+        "burnout_speed_mps",
+        "burnout_flight_path_deg",
+        "max_q_time_s",
+        "specific_energy_jpkg",
+        "downrange_m",
+        "apogee_m",
+        "landing_time_s",
+    ] {
+        number(&flight, field);
+    }
+    // Cut-off when 31,000 kg at 260 kg/s is spent.
+    let meco = event(&flight, "meco");
+    assert!((number(meco, "time_s") - 31_000.0 / 260.0).abs() < 1e-6);
+    assert!((number(&flight, "burnout_time_s") - 31_000.0 / 260.0).abs() < 1e-6);
+    // Specific energy from the reported burnout state, by the formula.
+    let (h, v) = (
+        number(&flight, "burnout_altitude_m"),
+        number(&flight, "burnout_speed_mps"),
+    );
+    let r = 6_371_000.0;
+    let energy = 0.5 * v * v - 9.80665 * r * r / (r + h);
+    assert!((number(&flight, "specific_energy_jpkg") - energy).abs() < 1e-6 * energy.abs());
+    // The pitch programme holds 90° for 12 s and ends at 15°: the path is turned but climbing.
+    let gamma = number(&flight, "burnout_flight_path_deg");
+    assert!(gamma > 15.0 && gamma < 90.0, "{gamma}");
+    assert!(number(&flight, "downrange_m") > 100_000.0);
+    for name in ["max_q", "apogee", "altitude_80km", "landing"] {
+        event(&flight, name);
+    }
+    let max_q = event(&flight, "max_q");
+    assert_eq!(number(max_q, "time_s"), number(&flight, "max_q_time_s"));
+    assert!(number(max_q, "time_s") < number(meco, "time_s"));
+}
+
+#[test]
+fn the_crew_vehicle_and_mercury_redstone_come_near_their_flights() {
+    let sandbox = Sandbox::new();
+    // (file, recorded apogee above sea level, recorded range) — figures in the files' comments.
+    for (file, apogee_asl_m, range_m) in [
+        ("examples/suborbital-crew.toml", 106_000.0, None),
+        ("examples/mercury-redstone.toml", 187_000.0, Some(486_000.0)),
+    ] {
+        let flight = sandbox.json(&["sim", &repo(file), "--format", "json"]);
+        let apogee = number(&flight, "apogee_asl_m");
+        assert!(
+            (apogee - apogee_asl_m).abs() < 0.05 * apogee_asl_m,
+            "{file}: {apogee}"
+        );
+        if let Some(range) = range_m {
+            let downrange = number(&flight, "downrange_m");
+            assert!(
+                (downrange - range).abs() < 0.05 * range,
+                "{file}: {downrange}"
+            );
+        }
+        for name in [
+            "stage_separation",
+            "karman_line",
+            "altitude_80km",
+            "apogee",
+            "landing",
+        ] {
+            event(&flight, name);
+        }
+        // The spent booster flies on to its own landing; the capsule lands under its mains.
+        let stages = flight["stages"].as_array().unwrap();
+        assert_eq!(stages.len(), 1);
+        assert!(stages[0]["landing_time_s"].as_f64().is_some());
+        assert!(number(&flight, "landing_speed_mps") < 12.0);
+    }
+    // The crew vehicle's booster keeps its landing reserve: cut-off before the tank is dry.
+    let crew = sandbox.json(&[
+        "sim",
+        &repo("examples/suborbital-crew.toml"),
+        "--format",
+        "json",
+        "--csv",
+        "crew.csv",
+    ]);
+    let meco = number(event(&crew, "meco"), "time_s");
+    let separation = number(event(&crew, "stage_separation"), "time_s");
+    assert!((separation - meco - 15.0).abs() < 1e-9);
+    let text = std::fs::read_to_string(sandbox.path("crew.csv")).unwrap();
+    let mut reader = csv::Reader::from_reader(text.as_bytes());
+    let rows: Vec<csv::StringRecord> = reader.records().map(Result::unwrap).collect();
+    let mass_at = |t: f64| {
+        rows.iter()
+            .find(|r| r[0].parse::<f64>().unwrap() >= t)
+            .map(|r| r[4].parse::<f64>().unwrap())
+            .unwrap()
+    };
+    // Booster dry 11,300 + reserve 2,000 + capsule 4,500 between cut-off and separation.
+    assert!((mass_at(meco + 5.0) - 17_800.0).abs() < 1e-6);
+    assert!((mass_at(separation + 5.0) - 4_500.0).abs() < 1e-6);
+}
+
+#[test]
+fn stage_and_engine_tables_are_checked_with_positions() {
+    let sandbox = Sandbox::new();
+    let base = "[rocket]\ndry_mass_kg = 100.0\nreference_area_m2 = 0.2\ncd = 0.3\n[engine]\nmass_flow_kgps = 5.0\nisp_s = 250.0\npropellant_kg = 300.0\n";
+    let cases = [
+        (
+            base.replace("isp_s = 250.0\n", ""),
+            "needs isp_s, or isp_sea_level_s and isp_vacuum_s",
+        ),
+        (
+            format!("{base}landing_reserve_kg = 400.0\n"),
+            "landing_reserve_kg = 400: the reserve lies between 0 and the propellant loaded",
+        ),
+        (
+            format!("{base}throttle = [[10.0, 1.0], [5.0, 0.5]]\n"),
+            "throttle: give [[time_s, fraction], ...]",
+        ),
+        (
+            format!("{base}[simulation]\nmodel = \"1dof\"\n"),
+            "needs the planar model: use model = \"3dof\"",
+        ),
+        (
+            format!("{base}[guidance]\nstart_s = 10.0\nend_s = 5.0\nfinal_pitch_deg = 20.0\n"),
+            "end_s = 5: must come after start_s = 10",
+        ),
+        (
+            format!("{base}[[recovery]]\ncd = 1.0\ndiameter_m = 2.0\n"),
+            "deploy = \"ejection\" (the default) needs a motor",
+        ),
+    ];
+    for (index, (text, message)) in cases.iter().enumerate() {
+        let name = format!("bad{index}.toml");
+        sandbox.write(&name, text);
+        let run = sandbox.run(&["sim", &name]);
+        assert_eq!(run.code, Some(1), "{text}");
+        assert!(run.stderr.contains(message), "{message}\n{}", run.stderr);
+        assert!(run.stderr.contains(&format!("{name}:")), "{}", run.stderr);
+    }
+}
