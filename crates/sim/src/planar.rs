@@ -1011,9 +1011,10 @@ pub struct PlanarState {
 ///     atmosphere: Atmosphere::Us1976 { temperature_offset_k: 0.0 },
 ///     site_altitude_m: 0.0, wind_mps: 0.0, wind_from_deg: 0.0,
 /// };
-/// let launch = Launch { rail_length_m: 10.0, elevation_deg: 85.0, heading_deg: 90.0 };
-/// let flight = fly_planar(&[stage], Guidance::GravityTurn, &environment, &launch, &Settings::default())?;
-/// assert!(flight.apogee_m > 50_000.0 && flight.downrange_m > 10_000.0);
+/// let launch = Launch { rail_length_m: 0.0, elevation_deg: 90.0, heading_deg: 90.0 };
+/// let turn = Guidance::PitchProgram { initial_deg: 90.0, start_s: 12.0, final_deg: 15.0, end_s: 140.0 };
+/// let flight = fly_planar(&[stage], turn, &environment, &launch, &Settings::default())?;
+/// assert!(flight.apogee_m > 50_000.0 && flight.downrange_m > 100_000.0);
 /// assert!((flight.burnout_time_s - 31_000.0 / 260.0).abs() < 1e-6);
 /// # Ok::<(), SimError>(())
 /// ```

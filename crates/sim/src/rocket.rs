@@ -746,7 +746,9 @@ fn check_guidance(
 /// ```
 /// let text = "[rocket]\ndry_mass_kg = 0.034\ndiameter_m = 0.0248\ncd = 0.75\n\n[motor]\nname = \"C6-5\"\n";
 /// let spec = thrust_sim::read_rocket_file(text)?;
-/// assert_eq!((spec.dry_mass_kg, spec.rail_length_m, spec.motor.thrust_model.as_str()), (0.034, 1.0, "linear"));
+/// assert_eq!((spec.stages[0].dry_mass_kg, spec.rail_length_m), (0.034, 1.0));
+/// assert_eq!(spec.single_motor().map(|m| m.thrust_model.as_str()), Some("linear"));
+/// assert_eq!(spec.flight_model, "1dof");
 /// let error = thrust_sim::read_rocket_file(&text.replace("0.034", "-1")).unwrap_err();
 /// assert_eq!((error.line, error.column), (2, 15));
 /// # Ok::<(), thrust_sim::RocketFileError>(())
