@@ -13,3 +13,5 @@ mod compare;
 mod curve;
 // sim and chute: the flight contract, CSV, bad rocket files.
 mod sim;
+// guide and mc: the guide against single runs, Monte Carlo reproducibility.
+mod sweeps;

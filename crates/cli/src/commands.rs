@@ -412,16 +412,7 @@ pub fn import(
         std::fs::create_dir_all(&folder)
             .with_context(|| format!("{}: cannot create the library folder", folder.display()))?;
     }
-    let progress = (files.len() >= 10).then(|| {
-        let bar = indicatif::ProgressBar::with_draw_target(
-            Some(files.len() as u64),
-            indicatif::ProgressDrawTarget::stderr(),
-        );
-        if let Ok(style) = indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} {msg}") {
-            bar.set_style(style);
-        }
-        bar
-    });
+    let progress = crate::output::progress(files.len(), 10, "");
     let (mut imported, mut bad) = (0usize, Vec::new());
     for path in files {
         if let Some(bar) = &progress {

@@ -161,14 +161,7 @@ pub fn compare(motors: &[LoadedMotor], out: &CompareOutput<'_>) -> Result<()> {
     if motors.is_empty() {
         bail!("no motor to compare");
     }
-    let progress = (motors.len() >= 50).then(|| {
-        let bar = indicatif::ProgressBar::with_draw_target(
-            Some(motors.len() as u64),
-            indicatif::ProgressDrawTarget::stderr(),
-        );
-        bar.set_message("computing statistics");
-        bar
-    });
+    let progress = crate::output::progress(motors.len(), 50, "computing statistics");
     let summaries: Vec<Summary<'_>> = motors
         .iter()
         .map(|m| {
@@ -197,7 +190,7 @@ pub fn compare(motors: &[LoadedMotor], out: &CompareOutput<'_>) -> Result<()> {
 }
 
 /// `C` or `C..G` (inclusive) as impulse classes.
-fn class_range(text: &str) -> Result<(ImpulseClass, ImpulseClass)> {
+pub fn class_range(text: &str) -> Result<(ImpulseClass, ImpulseClass)> {
     let parse = |letter: &str| {
         ImpulseClass::from_letter(letter).ok_or_else(|| {
             anyhow!("--class {text}: use a letter (C), a fraction (1/2A) or a range (C..G)")

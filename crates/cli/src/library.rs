@@ -105,34 +105,82 @@ pub fn read_file(path: &Path) -> Result<FileMotors> {
     Ok(read_file_bytes(&path.display().to_string(), &bytes)?)
 }
 
+/// The motors of a library, and the files that did not read.
+pub struct LibraryScan {
+    pub motors: Vec<LoadedMotor>,
+    /// Files skipped because they do not parse (with the first error).
+    pub skipped: Vec<String>,
+}
+
+/// Motor files under `dir`, sorted, through sub-folders (8 levels at most).
+fn motor_files(dir: &Path, depth: u32, found: &mut Vec<PathBuf>) {
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return;
+    };
+    for path in entries.filter_map(Result::ok).map(|e| e.path()) {
+        if path.is_dir() {
+            if depth < 8 {
+                motor_files(&path, depth + 1, found);
+            }
+        } else if format_of(&path.to_string_lossy()).is_some() {
+            found.push(path);
+        }
+    }
+}
+
+/// Every motor of the bundled files and the user library (read in parallel; files that
+/// fail are skipped and listed).
+pub fn scan_library(user_dir: Option<&Path>) -> LibraryScan {
+    use rayon::prelude::*;
+    let mut paths = Vec::new();
+    if let Some(dir) = user_dir {
+        motor_files(dir, 0, &mut paths);
+    }
+    paths.sort();
+    let bundled = bundled::BUNDLED.par_iter().map(|(name, bytes)| {
+        read_file_bytes(&format!("bundled:{name}"), bytes).map_err(|e| e.to_string())
+    });
+    let user = paths
+        .par_iter()
+        .map(|path| read_file(path).map_err(|e| format!("{e:#}")));
+    let files: Vec<Result<FileMotors, String>> = bundled.chain(user).collect();
+    let mut scan = LibraryScan {
+        motors: Vec::new(),
+        skipped: Vec::new(),
+    };
+    for file in files {
+        match file {
+            Ok(file) if file.motors.is_empty() => scan.skipped.push(
+                file.errors
+                    .first()
+                    .map_or_else(|| "no motors".to_string(), |e| e.to_string()),
+            ),
+            Ok(file) => scan.motors.extend(file.motors),
+            Err(error) => scan.skipped.push(error),
+        }
+    }
+    scan
+}
+
 /// Every motor of the bundled files and the user library (files that fail are skipped).
 pub fn library_motors(user_dir: Option<&Path>) -> Vec<LoadedMotor> {
-    let mut motors = Vec::new();
-    for (name, bytes) in bundled::BUNDLED {
-        if let Ok(file) = read_file_bytes(&format!("bundled:{name}"), bytes) {
-            motors.extend(file.motors);
-        }
-    }
-    if let Some(dir) = user_dir {
-        let mut paths: Vec<PathBuf> = std::fs::read_dir(dir)
-            .map(|entries| entries.filter_map(Result::ok).map(|e| e.path()).collect())
-            .unwrap_or_default();
-        paths.sort();
-        for path in paths
-            .into_iter()
-            .filter(|p| format_of(&p.to_string_lossy()).is_some())
-        {
-            if let Ok(file) = read_file(&path) {
-                motors.extend(file.motors);
-            }
-        }
-    }
-    motors
+    scan_library(user_dir).motors
 }
 
 /// True when the argument names a file rather than a library motor.
 fn looks_like_path(argument: &str) -> bool {
-    argument.contains('/') || argument.contains('\\') || SourceFormat::from_path(argument).is_some()
+    // "1/2A6-2" is a name: fractional classes are not folders.
+    let without_fractions =
+        ["1/2", "1/4", "1/8"]
+            .iter()
+            .fold(argument.to_string(), |text, fraction| {
+                text.replace(&format!("{fraction}A"), "")
+                    .replace(&format!("{fraction}a"), "")
+            });
+    Path::new(argument).exists()
+        || without_fractions.contains('/')
+        || argument.contains('\\')
+        || SourceFormat::from_path(argument).is_some()
 }
 
 /// Resolves a motor argument: a path gives every motor of that file; a name gives the one

@@ -7,7 +7,9 @@
 mod commands;
 mod compare;
 mod curve;
+mod guide;
 mod library;
+mod mc;
 mod output;
 mod sim;
 mod summary;
@@ -49,6 +51,60 @@ enum Command {
     Sim(SimArgs),
     /// Parachute diameter for a descent speed (or the speed under a diameter).
     Chute(ChuteArgs),
+    /// Fly a rocket on every library motor that fits its mount; rank by apogee.
+    Guide(GuideArgs),
+    /// Monte Carlo dispersion over the rocket file's [dispersion] spreads.
+    Mc(McArgs),
+}
+
+#[derive(Args)]
+struct GuideArgs {
+    /// The rocket file (TOML); its [motor] gives the mount (mount_diameter_mm, else the
+    /// motor's diameter; mount_length_mm if given).
+    rocket: PathBuf,
+    /// User library folder (read with its sub-folders), besides the bundled motors.
+    #[arg(long)]
+    library: Option<PathBuf>,
+    /// Impulse class (computed): a letter (C) or a range (C..G).
+    #[arg(long)]
+    class: Option<String>,
+    #[arg(long, value_enum, default_value = "text")]
+    format: guide::GuideFormat,
+    /// Write the ranking to this file instead of standard output.
+    #[arg(short, long)]
+    output: Option<PathBuf>,
+    /// Replace an existing different output file.
+    #[arg(long)]
+    force: bool,
+}
+
+#[derive(Args)]
+struct McArgs {
+    /// The rocket file (TOML) with a [dispersion] table.
+    rocket: PathBuf,
+    /// Number of samples (the most, with --until-ci).
+    #[arg(long, default_value_t = 1000)]
+    samples: usize,
+    /// Seed: the same seed gives the same samples, whatever the thread count.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// Stop once the 95 % confidence half-width of the mean apogee is below this, m.
+    #[arg(long = "until-ci")]
+    until_ci: Option<f64>,
+    /// Worker threads (default: one per core).
+    #[arg(long)]
+    threads: Option<usize>,
+    #[arg(long, value_enum, default_value = "text")]
+    format: TextOrJson,
+    /// Histograms and the landing scatter to this SVG file.
+    #[arg(long)]
+    plot: Option<PathBuf>,
+    /// Replace an existing different plot file.
+    #[arg(long)]
+    force: bool,
+    /// User library folder for motor names.
+    #[arg(long)]
+    library: Option<PathBuf>,
 }
 
 #[derive(Args)]
@@ -394,6 +450,31 @@ fn main() -> ExitCode {
                 args.format,
                 library.as_deref(),
             )
+        }
+        Command::Guide(args) => {
+            let library = library::user_library_dir(args.library.as_deref()).ok();
+            let options = guide::GuideOptions {
+                library: library.as_deref(),
+                class: args.class.as_deref(),
+                format: args.format,
+                output: args.output.as_deref(),
+                force: args.force,
+            };
+            guide::guide(&args.rocket, &options)
+        }
+        Command::Mc(args) => {
+            let library = library::user_library_dir(args.library.as_deref()).ok();
+            let options = mc::McOptions {
+                samples: args.samples,
+                seed: args.seed,
+                until_ci_m: args.until_ci,
+                threads: args.threads,
+                format: args.format,
+                plot: args.plot.as_deref(),
+                force: args.force,
+                library: library.as_deref(),
+            };
+            mc::mc(&args.rocket, &options)
         }
         Command::Chute(args) => sim::chute(
             args.mass,

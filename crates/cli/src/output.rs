@@ -81,3 +81,19 @@ pub fn write_atomically(target: &Path, bytes: &[u8], force: bool) -> Result<Outc
         Ok(Outcome::Created)
     }
 }
+
+/// A progress bar on standard error (drawn only on a terminal) for `len` items of work,
+/// or `None` when there are fewer than `at_least`.
+pub fn progress(len: usize, at_least: usize, message: &str) -> Option<indicatif::ProgressBar> {
+    (len >= at_least).then(|| {
+        let bar = indicatif::ProgressBar::with_draw_target(
+            Some(len as u64),
+            indicatif::ProgressDrawTarget::stderr(),
+        );
+        if let Ok(style) = indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} {msg}") {
+            bar.set_style(style);
+        }
+        bar.set_message(message.to_string());
+        bar
+    })
+}

@@ -13,7 +13,7 @@ use thrust_report::{Panel, Series, SeriesStyle, plot_panels};
 use thrust_sim::{
     Atmosphere, Deploy, Environment, EventKind, Flight, G0_MPS2, GravityModel, Guidance, Launch,
     Method, MotorSource, MotorSpec, Propulsion, PropulsionSpec, RecoveryDevice, RocketSpec,
-    Settings, SimError, Stage, StagePropulsion, Stop, descent_speed_mps, fly, fly_planar,
+    Settings, SimError, Stage, StagePropulsion, Stop, Vehicle, descent_speed_mps, fly, fly_planar,
     parachute_diameter_m, read_rocket_file,
 };
 
@@ -52,21 +52,24 @@ impl Prepared {
 
     /// Flies it with the model the file asks for.
     pub fn fly(&self) -> Result<Flight, SimError> {
-        match (self.spec.flight_model.as_str(), self.stages.as_slice()) {
-            (
-                "1dof",
-                [
-                    Stage {
-                        propulsion: StagePropulsion::Motors { propulsion, .. },
-                        ..
-                    },
-                ],
-            ) => fly(
+        match self.stages.as_slice() {
+            [
+                Stage {
+                    propulsion:
+                        StagePropulsion::Motors {
+                            propulsion,
+                            count: 1,
+                        },
+                    ..
+                },
+            ] => fly_single(
                 &self.spec.vehicle(),
                 propulsion,
                 &self.environment,
                 &self.launch,
                 &self.settings,
+                self.planar(),
+                self.spec.guidance,
             ),
             _ => fly_planar(
                 &self.stages,
@@ -77,6 +80,40 @@ impl Prepared {
             ),
         }
     }
+
+    /// True when the file asks for the 3-DOF model.
+    pub fn planar(&self) -> bool {
+        self.spec.flight_model == "3dof"
+    }
+}
+
+/// Flies a one-motor rocket: the 1-DOF model, or (`planar`, or a tilted rail) the 3-DOF one.
+pub fn fly_single(
+    vehicle: &Vehicle,
+    propulsion: &Propulsion,
+    environment: &Environment,
+    launch: &Launch,
+    settings: &Settings,
+    planar: bool,
+    guidance: Guidance,
+) -> Result<Flight, SimError> {
+    if !planar && launch.elevation_deg == 90.0 {
+        return fly(vehicle, propulsion, environment, launch, settings);
+    }
+    let stage = Stage {
+        name: "rocket".into(),
+        dry_mass_kg: vehicle.dry_mass_kg,
+        reference_area_m2: vehicle.reference_area_m2,
+        drag: vehicle.drag.clone(),
+        recovery: vehicle.recovery.clone(),
+        propulsion: StagePropulsion::Motors {
+            propulsion: propulsion.clone(),
+            count: 1,
+        },
+        ignition_delay_s: 0.0,
+        separation_delay_s: 0.0,
+    };
+    fly_planar(&[stage], guidance, environment, launch, settings)
 }
 
 fn pick_motor(

@@ -260,3 +260,129 @@ pub fn plot_panels(
     }
     Ok(svg)
 }
+
+/// A labelled sample for a histogram.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Histogram {
+    /// X-axis label with its unit.
+    pub label: String,
+    /// The values.
+    pub values: Vec<f64>,
+}
+
+/// Histograms (30 bins each) side by side in a grid, and a scatter of points with equal
+/// axis scales (landing points: downrange and crossrange), one SVG.
+///
+/// ```
+/// use thrust_report::{Histogram, plot_dispersion};
+/// let h = Histogram { label: "apogee (m)".into(), values: vec![70.0, 71.0, 71.5, 73.0] };
+/// let svg = plot_dispersion("Monte Carlo", &[h], "downrange (m)", "crossrange (m)", &[(1.0, 2.0), (-3.0, 0.5)])?;
+/// assert!(svg.contains("apogee (m)") && svg.contains("crossrange (m)"));
+/// # Ok::<(), thrust_report::ReportError>(())
+/// ```
+pub fn plot_dispersion(
+    title: &str,
+    histograms: &[Histogram],
+    scatter_x_label: &str,
+    scatter_y_label: &str,
+    scatter: &[(f64, f64)],
+) -> Result<String, ReportError> {
+    let columns = 2usize;
+    let rows = histograms.len().div_ceil(columns).max(1);
+    let height = 60 + 300 * u32::try_from(rows).unwrap_or(1) + 500;
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, (900, height)).into_drawing_area();
+        root.fill(&WHITE).map_err(plot_error)?;
+        let root = root.titled(title, ("sans-serif", 22)).map_err(plot_error)?;
+        let (top, bottom) = root.split_vertically(300 * u32::try_from(rows).unwrap_or(1));
+        let cells = top.split_evenly((rows, columns));
+        for (histogram, area) in histograms.iter().zip(cells.iter()) {
+            let finite: Vec<f64> = histogram
+                .values
+                .iter()
+                .copied()
+                .filter(|v| v.is_finite())
+                .collect();
+            let low = finite.iter().copied().fold(f64::INFINITY, f64::min);
+            let high = finite.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+            let (low, high) = if low < high {
+                (low, high)
+            } else if low.is_finite() {
+                (low - 0.5, low + 0.5)
+            } else {
+                (0.0, 1.0)
+            };
+            let bins = 30usize;
+            let width = (high - low) / bins as f64;
+            let mut counts = vec![0u32; bins];
+            for v in &finite {
+                let bin = (((v - low) / width) as usize).min(bins - 1);
+                counts[bin] += 1;
+            }
+            let top_count = counts.iter().copied().max().unwrap_or(1).max(1);
+            let mut chart = ChartBuilder::on(area)
+                .margin(10)
+                .x_label_area_size(40)
+                .y_label_area_size(50)
+                .build_cartesian_2d(low..high, 0u32..(top_count + top_count / 10 + 1))
+                .map_err(plot_error)?;
+            chart
+                .configure_mesh()
+                .x_desc(histogram.label.as_str())
+                .y_desc("samples")
+                .x_labels(6)
+                .draw()
+                .map_err(plot_error)?;
+            chart
+                .draw_series(counts.iter().enumerate().map(|(i, &count)| {
+                    let x0 = low + i as f64 * width;
+                    Rectangle::new([(x0, 0), (x0 + width, count)], COLOURS[0].mix(0.7).filled())
+                }))
+                .map_err(plot_error)?;
+        }
+        let finite: Vec<(f64, f64)> = scatter
+            .iter()
+            .copied()
+            .filter(|(x, y)| x.is_finite() && y.is_finite())
+            .collect();
+        let reach = finite
+            .iter()
+            .map(|(x, y)| x.abs().max(y.abs()))
+            .fold(0.0, f64::max)
+            .max(1.0)
+            * 1.1;
+        // Equal scales on both axes and the pad at the centre: a true picture of the field.
+        let (left, right) = bottom.split_horizontally(200);
+        let _ = left;
+        let (square, _) = right.split_horizontally(500);
+        let mut chart = ChartBuilder::on(&square)
+            .margin(10)
+            .x_label_area_size(40)
+            .y_label_area_size(60)
+            .build_cartesian_2d(-reach..reach, -reach..reach)
+            .map_err(plot_error)?;
+        chart
+            .configure_mesh()
+            .x_desc(scatter_x_label)
+            .y_desc(scatter_y_label)
+            .draw()
+            .map_err(plot_error)?;
+        chart
+            .draw_series(
+                finite
+                    .iter()
+                    .map(|&(x, y)| Circle::new((x, y), 2, COLOURS[1].mix(0.5).filled())),
+            )
+            .map_err(plot_error)?;
+        chart
+            .draw_series(std::iter::once(TriangleMarker::new(
+                (0.0, 0.0),
+                6,
+                BLACK.filled(),
+            )))
+            .map_err(plot_error)?;
+        root.present().map_err(plot_error)?;
+    }
+    Ok(svg)
+}

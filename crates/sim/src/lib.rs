@@ -8,6 +8,7 @@
 #![deny(missing_docs)]
 #![deny(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
+mod dispersion;
 mod environment;
 mod flight;
 mod integrator;
@@ -15,6 +16,7 @@ mod planar;
 mod rocket;
 mod vehicle;
 
+pub use dispersion::{Dispersion, Perturbation, SampleRng, Spread, Statistics};
 pub use environment::{Air, Atmosphere, Body, G0_MPS2, GravityModel, gravity_mps2};
 pub use flight::{
     Environment, Event, EventKind, Flight, Launch, Sample, Settings, SimError, StageFlight, Stop,

@@ -39,6 +39,26 @@ struct RawFile {
     recovery: Vec<Spanned<RawRecovery>>,
     #[serde(default)]
     simulation: RawSimulation,
+    dispersion: Option<RawDispersion>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawSpread {
+    normal: Option<Spanned<f64>>,
+    uniform: Option<Spanned<f64>>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawDispersion {
+    dry_mass_kg: Option<Spanned<RawSpread>>,
+    cd: Option<Spanned<RawSpread>>,
+    total_impulse_percent: Option<Spanned<RawSpread>>,
+    delay_s: Option<Spanned<RawSpread>>,
+    rail_angle_deg: Option<Spanned<RawSpread>>,
+    wind_mps: Option<Spanned<RawSpread>>,
+    wind_from_deg: Option<Spanned<RawSpread>>,
 }
 
 /// `[rocket]` (a one-stage vehicle) and each `[[stage]]`.
@@ -260,6 +280,8 @@ pub struct RocketSpec {
     pub stop: Stop,
     /// Time guard, s.
     pub max_time_s: f64,
+    /// Monte Carlo spreads (`[dispersion]`).
+    pub dispersion: crate::dispersion::Dispersion,
 }
 
 fn position(text: &str, offset: usize) -> (u32, u32) {
@@ -535,6 +557,43 @@ fn check_recovery(
         });
     }
     Ok(recovery)
+}
+
+fn check_dispersion(
+    c: &Checker<'_>,
+    raw: &Option<RawDispersion>,
+) -> Result<crate::dispersion::Dispersion, RocketFileError> {
+    use crate::dispersion::{Dispersion, Spread};
+    let Some(raw) = raw else {
+        return Ok(Dispersion::default());
+    };
+    let spread = |value: &Option<Spanned<RawSpread>>, key: &str, high: f64| {
+        let Some(table) = value else {
+            return Ok(None);
+        };
+        let what = format!("a spread lies between 0 and {high}");
+        match (&table.get_ref().normal, &table.get_ref().uniform) {
+            (Some(sd), None) => Ok(Some(Spread::Normal {
+                sd: c.number(sd, &format!("{key}.normal"), 0.0, high, &what)?,
+            })),
+            (None, Some(width)) => Ok(Some(Spread::Uniform {
+                half_width: c.number(width, &format!("{key}.uniform"), 0.0, high, &what)?,
+            })),
+            _ => c.error(
+                table.span(),
+                format!("{key}: give {{ normal = SD }} or {{ uniform = HALF_WIDTH }}"),
+            ),
+        }
+    };
+    Ok(Dispersion {
+        dry_mass_kg: spread(&raw.dry_mass_kg, "dry_mass_kg", 1e6)?,
+        cd: spread(&raw.cd, "cd", 10.0)?,
+        total_impulse_percent: spread(&raw.total_impulse_percent, "total_impulse_percent", 50.0)?,
+        delay_s: spread(&raw.delay_s, "delay_s", 100.0)?,
+        rail_angle_deg: spread(&raw.rail_angle_deg, "rail_angle_deg", 45.0)?,
+        wind_mps: spread(&raw.wind_mps, "wind_mps", 100.0)?,
+        wind_from_deg: spread(&raw.wind_from_deg, "wind_from_deg", 360.0)?,
+    })
 }
 
 fn check_motor(
@@ -1025,6 +1084,7 @@ pub fn read_rocket_file(text: &str) -> Result<RocketSpec, RocketFileError> {
                 "a time guard lies between 0.001 s and 10^7 s",
             )
         })?,
+        dispersion: check_dispersion(c, &raw.dispersion)?,
     })
 }
 

@@ -1,0 +1,264 @@
+//! `thrust guide` and `thrust mc` end to end: the guide against single `thrust sim` runs,
+//! Monte Carlo reproducibility, zero spreads, and the sampled inputs' distributions.
+
+use crate::util::{Sandbox, repo};
+use serde_json::Value;
+
+fn number(value: &Value, field: &str) -> f64 {
+    value[field]
+        .as_f64()
+        .unwrap_or_else(|| panic!("{field} missing in {value}"))
+}
+
+#[test]
+fn the_guide_equals_single_sim_runs_motor_by_motor() {
+    let sandbox = Sandbox::new();
+    let rows = sandbox.json(&["guide", &repo("examples/alpha_a8.toml"), "--format", "json"]);
+    let rows = rows.as_array().unwrap();
+    // Every bundled 18 mm motor, ranked by apogee.
+    assert!(rows.len() >= 6, "{}", rows.len());
+    let apogees: Vec<f64> = rows.iter().map(|r| number(r, "apogee_m")).collect();
+    assert!(apogees.windows(2).all(|w| w[0] >= w[1]));
+    for row in rows {
+        for field in [
+            "motor",
+            "apogee_m",
+            "max_speed_mps",
+            "max_acceleration_mps2",
+            "rail_exit_speed_mps",
+            "thrust_to_weight",
+            "optimal_delay_s",
+            "best_delay_s",
+            "delay_error_s",
+            "verdict",
+            "reasons",
+        ] {
+            assert!(row.get(field).is_some(), "{field} missing in {row}");
+        }
+        let motor = row["motor"].as_str().unwrap();
+        let best = number(row, "best_delay_s");
+        let flight = sandbox.json(&[
+            "sim",
+            &repo("examples/alpha_a8.toml"),
+            "--motor",
+            &format!("{motor}-{best}"),
+            "--format",
+            "json",
+        ]);
+        for field in [
+            "apogee_m",
+            "max_speed_mps",
+            "max_acceleration_mps2",
+            "rail_exit_speed_mps",
+        ] {
+            let (guide, sim) = (number(row, field), number(&flight, field));
+            assert!(
+                (guide - sim).abs() <= 1e-12 * sim.abs(),
+                "{motor} {field}: guide {guide} vs sim {sim}"
+            );
+        }
+        // T/W by hand: average thrust over lift-off weight.
+        let info = sandbox.json(&["info", motor, "--format", "json"]);
+        let average = number(&info[0], "average_thrust_n");
+        let mass = 0.034 + number(&info[0], "total_mass_kg");
+        let tw = average / (mass * 9.80665);
+        assert!((number(row, "thrust_to_weight") - tw).abs() < 1e-9 * tw);
+        // The delay error is the best delay less the optimum; a late delay leaves the
+        // optimum exactly as the single run finds it.
+        let optimal = number(row, "optimal_delay_s");
+        assert!((number(row, "delay_error_s") - (best - optimal)).abs() < 1e-12);
+        if best >= optimal {
+            assert!((number(&flight, "optimal_delay_s") - optimal).abs() < 1e-12);
+        }
+        let verdict = row["verdict"].as_str().unwrap();
+        let reasons = row["reasons"].as_array().unwrap();
+        assert_eq!(verdict == "good", reasons.is_empty(), "{row}");
+    }
+}
+
+#[test]
+fn the_guide_filters_by_class_and_counts_bad_files() {
+    let sandbox = Sandbox::new();
+    let library = sandbox.path("motors");
+    std::fs::create_dir_all(library.join("sub")).unwrap();
+    std::fs::copy(
+        repo("motors/Estes_C6_1.eng"),
+        library.join("sub/copy_of_c6.eng"),
+    )
+    .unwrap();
+    std::fs::write(library.join("broken.eng"), "this is not a motor file\n").unwrap();
+    let run = sandbox.run(&[
+        "guide",
+        &repo("examples/alpha_a8.toml"),
+        "--library",
+        library.to_str().unwrap(),
+        "--class",
+        "C..D",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(run.code, Some(0), "{}", run.stderr);
+    assert!(run.stderr.contains("1 files skipped"), "{}", run.stderr);
+    let rows: Value = serde_json::from_str(&run.stdout).unwrap();
+    let rows = rows.as_array().unwrap();
+    assert!(rows.iter().all(|r| {
+        let class = r["impulse_class"].as_str().unwrap();
+        class == "C" || class == "D"
+    }));
+    // The bundled C6 and its copy in a sub-folder of the library.
+    let c6 = rows
+        .iter()
+        .filter(|r| r["motor"].as_str().unwrap().ends_with("C6"))
+        .count();
+    assert_eq!(c6, 2);
+    for format in ["text", "csv", "html"] {
+        let run = sandbox.run(&["guide", &repo("examples/alpha_a8.toml"), "--format", format]);
+        assert_eq!(run.code, Some(0));
+        assert!(run.stdout.contains("Estes A8"), "{format}");
+    }
+}
+
+fn mc_json(sandbox: &Sandbox, file: &str, extra: &[&str]) -> (String, Value) {
+    let mut args = vec!["mc", file, "--format", "json"];
+    args.extend_from_slice(extra);
+    let run = sandbox.run(&args);
+    assert_eq!(run.code, Some(0), "{}", run.stderr);
+    let value = serde_json::from_str(&run.stdout).unwrap();
+    (run.stdout, value)
+}
+
+#[test]
+fn monte_carlo_is_the_same_on_one_thread_and_two() {
+    let sandbox = Sandbox::new();
+    let file = repo("examples/alpha_a8_dispersion.toml");
+    let (one, value) = mc_json(
+        &sandbox,
+        &file,
+        &["--samples", "3000", "--seed", "42", "--threads", "1"],
+    );
+    let (two, _) = mc_json(
+        &sandbox,
+        &file,
+        &["--samples", "3000", "--seed", "42", "--threads", "2"],
+    );
+    assert_eq!(one, two);
+    let (other, _) = mc_json(&sandbox, &file, &["--samples", "3000", "--seed", "43"]);
+    assert_ne!(one, other);
+    assert_eq!(value["samples"], 3000);
+    assert_eq!(value["seed"], 42);
+    for key in [
+        "apogee_m",
+        "max_speed_mps",
+        "landing_distance_m",
+        "landing_speed_mps",
+    ] {
+        let s = &value[key];
+        for field in ["mean", "std", "min", "p05", "p50", "p95", "max"] {
+            assert!(s[field].as_f64().is_some(), "{key}.{field}");
+        }
+        assert!(number(s, "min") <= number(s, "p05"));
+        assert!(number(s, "p05") <= number(s, "p50"));
+        assert!(number(s, "p50") <= number(s, "p95"));
+        assert!(number(s, "p95") <= number(s, "max"));
+    }
+}
+
+#[test]
+fn with_every_spread_zero_every_sample_is_the_nominal_flight() {
+    let sandbox = Sandbox::new();
+    let text = std::fs::read_to_string(repo("examples/alpha_a8_dispersion.toml")).unwrap();
+    let start = text.find("[dispersion]").unwrap();
+    let mut zero = text[..start].to_string();
+    zero.push_str("[dispersion]\n");
+    for key in [
+        "dry_mass_kg",
+        "cd",
+        "total_impulse_percent",
+        "rail_angle_deg",
+        "wind_mps",
+        "wind_from_deg",
+    ] {
+        zero.push_str(&format!("{key} = {{ normal = 0.0 }}\n"));
+    }
+    zero.push_str("delay_s = { uniform = 0.0 }\n");
+    sandbox.write("zero.toml", &zero);
+    let (_, mc) = mc_json(&sandbox, "zero.toml", &["--samples", "200"]);
+    let flight = sandbox.json(&["sim", "zero.toml", "--format", "json"]);
+    for (key, field) in [
+        ("apogee_m", "apogee_m"),
+        ("max_speed_mps", "max_speed_mps"),
+        ("landing_distance_m", "landing_distance_m"),
+        ("landing_speed_mps", "landing_speed_mps"),
+    ] {
+        let nominal = number(&flight, field);
+        assert_eq!(number(&mc[key], "min"), nominal, "{key}");
+        assert_eq!(number(&mc[key], "max"), nominal, "{key}");
+        assert_eq!(number(&mc[key], "std"), 0.0, "{key}");
+    }
+}
+
+#[test]
+fn sampled_inputs_follow_their_declared_distributions() {
+    let sandbox = Sandbox::new();
+    let n = 4000.0f64;
+    let (_, mc) = mc_json(
+        &sandbox,
+        &repo("examples/alpha_a8_dispersion.toml"),
+        &["--samples", "4000", "--seed", "7"],
+    );
+    let inputs = mc["inputs"].as_object().unwrap();
+    assert_eq!(inputs.len(), 7);
+    for (name, input) in inputs {
+        let sd = number(input, "sd");
+        let (mean, std) = (number(input, "sampled_mean"), number(input, "sampled_std"));
+        let nominal = number(input, "nominal");
+        // Standard errors: of the mean σ/√n; of the standard deviation σ·√((κ − 1)/(4n)),
+        // kurtosis κ = 3 (normal) or 1.8 (uniform).
+        let kurtosis = if input["distribution"] == "uniform" {
+            1.8
+        } else {
+            3.0
+        };
+        let mean_error = sd / n.sqrt();
+        let std_error = sd * ((kurtosis - 1.0) / (4.0 * n)).sqrt();
+        assert!(
+            (mean - nominal).abs() < 4.0 * mean_error,
+            "{name}: mean {mean} vs {nominal}"
+        );
+        assert!(
+            (std - sd).abs() < 4.0 * std_error,
+            "{name}: sd {std} vs {sd}"
+        );
+    }
+    let uniform = &inputs["delay_s"];
+    assert_eq!(uniform["distribution"], "uniform");
+    assert!((number(uniform, "sd") - 0.5 / 3.0f64.sqrt()).abs() < 1e-15);
+}
+
+#[test]
+fn until_ci_stops_when_the_mean_apogee_is_known_well_enough() {
+    let sandbox = Sandbox::new();
+    let (_, mc) = mc_json(
+        &sandbox,
+        &repo("examples/alpha_a8_dispersion.toml"),
+        &[
+            "--samples",
+            "1000000",
+            "--until-ci",
+            "0.4",
+            "--plot",
+            "mc.svg",
+        ],
+    );
+    let samples = mc["samples"].as_u64().unwrap();
+    assert!(samples < 1_000_000 && samples % 1000 == 0, "{samples}");
+    assert_eq!(mc["stopped_by"], "until_ci");
+    let half = number(&mc, "apogee_ci95_half_width_m");
+    assert!(half < 0.4);
+    // 1.96 s/√n from the reported standard deviation.
+    let expected = 1.96 * number(&mc["apogee_m"], "std") / (samples as f64).sqrt();
+    assert!((half - expected).abs() < 1e-9 * expected);
+    let svg = std::fs::read_to_string(sandbox.path("mc.svg")).unwrap();
+    assert!(svg.contains("apogee (m)") && svg.contains("crossrange"));
+    assert_eq!(svg.matches("<circle").count() as u64, samples);
+}
