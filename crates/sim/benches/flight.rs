@@ -34,6 +34,7 @@ fn flights(c: &mut Criterion) {
     let mut group = c.benchmark_group("flight_a8_3");
     for (label, method, dt_s, rtol) in [
         ("dp45_rtol1e-6", Method::Dp45, 1e-3, 1e-6),
+        ("dp45_rtol1e-8", Method::Dp45, 1e-3, 1e-8),
         ("rk4_dt1ms", Method::Rk4, 1e-3, 1e-8),
     ] {
         for stop in [Stop::Apogee, Stop::Landing] {

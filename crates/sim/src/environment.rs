@@ -160,15 +160,26 @@ fn pressure_table() -> &'static [(f64, f64)] {
 /// slope dp/dH = −p·g0·M/(R·T) at both grid points (relative error below 1e-11, checked in
 /// the tests), which saves the `powf` of every evaluation. Outside the table, the formulas.
 fn us1976_tabulated(h: f64) -> (f64, f64) {
+    let (temperature, pressure, _, _) = us1976_tabulated_with_slopes(h);
+    (temperature, pressure)
+}
+
+/// T, p and their slopes dT/dH, dp/dH (per geopotential metre) from the table.
+fn us1976_tabulated_with_slopes(h: f64) -> (f64, f64, f64, f64) {
     let table = pressure_table();
     let position = (h - TABLE_FLOOR_M) / TABLE_STEP_M;
-    let index = position.floor();
-    if !(0.0..(table.len() - 1) as f64).contains(&index) {
-        return us1976_exact(h);
-    }
-    let i = index as usize;
-    let ((t0, p0), (t1, p1)) = (table[i], table[i + 1]);
-    let s = position - index;
+    // A cast truncates, which is the floor for the non-negative positions kept here (and
+    // avoids a libm call per evaluation).
+    let in_table = position >= 0.0 && position < (table.len() - 1) as f64;
+    let i = position as usize;
+    let (Some(&(t0, p0)), Some(&(t1, p1)), true) = (table.get(i), table.get(i + 1), in_table)
+    else {
+        let (t, p) = us1976_exact(h);
+        let (t_up, p_up) = us1976_exact(h + 0.5);
+        let (t_down, p_down) = us1976_exact(h - 0.5);
+        return (t, p, t_up - t_down, p_up - p_down);
+    };
+    let s = position - i as f64;
     let k = G0_MPS2 * MOLAR_MASS / GAS_CONSTANT * TABLE_STEP_M;
     let (m0, m1) = (-p0 * k / t0, -p1 * k / t1);
     let (s2, s3) = (s * s, s * s * s);
@@ -176,7 +187,17 @@ fn us1976_tabulated(h: f64) -> (f64, f64) {
         + (s3 - 2.0 * s2 + s) * m0
         + (-2.0 * s3 + 3.0 * s2) * p1
         + (s3 - s2) * m1;
-    (t0 + (t1 - t0) * s, pressure)
+    let pressure_slope = ((6.0 * s2 - 6.0 * s) * p0
+        + (3.0 * s2 - 4.0 * s + 1.0) * m0
+        + (-6.0 * s2 + 6.0 * s) * p1
+        + (3.0 * s2 - 2.0 * s) * m1)
+        / TABLE_STEP_M;
+    (
+        t0 + (t1 - t0) * s,
+        pressure,
+        (t1 - t0) / TABLE_STEP_M,
+        pressure_slope,
+    )
 }
 
 /// Temperature and pressure `rise_m` above a layer base.
@@ -248,6 +269,43 @@ impl Atmosphere {
                 density_kgpm3: 0.0,
                 speed_of_sound_mps: None,
             },
+        }
+    }
+
+    /// Density and its rate of change with height at `altitude_asl_m`: (kg/m³, kg/m⁴). One
+    /// table lookup for US 1976 (ρ' = ρ·(p'/p − T'/T)); a central difference otherwise.
+    ///
+    /// ```
+    /// use thrust_sim::Atmosphere;
+    /// let us = Atmosphere::Us1976 { temperature_offset_k: 0.0 };
+    /// let (rho, slope) = us.density_and_slope(5_000.0);
+    /// let difference = us.air(5_000.5).density_kgpm3 - us.air(4_999.5).density_kgpm3;
+    /// assert_eq!(rho, us.air(5_000.0).density_kgpm3);
+    /// assert!((slope - difference).abs() < 1e-9);
+    /// ```
+    pub fn density_and_slope(&self, altitude_asl_m: f64) -> (f64, f64) {
+        match *self {
+            Atmosphere::Us1976 {
+                temperature_offset_k,
+            } => {
+                let r0 = EARTH_RADIUS_GEOPOTENTIAL_M;
+                let h = r0 * altitude_asl_m / (r0 + altitude_asl_m);
+                let (t, p, t_slope, p_slope) = us1976_tabulated_with_slopes(h);
+                let temperature = (t + temperature_offset_k).max(1.0);
+                let density = gas(t + temperature_offset_k, p).density_kgpm3;
+                let geopotential_per_metre = (r0 / (r0 + altitude_asl_m)).powi(2);
+                let slope = if p > 0.0 {
+                    density * (p_slope / p - t_slope / temperature) * geopotential_per_metre
+                } else {
+                    0.0
+                };
+                (density, slope)
+            }
+            _ => (
+                self.air(altitude_asl_m).density_kgpm3,
+                self.air(altitude_asl_m + 0.5).density_kgpm3
+                    - self.air(altitude_asl_m - 0.5).density_kgpm3,
+            ),
         }
     }
 

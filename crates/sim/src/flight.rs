@@ -1,7 +1,7 @@
 //! Vertical (1-DOF) flight from the pad to landing: phases, events, recovery, drift.
 
 use crate::environment::{Atmosphere, Body, GravityModel, gravity_mps2};
-use crate::integrator::{Method, StepStats, next_step_size, step};
+use crate::integrator::{Control, Method, StepStats, dense, next_step_size, step};
 use crate::vehicle::{Deploy, Propulsion, Vehicle};
 
 /// Where and in what the rocket flies.
@@ -359,17 +359,19 @@ impl Simulator<'_> {
 
     /// Acceleration and dq/dt (q = ½ρv²) at a state, for the speed and q maxima.
     fn peak_values(&self, t: f64, y: &[f64; 2], step: (f64, f64)) -> (f64, f64) {
-        let acceleration = self.derivative(t, y, step.0, step.1)[1];
-        let density = |h: f64| {
-            self.environment
-                .atmosphere
-                .air(self.environment.site_altitude_m + h)
-                .density_kgpm3
-        };
-        let slope = density(y[0] + 0.5) - density(y[0] - 0.5);
+        self.peak_values_with(y, &self.derivative(t, y, step.0, step.1))
+    }
+
+    /// The same, from a derivative already known.
+    fn peak_values_with(&self, y: &[f64; 2], f: &[f64; 2]) -> (f64, f64) {
+        let acceleration = f[1];
+        let (density, slope) = self
+            .environment
+            .atmosphere
+            .density_and_slope(self.environment.site_altitude_m + y[0]);
         (
             acceleration,
-            0.5 * slope * y[1].powi(3) + density(y[0]) * y[1] * acceleration,
+            0.5 * slope * y[1].powi(3) + density * y[1] * acceleration,
         )
     }
 
@@ -537,7 +539,10 @@ pub fn fly(
         deployed: 0,
         ascending: true,
     };
-    let tolerances = (settings.rtol, settings.atol);
+    let control = Control {
+        method: settings.method,
+        tolerances: (settings.rtol, settings.atol),
+    };
     let mut stats = StepStats::default();
     let mut events = Vec::new();
     let mut samples = Vec::new();
@@ -571,6 +576,8 @@ pub fn fly(
     if settings.record {
         samples.push(sim.sample(t0, &y));
     }
+    // The derivative at (t, y), when the next step may start from it (first same as last).
+    let mut f_here: Option<[f64; 2]> = None;
     loop {
         if landing.is_some() || (settings.stop == Stop::Apogee && apogee.is_some()) {
             break;
@@ -596,22 +603,24 @@ pub fn fly(
         let (step_start, step_end) = (t, t + h_step);
         let derivative =
             |time: f64, state: &[f64; 2]| sim.derivative(time, state, step_start, step_end);
-        let (y_new, error) = step(
-            settings.method,
+        let result = step(
+            control,
             &derivative,
             t,
             &y,
             h_step,
-            tolerances,
             &mut stats,
+            f_here.as_ref(),
         );
+        let (y_new, error) = (result.y, result.error);
         if settings.method.is_adaptive() && error > 1.0 {
             stats.rejected += 1;
             h = next_step_size(h_step, error).max(1e-12);
+            f_here = Some(result.f_start);
             continue;
         }
         stats.accepted += 1;
-        // The earliest state event inside the step, root-found on the step length.
+        // The earliest state event inside the step, root-found on the step's dense output.
         // (Chained, not collected: no allocation in the loop.)
         let deployed = sim.deployed;
         let watched = [
@@ -636,15 +645,15 @@ pub fn fly(
         });
         let mut earliest: Option<(Crossing, f64)> = None;
         let bounds = (step_start, step_end);
-        // The two maxima share one evaluation at each end of the step.
+        // The two maxima from the derivatives the step already has at its ends.
         let climbing = apogee.is_none() && y[1] > 0.0;
         let peaks_before = if climbing {
-            sim.peak_values(t, &y, bounds)
+            sim.peak_values_with(&y, &result.f_start)
         } else {
             (0.0, 0.0)
         };
         let peaks_after = if climbing {
-            sim.peak_values(step_end, &y_new, bounds)
+            sim.peak_values_with(&y_new, &result.f_end)
         } else {
             (0.0, 0.0)
         };
@@ -666,16 +675,7 @@ pub fn fly(
                 continue;
             }
             let value_at = |tau: f64| {
-                let mut scratch = StepStats::default();
-                let (state, _) = step(
-                    settings.method,
-                    &derivative,
-                    t,
-                    &y,
-                    tau,
-                    tolerances,
-                    &mut scratch,
-                );
+                let state = dense(&y, &result.f_start, &y_new, &result.f_end, h_step, tau);
                 sim.crossing_value(crossing, t + tau, &state, launch.rail_length_m, bounds)
             };
             let tau = find_root(value_at, h_step, before, after);
@@ -683,21 +683,21 @@ pub fn fly(
                 earliest = Some((crossing, tau));
             }
         }
-        let (t_next, y_next) = match earliest {
-            Some((_, tau)) => (
-                t + tau,
-                step(
-                    settings.method,
+        // The event's state is integrated (not interpolated): one step of length τ.
+        let (t_next, y_next, f_next) = match earliest {
+            Some((_, tau)) => {
+                let cut = step(
+                    control,
                     &derivative,
                     t,
                     &y,
                     tau,
-                    tolerances,
                     &mut stats,
-                )
-                .0,
-            ),
-            None => (t + h_step, y_new),
+                    Some(&result.f_start),
+                );
+                (t + tau, cut.y, cut.f_end)
+            }
+            None => (t + h_step, y_new, result.f_end),
         };
         if settings.method.is_adaptive() && earliest.is_none() {
             h = if h_step < h_try {
@@ -712,6 +712,12 @@ pub fn fly(
             t_next
         };
         y = y_next;
+        // A breakpoint or an event that changes the forces starts the next step afresh.
+        f_here = match earliest {
+            None if t != target => Some(f_next),
+            Some((Crossing::SpeedPeak | Crossing::QPeak | Crossing::RailExit, _)) => Some(f_next),
+            _ => None,
+        };
         let now = sim.sample(t, &y);
         if apogee.is_none() {
             let speed = y[1].abs();

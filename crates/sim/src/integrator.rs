@@ -11,6 +11,8 @@ struct Tableau {
     a: &'static [&'static [f64]],
     b: &'static [f64],
     error: Option<&'static [f64]>,
+    /// The last stage is f(t + h, y_new): the next step's first.
+    fsal: bool,
 }
 
 const EULER: Tableau = Tableau {
@@ -18,6 +20,7 @@ const EULER: Tableau = Tableau {
     a: &[&[]],
     b: &[1.0],
     error: None,
+    fsal: false,
 };
 
 const RK4: Tableau = Tableau {
@@ -25,6 +28,7 @@ const RK4: Tableau = Tableau {
     a: &[&[], &[0.5], &[0.0, 0.5], &[0.0, 0.0, 1.0]],
     b: &[1.0 / 6.0, 1.0 / 3.0, 1.0 / 3.0, 1.0 / 6.0],
     error: None,
+    fsal: false,
 };
 
 /// Dormand & Prince (1980), the 5th-order solution propagated.
@@ -75,6 +79,7 @@ const DP45: Tableau = Tableau {
         22.0 / 525.0,
         -1.0 / 40.0,
     ]),
+    fsal: true,
 };
 
 /// Which integrator.
@@ -148,20 +153,44 @@ pub struct StepStats {
     pub evaluations: u64,
 }
 
-/// One step of `method` from (t, y) with step h: the new state and, for the adaptive method,
-/// the scaled error norm (≤ 1 means acceptable).
+/// The integrator and its (rtol, atol).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Control {
+    pub method: Method,
+    pub tolerances: (f64, f64),
+}
+
+/// A step's outcome: the new state, the scaled error norm (adaptive method; ≤ 1 is
+/// acceptable), and the derivative at both ends (for dense output and the next step).
+pub(crate) struct Step<const N: usize> {
+    pub y: [f64; N],
+    pub error: f64,
+    pub f_start: [f64; N],
+    pub f_end: [f64; N],
+}
+
+/// One step of `method` from (t, y) with step h. `f_start`, when known (the previous step's
+/// end in a smooth stretch, or a rejected attempt from the same point), saves the first
+/// evaluation; the end derivative is the last stage for Dormand–Prince (first same as last),
+/// one more evaluation otherwise.
 pub(crate) fn step<const N: usize>(
-    method: Method,
+    control: Control,
     derivative: &impl Fn(f64, &[f64; N]) -> [f64; N],
     t: f64,
     y: &[f64; N],
     h: f64,
-    tolerances: (f64, f64),
     stats: &mut StepStats,
-) -> ([f64; N], f64) {
-    let tableau = method.tableau();
+    f_start: Option<&[f64; N]>,
+) -> Step<N> {
+    let (tableau, tolerances) = (control.method.tableau(), control.tolerances);
     let mut stages = [[0.0; N]; 7];
     for (i, &c) in tableau.c.iter().enumerate() {
+        if i == 0
+            && let Some(known) = f_start
+        {
+            stages[0] = *known;
+            continue;
+        }
         let mut input = *y;
         for (j, &a) in tableau.a[i].iter().enumerate() {
             if a != 0.0 {
@@ -171,8 +200,8 @@ pub(crate) fn step<const N: usize>(
             }
         }
         stages[i] = derivative(t + c * h, &input);
+        stats.evaluations += 1;
     }
-    stats.evaluations += tableau.c.len() as u64;
     let mut next = *y;
     for (i, &b) in tableau.b.iter().enumerate() {
         for (value, stage) in next.iter_mut().zip(&stages[i]) {
@@ -192,7 +221,46 @@ pub(crate) fn step<const N: usize>(
             (sum / N as f64).sqrt()
         }
     };
-    (next, error)
+    let f_end = if tableau.fsal {
+        stages[tableau.c.len() - 1]
+    } else {
+        stats.evaluations += 1;
+        derivative(t + h, &next)
+    };
+    Step {
+        y: next,
+        error,
+        f_start: stages[0],
+        f_end,
+    }
+}
+
+/// The cubic Hermite state at `tau` into a step of length `h` from (y0, f0) to (y1, f1): the
+/// dense output used to locate events inside a step without integrating again.
+pub(crate) fn dense<const N: usize>(
+    y0: &[f64; N],
+    f0: &[f64; N],
+    y1: &[f64; N],
+    f1: &[f64; N],
+    h: f64,
+    tau: f64,
+) -> [f64; N] {
+    if h <= 0.0 {
+        return *y1;
+    }
+    let s = tau / h;
+    let (s2, s3) = (s * s, s * s * s);
+    let (h00, h10, h01, h11) = (
+        2.0 * s3 - 3.0 * s2 + 1.0,
+        s3 - 2.0 * s2 + s,
+        -2.0 * s3 + 3.0 * s2,
+        s3 - s2,
+    );
+    let mut out = [0.0; N];
+    for k in 0..N {
+        out[k] = h00 * y0[k] + h10 * h * f0[k] + h01 * y1[k] + h11 * h * f1[k];
+    }
+    out
 }
 
 /// The next step size after an error norm of `error` (Hairer's controller, order 5).
@@ -216,16 +284,11 @@ mod tests {
         let h = 1.0 / f64::from(steps);
         let mut stats = StepStats::default();
         for i in 0..steps {
-            y = step(
+            let control = Control {
                 method,
-                &f,
-                f64::from(i) * h,
-                &y,
-                h,
-                (1e-9, 1e-9),
-                &mut stats,
-            )
-            .0;
+                tolerances: (1e-9, 1e-9),
+            };
+            y = step(control, &f, f64::from(i) * h, &y, h, &mut stats, None).y;
         }
         y[0]
     }

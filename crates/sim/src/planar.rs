@@ -12,7 +12,7 @@ use crate::flight::{
     Environment, Event, EventKind, Flight, Launch, Sample, Settings, SimError, StageFlight, Stop,
     find_root, first_positive, flight_path_deg, peak_between, specific_energy_jpkg,
 };
-use crate::integrator::{StepStats, next_step_size, step};
+use crate::integrator::{Control, StepStats, dense, next_step_size, step};
 use crate::vehicle::{Deploy, Drag, Propulsion, RecoveryDevice};
 
 /// Sea-level standard pressure p0 of the Isp law, Pa.
@@ -414,8 +414,6 @@ struct Evaluation {
     sample: Sample,
     /// Rate of change of speed (along the rail at rest), m/s².
     tangential_mps2: f64,
-    air_velocity: (f64, f64),
-    density_kgpm3: f64,
 }
 
 struct Planar<'a> {
@@ -550,8 +548,6 @@ impl Planar<'_> {
                 horizontal_velocity_mps: u,
             },
             tangential_mps2,
-            air_velocity: (u_air, w_air),
-            density_kgpm3: air.density_kgpm3,
         }
     }
 
@@ -565,21 +561,28 @@ impl Planar<'_> {
 
     /// d|v|/dt and dq/dt at a state (speed and dynamic-pressure maxima).
     fn peak_values(&self, phase: &Phase, t: f64, y: &[f64; 4], bounds: (f64, f64)) -> (f64, f64) {
-        let inset = 1e-9 * (bounds.1 - bounds.0);
-        let e = self.evaluate(phase, t, y, t.clamp(bounds.0 + inset, bounds.1 - inset));
-        let density = |h: f64| {
-            self.environment
-                .atmosphere
-                .air(self.environment.site_altitude_m + h)
-                .density_kgpm3
+        self.peak_values_with(y, &self.derivative(phase, t, y, bounds.0, bounds.1))
+    }
+
+    /// The same, from a derivative already known.
+    fn peak_values_with(&self, y: &[f64; 4], f: &[f64; 4]) -> (f64, f64) {
+        let [_, h, u, w] = *y;
+        let [_, _, du, dw] = *f;
+        let speed = u.hypot(w);
+        let tangential = if speed > 0.0 {
+            (u * du + w * dw) / speed
+        } else {
+            du * self.rail.0 + dw * self.rail.1
         };
-        let slope = density(y[1] + 0.5) - density(y[1] - 0.5);
-        let (u_air, w_air) = e.air_velocity;
+        let (density, slope) = self
+            .environment
+            .atmosphere
+            .density_and_slope(self.environment.site_altitude_m + h);
+        let (u_air, w_air) = (u - self.wind_in_plane_mps, w);
         let v_air_squared = u_air * u_air + w_air * w_air;
-        let [_, _, du, dw] = e.derivative;
         (
-            e.tangential_mps2,
-            0.5 * slope * y[3] * v_air_squared + e.density_kgpm3 * (u_air * du + w_air * dw),
+            tangential,
+            0.5 * slope * w * v_air_squared + density * (u_air * du + w_air * dw),
         )
     }
 
@@ -677,7 +680,10 @@ impl Planar<'_> {
         breakpoints.push(settings.max_time_s);
         breakpoints.sort_by(f64::total_cmp);
         breakpoints.dedup();
-        let tolerances = (settings.rtol, settings.atol);
+        let control = Control {
+            method: settings.method,
+            tolerances: (settings.rtol, settings.atol),
+        };
         let mut track = Track {
             max_speed: (0.0, t0, y0[1]),
             max_q: (0.0, t0, y0[1]),
@@ -690,6 +696,8 @@ impl Planar<'_> {
         if settings.record {
             track.samples.push(self.evaluate(&phase, t, &y, t).sample);
         }
+        // The derivative at (t, y), when the next step may start from it (first same as last).
+        let mut f_here: Option<[f64; 4]> = None;
         loop {
             if track.landing.is_some() || (settings.stop == Stop::Apogee && phase.apogee.is_some())
             {
@@ -721,18 +729,20 @@ impl Planar<'_> {
             let derivative = |time: f64, state: &[f64; 4]| {
                 self.derivative(&frozen, time, state, bounds.0, bounds.1)
             };
-            let (y_new, error) = step(
-                settings.method,
+            let result = step(
+                control,
                 &derivative,
                 t,
                 &y,
                 h_step,
-                tolerances,
                 &mut track.stats,
+                f_here.as_ref(),
             );
+            let (y_new, error) = (result.y, result.error);
             if settings.method.is_adaptive() && error > 1.0 {
                 track.stats.rejected += 1;
                 h = next_step_size(h_step, error).max(1e-12);
+                f_here = Some(result.f_start);
                 continue;
             }
             track.stats.accepted += 1;
@@ -769,12 +779,12 @@ impl Planar<'_> {
                 }
             });
             let peaks_before = if climbing {
-                self.peak_values(&phase, t, &y, bounds)
+                self.peak_values_with(&y, &result.f_start)
             } else {
                 (0.0, 0.0)
             };
             let peaks_after = if climbing {
-                self.peak_values(&phase, bounds.1, &y_new, bounds)
+                self.peak_values_with(&y_new, &result.f_end)
             } else {
                 (0.0, 0.0)
             };
@@ -798,16 +808,7 @@ impl Planar<'_> {
                     continue;
                 }
                 let value_at = |tau: f64| {
-                    let mut scratch = StepStats::default();
-                    let (state, _) = step(
-                        settings.method,
-                        &derivative,
-                        t,
-                        &y,
-                        tau,
-                        tolerances,
-                        &mut scratch,
-                    );
+                    let state = dense(&y, &result.f_start, &y_new, &result.f_end, h_step, tau);
                     self.crossing_value(&phase, crossing, t + tau, &state, bounds)
                 };
                 let tau = find_root(value_at, h_step, before, after);
@@ -815,21 +816,20 @@ impl Planar<'_> {
                     earliest = Some((crossing, tau));
                 }
             }
-            let (t_next, y_next) = match earliest {
-                Some((_, tau)) => (
-                    t + tau,
-                    step(
-                        settings.method,
+            let (t_next, y_next, f_next) = match earliest {
+                Some((_, tau)) => {
+                    let cut = step(
+                        control,
                         &derivative,
                         t,
                         &y,
                         tau,
-                        tolerances,
                         &mut track.stats,
-                    )
-                    .0,
-                ),
-                None => (t + h_step, y_new),
+                        Some(&result.f_start),
+                    );
+                    (t + tau, cut.y, cut.f_end)
+                }
+                None => (t + h_step, y_new, result.f_end),
             };
             if settings.method.is_adaptive() && earliest.is_none() {
                 h = if h_step < h_try {
@@ -844,6 +844,12 @@ impl Planar<'_> {
                 t_next
             };
             y = y_next;
+            // A breakpoint or an event that changes the forces starts the next step afresh.
+            f_here = match earliest {
+                None if t != target => Some(f_next),
+                Some((Crossing::SpeedPeak | Crossing::QPeak, _)) => Some(f_next),
+                _ => None,
+            };
             let now = self.evaluate(&phase, t, &y, t);
             if phase.apogee.is_none() {
                 let speed = y[2].hypot(y[3]);
