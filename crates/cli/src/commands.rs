@@ -194,8 +194,18 @@ fn lint_rocket_file(path: &Path, origin: &str) -> Vec<Problem> {
             }];
         }
     };
-    match thrust_sim::read_rocket_file(&text) {
-        Ok(_) => Vec::new(),
+    match thrust_sim::read_rocket_file_in(&text, Some(path.parent().unwrap_or(Path::new(".")))) {
+        Ok(spec) => spec
+            .warnings
+            .into_iter()
+            .map(|message| Problem {
+                severity: "warning",
+                origin: origin.into(),
+                span: None,
+                message,
+                hint: None,
+            })
+            .collect(),
         Err(error) => vec![Problem {
             severity: "error",
             origin: origin.into(),

@@ -14,7 +14,7 @@ use thrust_sim::{
     Atmosphere, Deploy, Environment, EventKind, Flight, G0_MPS2, GravityModel, Guidance, Launch,
     Method, MotorSource, MotorSpec, Propulsion, PropulsionSpec, RecoveryDevice, RocketSpec,
     Settings, SimError, Stage, StagePropulsion, Stop, Vehicle, descent_speed_mps, fly, fly_planar,
-    parachute_diameter_m, read_rocket_file,
+    parachute_diameter_m, read_rocket_file_in,
 };
 
 /// Overrides from the command line.
@@ -105,6 +105,7 @@ pub fn fly_single(
         dry_mass_kg: vehicle.dry_mass_kg,
         reference_area_m2: vehicle.reference_area_m2,
         drag: vehicle.drag.clone(),
+        power_on_drag: vehicle.power_on_drag.clone(),
         recovery: vehicle.recovery.clone(),
         propulsion: StagePropulsion::Motors {
             propulsion: propulsion.clone(),
@@ -216,8 +217,8 @@ pub fn prepare(rocket_file: &Path, options: &SimOptions<'_>) -> Result<Prepared>
     let origin = rocket_file.display().to_string();
     let text =
         std::fs::read_to_string(rocket_file).with_context(|| format!("{origin}: cannot read"))?;
-    let spec = read_rocket_file(&text).map_err(|e| anyhow!("{origin}:{e}"))?;
     let rocket_dir = rocket_file.parent().unwrap_or(Path::new("."));
+    let spec = read_rocket_file_in(&text, Some(rocket_dir)).map_err(|e| anyhow!("{origin}:{e}"))?;
     if options.motor.is_some() && spec.single_motor().is_none() {
         bail!(
             "{origin}: --motor replaces the motor of a one-motor rocket; this file has stages, an engine or a cluster"
@@ -241,8 +242,24 @@ pub fn prepare(rocket_file: &Path, options: &SimOptions<'_>) -> Result<Prepared>
                 None,
             ),
             PropulsionSpec::Motors { motor, count } => {
-                let loaded =
+                let mut loaded =
                     pick_motor(motor, rocket_dir, options).with_context(|| origin.to_string())?;
+                let weighed = &mut loaded.parsed.value;
+                // Masses as weighed belong to the file's motor, not to a --motor stand-in.
+                let as_weighed = options.motor.is_none();
+                if let Some(propellant) = motor.propellant_mass_kg.filter(|_| as_weighed) {
+                    weighed.propellant_mass_kg = propellant;
+                }
+                if let Some(total) = motor.total_mass_kg.filter(|_| as_weighed) {
+                    weighed.total_mass_kg = total;
+                }
+                if weighed.total_mass_kg < weighed.propellant_mass_kg {
+                    bail!(
+                        "{origin}: [motor] the motor's total mass {} kg is below its propellant mass {} kg",
+                        weighed.total_mass_kg,
+                        weighed.propellant_mass_kg
+                    );
+                }
                 let (delay_s, delay_reason) = resolve_delay(motor, &stage.recovery, &loaded)
                     .with_context(|| origin.to_string())?;
                 let kind = ModelKind::from_name(&motor.thrust_model, motor.degree)
@@ -273,6 +290,7 @@ pub fn prepare(rocket_file: &Path, options: &SimOptions<'_>) -> Result<Prepared>
             dry_mass_kg: stage.dry_mass_kg,
             reference_area_m2: stage.reference_area_m2,
             drag: stage.drag.clone(),
+            power_on_drag: stage.power_on_drag.clone(),
             recovery: stage.recovery.clone(),
             propulsion,
             ignition_delay_s: stage.ignition_delay_s,
@@ -306,7 +324,20 @@ fn motor_label(motor: &Motor) -> String {
 
 /// Warnings a rocketeer should see.
 fn warnings(prepared: &Prepared, flight: &Flight) -> Vec<String> {
-    let mut warnings = Vec::new();
+    let mut warnings = prepared.spec.warnings.clone();
+    for stage in &prepared.stages {
+        for drag in std::iter::once(&stage.drag).chain(&stage.power_on_drag) {
+            if let (thrust_sim::Drag::MachTable(table), Some(mach)) = (drag, flight.max_mach)
+                && let Some(&(last, cd)) = table.last()
+                && mach > last
+            {
+                warnings.push(format!(
+                    "{}: Mach {mach:.2} is beyond the drag table's last point (Mach {last}): C_D held at {cd}",
+                    stage.name
+                ));
+            }
+        }
+    }
     if let Some(speed) = flight.rail_exit_speed_mps.filter(|s| *s < 15.0) {
         warnings.push(format!(
             "rail exit speed {speed:.1} m/s is below 15 m/s: the rocket may weathercock or tip"

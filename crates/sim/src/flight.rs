@@ -316,7 +316,11 @@ impl Simulator<'_> {
         let mass = self.vehicle.dry_mass_kg + self.propulsion.mass_kg(t);
         let thrust = self.propulsion.thrust_n(thrust_time);
         let mach = air.speed_of_sound_mps.map(|a| v.abs() / a);
-        let mut drag_area = self.vehicle.drag.cd(mach) * self.vehicle.reference_area_m2;
+        let drag_model = match &self.vehicle.power_on_drag {
+            Some(power_on) if thrust > 0.0 => power_on,
+            _ => &self.vehicle.drag,
+        };
+        let mut drag_area = drag_model.cd(mach) * self.vehicle.reference_area_m2;
         for (i, device) in self.vehicle.recovery.iter().enumerate() {
             if self.deployed & (1 << i) != 0 {
                 drag_area += device.drag_area_m2;
@@ -476,7 +480,7 @@ pub(crate) fn peak_between(thrust: impl Fn(f64) -> f64, times: &[f64]) -> f64 {
 /// let propulsion = Propulsion { motor, model, delay_s: Some(5.0) };
 /// let vehicle = Vehicle {
 ///     dry_mass_kg: 0.034, reference_area_m2: std::f64::consts::PI * 0.0248f64.powi(2) / 4.0,
-///     drag: Drag::Constant(0.75),
+///     drag: Drag::Constant(0.75), power_on_drag: None,
 ///     recovery: vec![RecoveryDevice { name: "chute".into(), drag_area_m2: 0.8 * 0.07, deploy: Deploy::Ejection }],
 /// };
 /// let environment = Environment {

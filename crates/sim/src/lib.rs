@@ -9,13 +9,17 @@
 #![deny(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
 mod dispersion;
+mod drag_table;
 mod environment;
 mod flight;
 mod integrator;
 mod planar;
 mod rocket;
+mod table;
 mod vehicle;
 
+pub use drag_table::{DragTable, read_drag_table};
+pub use table::Table;
 pub use dispersion::{Dispersion, Perturbation, SampleRng, Spread, Statistics};
 pub use environment::{Air, Atmosphere, Body, G0_MPS2, GravityModel, gravity_mps2};
 pub use flight::{
@@ -29,7 +33,7 @@ pub use planar::{
 };
 pub use rocket::{
     MotorSource, MotorSpec, PropulsionSpec, RocketFileError, RocketSpec, StageSpec,
-    read_rocket_file,
+    load_rocket_file, read_rocket_file, read_rocket_file_in,
 };
 pub use vehicle::{Deploy, Drag, Propulsion, RecoveryDevice, Vehicle};
 

@@ -180,8 +180,10 @@ pub struct Stage {
     pub dry_mass_kg: f64,
     /// Reference area, m².
     pub reference_area_m2: f64,
-    /// Drag coefficient.
+    /// Drag coefficient (power off).
     pub drag: Drag,
+    /// Drag while the stack's thrust is on, when it differs.
+    pub power_on_drag: Option<Drag>,
     /// Parachutes and streamers.
     pub recovery: Vec<RecoveryDevice>,
     /// Motors, engine or nothing.
@@ -484,7 +486,11 @@ impl Planar<'_> {
         let v_air = u_air.hypot(w_air);
         let mach = air.speed_of_sound_mps.map(|a| v_air / a);
         let bottom = &self.stages[phase.low];
-        let mut drag_area = bottom.drag.cd(mach) * bottom.reference_area_m2;
+        let drag_model = match &bottom.power_on_drag {
+            Some(power_on) if thrust > 0.0 => power_on,
+            _ => &bottom.drag,
+        };
+        let mut drag_area = drag_model.cd(mach) * bottom.reference_area_m2;
         for (index, device) in self.devices(phase) {
             if phase.deployed & (1 << index) != 0 {
                 drag_area += device.drag_area_m2;
@@ -1009,7 +1015,7 @@ pub struct PlanarState {
 /// let engine = LiquidEngine { mass_flow_kgps: 260.0, isp_sea_level_s: 285.0, isp_vacuum_s: 320.0, throttle: vec![] };
 /// let stage = Stage {
 ///     name: "launcher".into(), dry_mass_kg: 21_000.0, reference_area_m2: 3.8,
-///     drag: Drag::Constant(0.3), recovery: vec![], ignition_delay_s: 0.0, separation_delay_s: 0.0,
+///     drag: Drag::Constant(0.3), power_on_drag: None, recovery: vec![], ignition_delay_s: 0.0, separation_delay_s: 0.0,
 ///     propulsion: StagePropulsion::Liquid { engine, propellant_kg: 31_000.0, landing_reserve_kg: 0.0 },
 /// };
 /// let environment = Environment {
@@ -1095,7 +1101,7 @@ pub fn fly_planar(
 /// ```
 /// use thrust_sim::*;
 /// let capsule = Stage { name: "capsule".into(), dry_mass_kg: 1000.0, reference_area_m2: 1.0,
-///     drag: Drag::Constant(0.0), recovery: vec![], propulsion: StagePropulsion::Unpowered,
+///     drag: Drag::Constant(0.0), power_on_drag: None, recovery: vec![], propulsion: StagePropulsion::Unpowered,
 ///     ignition_delay_s: 0.0, separation_delay_s: 0.0 };
 /// let moon = Environment { body: Body::MOON, gravity: GravityModel::Constant, atmosphere: Atmosphere::Vacuum,
 ///     site_altitude_m: 0.0, wind_mps: 0.0, wind_from_deg: 0.0 };

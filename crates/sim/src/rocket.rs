@@ -71,6 +71,8 @@ struct RawStage {
     reference_area_m2: Option<Spanned<f64>>,
     cd: Option<Spanned<f64>>,
     cd_mach: Option<Spanned<Vec<[f64; 2]>>>,
+    cd_mach_file: Option<Spanned<String>>,
+    cd_mach_power_on_file: Option<Spanned<String>>,
     motor: Option<Spanned<RawMotor>>,
     engine: Option<Spanned<RawEngine>>,
     #[serde(default)]
@@ -115,12 +117,15 @@ struct RawMotor {
     thrust_model: Option<Spanned<String>>,
     degree: Option<Spanned<i64>>,
     count: Option<Spanned<i64>>,
+    propellant_mass_kg: Option<Spanned<f64>>,
+    total_mass_kg: Option<Spanned<f64>>,
 }
 
 #[derive(Debug, Default, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct RawLaunch {
     rail_length_m: Option<Spanned<f64>>,
+    rail_effective_length_m: Option<Spanned<f64>>,
     elevation_deg: Option<Spanned<f64>>,
     heading_deg: Option<Spanned<f64>>,
     site_altitude_m: Option<Spanned<f64>>,
@@ -189,6 +194,10 @@ pub struct MotorSpec {
     pub thrust_model: String,
     /// Polynomial degree for `quartic`.
     pub degree: usize,
+    /// Replaces the file's propellant mass (as weighed), kg.
+    pub propellant_mass_kg: Option<f64>,
+    /// Replaces the file's loaded motor mass (as weighed), kg.
+    pub total_mass_kg: Option<f64>,
 }
 
 /// What drives a stage, as the file gives it (motors are found by the caller).
@@ -223,8 +232,10 @@ pub struct StageSpec {
     pub dry_mass_kg: f64,
     /// Reference area (π d²/4 from `diameter_m`, or `reference_area_m2`), m².
     pub reference_area_m2: f64,
-    /// Drag.
+    /// Drag (power off).
     pub drag: Drag,
+    /// Drag while the motor burns (`cd_mach_power_on_file`).
+    pub power_on_drag: Option<Drag>,
     /// Motors, engine or nothing.
     pub propulsion: PropulsionSpec,
     /// Recovery devices.
@@ -246,6 +257,9 @@ pub struct RocketSpec {
     pub guidance: Guidance,
     /// Rail length, m.
     pub rail_length_m: f64,
+    /// Guided travel when the upper rail button leaves before the nozzle reaches the rail's
+    /// end, m.
+    pub rail_effective_length_m: Option<f64>,
     /// Rail angle above the horizon, degrees.
     pub elevation_deg: f64,
     /// Launch azimuth, degrees.
@@ -282,6 +296,8 @@ pub struct RocketSpec {
     pub max_time_s: f64,
     /// Monte Carlo spreads (`[dispersion]`).
     pub dispersion: crate::dispersion::Dispersion,
+    /// What was fixed in the data files the rocket file names.
+    pub warnings: Vec<String>,
 }
 
 fn position(text: &str, offset: usize) -> (u32, u32) {
@@ -296,9 +312,54 @@ fn position(text: &str, offset: usize) -> (u32, u32) {
 
 struct Checker<'a> {
     text: &'a str,
+    /// The rocket file's folder, for the data files it names.
+    folder: Option<&'a std::path::Path>,
+    /// Fix-ups made while reading data files.
+    warnings: std::cell::RefCell<Vec<String>>,
 }
 
 impl Checker<'_> {
+    /// The text of a data file named at `key`, relative to the rocket file.
+    fn data_file(&self, value: &Spanned<String>, key: &str) -> Result<String, RocketFileError> {
+        let name = value.get_ref();
+        let Some(folder) = self.folder else {
+            return self.error(
+                value.span(),
+                format!("{key} = \"{name}\": data files are read with the rocket file's folder (load_rocket_file)"),
+            );
+        };
+        let path = folder.join(name);
+        let too_big = std::fs::metadata(&path).is_ok_and(|m| m.len() > 64 << 20);
+        if too_big {
+            return self.error(value.span(), format!("{key} = \"{name}\": larger than 64 MiB"));
+        }
+        match std::fs::read(&path) {
+            Ok(bytes) => Ok(String::from_utf8_lossy(&bytes).into_owned()),
+            Err(error) => self.error(
+                value.span(),
+                format!("{key} = \"{name}\": cannot read {}: {error}", path.display()),
+            ),
+        }
+    }
+
+    fn warn(&self, message: String) {
+        self.warnings.borrow_mut().push(message);
+    }
+
+    /// A drag table from the file named at `key`.
+    fn drag_file(&self, value: &Spanned<String>, key: &str, power_on: bool) -> Result<Drag, RocketFileError> {
+        let text = self.data_file(value, key)?;
+        match crate::drag_table::read_drag_table(&text, power_on) {
+            Ok(table) => {
+                for warning in table.warnings {
+                    self.warn(format!("{key} \"{}\": {warning}", value.get_ref()));
+                }
+                Ok(Drag::MachTable(table.points))
+            }
+            Err(message) => self.error(value.span(), format!("{key} \"{}\": {message}", value.get_ref())),
+        }
+    }
+
     fn error<T>(
         &self,
         span: std::ops::Range<usize>,
@@ -432,15 +493,15 @@ fn check_stage(
             );
         }
     };
-    let drag = match (&stage.cd, &stage.cd_mach) {
-        (Some(cd), None) => Drag::Constant(c.number(
+    let drag = match (&stage.cd, &stage.cd_mach, &stage.cd_mach_file) {
+        (Some(cd), None, None) => Drag::Constant(c.number(
             cd,
             "cd",
             0.0,
             100.0,
             "a drag coefficient lies between 0 and 100",
         )?),
-        (None, Some(table)) => {
+        (None, Some(table), None) => {
             let points = table.get_ref().clone();
             let sorted = points.windows(2).all(|w| w[1][0] > w[0][0]);
             let valid = points
@@ -454,14 +515,25 @@ fn check_stage(
             }
             Drag::MachTable(points.into_iter().map(|p| (p[0], p[1])).collect())
         }
-        (Some(cd), Some(_)) => return c.error(cd.span(), "give cd or cd_mach, not both"),
-        (None, None) => {
+        (None, None, Some(file)) => c.drag_file(file, "cd_mach_file", false)?,
+        (None, None, None) => {
             return c.error(
                 stage.dry_mass_kg.span(),
-                format!("{name}: needs cd (a constant) or cd_mach (a Mach table)"),
+                format!("{name}: needs cd (a constant), cd_mach (a Mach table) or cd_mach_file"),
             );
         }
+        (Some(cd), _, _) => {
+            return c.error(cd.span(), "give one of cd, cd_mach and cd_mach_file");
+        }
+        (None, Some(table), Some(_)) => {
+            return c.error(table.span(), "give one of cd, cd_mach and cd_mach_file");
+        }
     };
+    let power_on_drag = stage
+        .cd_mach_power_on_file
+        .as_ref()
+        .map(|file| c.drag_file(file, "cd_mach_power_on_file", true))
+        .transpose()?;
     let propulsion = match (motor, engine) {
         (Some(motor), None) => check_motor(c, motor)?,
         (None, Some(engine)) => check_engine(c, engine)?,
@@ -504,6 +576,7 @@ fn check_stage(
         dry_mass_kg,
         reference_area_m2,
         drag,
+        power_on_drag,
         propulsion,
         recovery: devices,
         ignition_delay_s: delay(&stage.ignition_delay_s, "ignition_delay_s")?,
@@ -648,6 +721,25 @@ fn check_motor(
     };
     let degree = usize::try_from(whole(&motor.degree, "degree", 1..=8, 4)?).unwrap_or(4);
     let count = u32::try_from(whole(&motor.count, "count", 1..=64, 1)?).unwrap_or(1);
+    let mass = |value: &Option<Spanned<f64>>, key: &str| {
+        value
+            .as_ref()
+            .map(|v| c.number(v, key, 0.0, 1e5, "a motor mass lies between 0 and 100,000 kg"))
+            .transpose()
+    };
+    let masses = (
+        mass(&motor.propellant_mass_kg, "propellant_mass_kg")?,
+        mass(&motor.total_mass_kg, "total_mass_kg")?,
+    );
+    if let (Some(propellant), Some(total), Some(value)) =
+        (masses.0, masses.1, &motor.total_mass_kg)
+        && total < propellant
+    {
+        return c.error(
+            value.span(),
+            format!("total_mass_kg = {total}: below propellant_mass_kg = {propellant}"),
+        );
+    }
     let mount = |value: &Option<Spanned<f64>>, key| {
         value.as_ref().map(|v| c.positive(v, key, "mm")).transpose()
     };
@@ -661,6 +753,8 @@ fn check_motor(
             mount_length_mm: mount(&motor.mount_length_mm, "mount_length_mm")?,
             thrust_model,
             degree,
+            propellant_mass_kg: masses.0,
+            total_mass_kg: masses.1,
         },
         count,
     })
@@ -813,7 +907,30 @@ fn check_guidance(
 /// # Ok::<(), thrust_sim::RocketFileError>(())
 /// ```
 pub fn read_rocket_file(text: &str) -> Result<RocketSpec, RocketFileError> {
-    let checker = Checker { text };
+    read_rocket_file_in(text, None)
+}
+
+/// Reads a rocket file from disk with the data files it names (drag tables, a sounding),
+/// relative to its folder.
+pub fn load_rocket_file(path: &std::path::Path) -> Result<RocketSpec, RocketFileError> {
+    let text = std::fs::read_to_string(path).map_err(|error| RocketFileError {
+        line: 1,
+        column: 1,
+        message: format!("cannot read: {error}"),
+    })?;
+    read_rocket_file_in(&text, Some(path.parent().unwrap_or(std::path::Path::new("."))))
+}
+
+/// Reads and checks a rocket file's text; data files are read from `folder`.
+pub fn read_rocket_file_in(
+    text: &str,
+    folder: Option<&std::path::Path>,
+) -> Result<RocketSpec, RocketFileError> {
+    let checker = Checker {
+        text,
+        folder,
+        warnings: std::cell::RefCell::new(Vec::new()),
+    };
     let raw: RawFile = toml::from_str(text).map_err(|error| {
         let (line, column) = error
             .span()
@@ -915,6 +1032,19 @@ pub fn read_rocket_file(text: &str) -> Result<RocketSpec, RocketFileError> {
             "a rail length lies between 0 and 10 km",
         )
     })?;
+    let rail_effective_length_m = launch
+        .rail_effective_length_m
+        .as_ref()
+        .map(|v| {
+            c.number(
+                v,
+                "rail_effective_length_m",
+                0.0,
+                rail_length_m,
+                "the effective length lies between 0 and rail_length_m",
+            )
+        })
+        .transpose()?;
     let elevation_deg = optional(&launch.elevation_deg, 90.0, |v| {
         c.number(
             v,
@@ -1057,6 +1187,7 @@ pub fn read_rocket_file(text: &str) -> Result<RocketSpec, RocketFileError> {
         stages,
         guidance,
         rail_length_m,
+        rail_effective_length_m,
         elevation_deg,
         heading_deg,
         site_altitude_m,
@@ -1085,6 +1216,7 @@ pub fn read_rocket_file(text: &str) -> Result<RocketSpec, RocketFileError> {
             )
         })?,
         dispersion: check_dispersion(c, &raw.dispersion)?,
+        warnings: checker.warnings.take(),
     })
 }
 
@@ -1095,6 +1227,7 @@ impl StageSpec {
             dry_mass_kg: self.dry_mass_kg,
             reference_area_m2: self.reference_area_m2,
             drag: self.drag.clone(),
+            power_on_drag: self.power_on_drag.clone(),
             recovery: self.recovery.clone(),
         }
     }
@@ -1137,7 +1270,7 @@ impl RocketSpec {
     /// The launch rail of this file.
     pub fn launch(&self) -> crate::flight::Launch {
         crate::flight::Launch {
-            rail_length_m: self.rail_length_m,
+            rail_length_m: self.rail_effective_length_m.unwrap_or(self.rail_length_m),
             elevation_deg: self.elevation_deg,
             heading_deg: self.heading_deg,
         }

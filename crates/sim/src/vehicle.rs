@@ -86,8 +86,10 @@ pub struct Vehicle {
     pub dry_mass_kg: f64,
     /// Reference area π d²/4, m².
     pub reference_area_m2: f64,
-    /// Airframe drag.
+    /// Airframe drag (power off: coasting).
     pub drag: Drag,
+    /// Drag while the motor burns, when it differs (base drag is lower with the jet).
+    pub power_on_drag: Option<Drag>,
     /// Parachutes and streamers.
     pub recovery: Vec<RecoveryDevice>,
 }

@@ -50,6 +50,7 @@ fn vehicle(dry_kg: f64, cd: f64, area_m2: f64, recovery: Vec<RecoveryDevice>) ->
         dry_mass_kg: dry_kg,
         reference_area_m2: area_m2,
         drag: Drag::Constant(cd),
+        power_on_drag: None,
         recovery,
     }
 }

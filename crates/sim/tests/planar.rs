@@ -51,6 +51,7 @@ fn unpowered(name: &str, dry_kg: f64, cd: f64, recovery: Vec<RecoveryDevice>) ->
         dry_mass_kg: dry_kg,
         reference_area_m2: 1.0,
         drag: Drag::Constant(cd),
+        power_on_drag: None,
         recovery,
         propulsion: StagePropulsion::Unpowered,
         ignition_delay_s: 0.0,
@@ -192,6 +193,7 @@ fn alpha(propulsion: Propulsion) -> (Vehicle, Stage) {
         dry_mass_kg: 0.034,
         reference_area_m2: std::f64::consts::PI * 0.0248f64.powi(2) / 4.0,
         drag: Drag::Constant(0.75),
+        power_on_drag: None,
         recovery,
     };
     let stage = Stage {
@@ -199,6 +201,7 @@ fn alpha(propulsion: Propulsion) -> (Vehicle, Stage) {
         dry_mass_kg: vehicle.dry_mass_kg,
         reference_area_m2: vehicle.reference_area_m2,
         drag: vehicle.drag.clone(),
+        power_on_drag: None,
         recovery: vehicle.recovery.clone(),
         propulsion: StagePropulsion::Motors {
             propulsion,
@@ -312,6 +315,7 @@ fn liquid(
         dry_mass_kg: dry_kg,
         reference_area_m2: 1.0,
         drag: Drag::Constant(0.3),
+        power_on_drag: None,
         recovery: vec![],
         propulsion: StagePropulsion::Liquid {
             engine,

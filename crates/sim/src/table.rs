@@ -1,0 +1,90 @@
+//! Numeric tables from text files (drag tables, soundings, flight logs): comma, semicolon,
+//! tab or space separated, an optional header row (also as a `#` comment, as OpenRocket
+//! writes it), columns found by name.
+
+/// Largest table read, in rows (a 10 Hz log of a day-long flight is under 10⁶).
+const MAX_ROWS: usize = 2_000_000;
+
+/// A table: its header (when the first row is not numbers) and its numeric rows.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Table {
+    /// Column names, lower-cased and trimmed; empty when the file has no header.
+    pub header: Vec<String>,
+    /// (line number from 1, values; NaN where a field is not a number).
+    pub rows: Vec<(usize, Vec<f64>)>,
+}
+
+fn split(line: &str) -> Vec<&str> {
+    let fields: Vec<&str> = if line.contains(',') {
+        line.split(',').collect()
+    } else if line.contains(';') {
+        line.split(';').collect()
+    } else if line.contains('\t') {
+        line.split('\t').collect()
+    } else {
+        line.split_whitespace().collect()
+    };
+    fields.into_iter().map(str::trim).collect()
+}
+
+fn number(field: &str) -> f64 {
+    let field = field.trim_matches('"');
+    if field.is_empty() {
+        return f64::NAN;
+    }
+    field.parse::<f64>().unwrap_or(f64::NAN)
+}
+
+impl Table {
+    /// Reads `text`. A line of names before the first numeric row is the header; `#`
+    /// lines are comments unless they hold that header.
+    ///
+    /// ```
+    /// let table = thrust_sim::Table::parse("mach,cd\n0.1,0.5\n0.5,0.55\n")?;
+    /// assert_eq!(table.header, ["mach", "cd"]);
+    /// assert_eq!(table.rows[1], (3, vec![0.5, 0.55]));
+    /// assert_eq!(table.column(&["cd"]), Some(1));
+    /// # Ok::<(), String>(())
+    /// ```
+    pub fn parse(text: &str) -> Result<Table, String> {
+        let mut header = Vec::new();
+        let mut rows = Vec::new();
+        for (index, raw) in text.lines().enumerate() {
+            let line = raw.trim().trim_start_matches('\u{feff}');
+            if line.is_empty() {
+                continue;
+            }
+            let (comment, body) = match line.strip_prefix('#') {
+                Some(rest) => (true, rest.trim()),
+                None => (false, line),
+            };
+            let fields = split(body);
+            let values: Vec<f64> = fields.iter().map(|f| number(f)).collect();
+            let numeric = values.iter().any(|v| !v.is_nan());
+            if !numeric {
+                // Names: the header if it comes before the data (a `#` line only when it
+                // names several columns).
+                if rows.is_empty() && (!comment || fields.len() > 1) {
+                    header = fields.iter().map(|f| f.trim_matches('"').to_lowercase()).collect();
+                }
+                continue;
+            }
+            if comment {
+                continue;
+            }
+            if rows.len() >= MAX_ROWS {
+                return Err(format!("line {}: more than {MAX_ROWS} rows", index + 1));
+            }
+            rows.push((index + 1, values));
+        }
+        Ok(Table { header, rows })
+    }
+
+    /// The first column whose name contains one of `names` (in the order given), as an
+    /// index.
+    pub fn column(&self, names: &[&str]) -> Option<usize> {
+        names
+            .iter()
+            .find_map(|name| self.header.iter().position(|h| h.contains(name)))
+    }
+}
