@@ -15,3 +15,5 @@ mod curve;
 mod sim;
 // guide and mc: the guide against single runs, Monte Carlo reproducibility.
 mod sweeps;
+// drag files, soundings, flight logs.
+mod flights;

@@ -53,13 +53,13 @@ enum Command {
     Chute(ChuteArgs),
     /// Fly a rocket on every library motor that fits its mount; rank by apogee.
     Guide(GuideArgs),
-    /// Monte Carlo dispersion over the rocket file's [dispersion] spreads.
+    /// Monte Carlo dispersion over the spreads of the rocket file's dispersion table.
     Mc(McArgs),
 }
 
 #[derive(Args)]
 struct GuideArgs {
-    /// The rocket file (TOML); its [motor] gives the mount (mount_diameter_mm, else the
+    /// The rocket file (TOML); its motor table gives the mount (mount_diameter_mm, else the
     /// motor's diameter; mount_length_mm if given).
     rocket: PathBuf,
     /// User library folder (read with its sub-folders), besides the bundled motors.
@@ -80,7 +80,7 @@ struct GuideArgs {
 
 #[derive(Args)]
 struct McArgs {
-    /// The rocket file (TOML) with a [dispersion] table.
+    /// The rocket file (TOML) with a dispersion table.
     rocket: PathBuf,
     /// Number of samples (the most, with --until-ci).
     #[arg(long, default_value_t = 1000)]
@@ -185,6 +185,27 @@ struct SimArgs {
     /// User library folder for names.
     #[arg(long)]
     library: Option<PathBuf>,
+    /// Hold the flight against this altimeter or GPS log (CSV).
+    #[arg(long)]
+    compare: Option<PathBuf>,
+    /// The log's time column (else found by name).
+    #[arg(long, requires = "compare")]
+    log_time: Option<String>,
+    /// The log's altitude column (else found by name).
+    #[arg(long, requires = "compare")]
+    log_altitude: Option<String>,
+    /// The log's altitude unit (else by the column's name).
+    #[arg(long, requires = "compare", value_parser = ["m", "ft"])]
+    log_units: Option<String>,
+    /// The log's altitudes are above sea level, with the site at this height, m.
+    #[arg(long, requires = "compare")]
+    log_asl: Option<f64>,
+    /// Add this to the log's times instead of aligning at lift-off, s.
+    #[arg(long, requires = "compare", allow_hyphen_values = true)]
+    log_offset: Option<f64>,
+    /// Draw the simulated and logged altitude to this SVG file.
+    #[arg(long, requires = "compare")]
+    compare_plot: Option<PathBuf>,
 }
 
 #[derive(Args)]
@@ -425,6 +446,17 @@ fn main() -> ExitCode {
                 csv_step_s: args.csv_step,
                 plot: args.plot.as_deref(),
                 force: args.force,
+                compare: args.compare.as_deref().map(|log| sim::CompareOptions {
+                    log,
+                    log_options: thrust_sim::LogOptions {
+                        time_column: args.log_time.clone(),
+                        altitude_column: args.log_altitude.clone(),
+                        feet: args.log_units.as_deref().map(|u| u == "ft"),
+                        site_asl_m: args.log_asl,
+                    },
+                    offset_s: args.log_offset,
+                    plot: args.compare_plot.as_deref(),
+                }),
             };
             sim::sim(&args.rocket, &options, &outputs)
         }

@@ -93,7 +93,7 @@ impl Nominal<'_> {
             };
             propulsion = &scaled;
         }
-        let mut environment: Environment = prepared.environment;
+        let mut environment: Environment = prepared.environment.clone();
         environment.wind_mps = (environment.wind_mps + p.wind_mps).max(0.0);
         environment.wind_from_deg += p.wind_from_deg;
         let mut launch: Launch = prepared.launch;

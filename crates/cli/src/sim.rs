@@ -325,6 +325,15 @@ fn motor_label(motor: &Motor) -> String {
 /// Warnings a rocketeer should see.
 fn warnings(prepared: &Prepared, flight: &Flight) -> Vec<String> {
     let mut warnings = prepared.spec.warnings.clone();
+    if let thrust_sim::Atmosphere::Sounding(sounding) = &prepared.environment.atmosphere
+        && let Some(top) = sounding.levels().last()
+        && flight.apogee_m + prepared.environment.site_altitude_m > top.height_asl_m
+    {
+        warnings.push(format!(
+            "the flight climbs above the sounding's highest level ({} m): extrapolated up by the US 1976 shape",
+            top.height_asl_m
+        ));
+    }
     for stage in &prepared.stages {
         for drag in std::iter::once(&stage.drag).chain(&stage.power_on_drag) {
             if let (thrust_sim::Drag::MachTable(table), Some(mach)) = (drag, flight.max_mach)
@@ -795,11 +804,66 @@ pub struct SimOutputs<'a> {
     pub csv_step_s: f64,
     pub plot: Option<&'a Path>,
     pub force: bool,
+    pub compare: Option<CompareOptions<'a>>,
+}
+
+/// `--compare LOG.csv` and its options.
+pub struct CompareOptions<'a> {
+    pub log: &'a Path,
+    pub log_options: thrust_sim::LogOptions,
+    pub offset_s: Option<f64>,
+    pub plot: Option<&'a Path>,
+}
+
+fn comparison_json(c: &thrust_sim::Comparison, log: &thrust_sim::FlightLog, file: &Path) -> Value {
+    json!({
+        "log": file.display().to_string(),
+        "time_column": log.time_column,
+        "altitude_column": log.altitude_column,
+        "altitude_unit": log.altitude_unit,
+        "measured_apogee_m": c.measured_apogee_m,
+        "simulated_apogee_m": c.simulated_apogee_m,
+        "apogee_difference_m": c.apogee_difference_m,
+        "apogee_difference_percent": c.apogee_difference_percent,
+        "measured_apogee_time_s": c.measured_apogee_time_s,
+        "simulated_apogee_time_s": c.simulated_apogee_time_s,
+        "apogee_time_difference_s": c.apogee_time_difference_s,
+        "measured_max_speed_mps": c.measured_max_speed_mps,
+        "simulated_max_speed_mps": c.simulated_max_speed_mps,
+        "ascent_rms_m": c.ascent_rms_m,
+        "compared_points": c.compared_points,
+        "offset_s": c.offset_s,
+        "alignment": c.alignment,
+    })
+}
+
+fn comparison_text(c: &thrust_sim::Comparison) -> String {
+    let speed = match c.measured_max_speed_mps {
+        Some(measured) => format!(
+            "; max speed {:.1} m/s simulated, {measured:.1} m/s logged",
+            c.simulated_max_speed_mps
+        ),
+        None => String::new(),
+    };
+    format!(
+        "  compared with the log: apogee {:.1} m simulated, {:.1} m measured ({:+.1} m, {:+.2} %); apogee at {:.2} s vs {:.2} s{speed}; ascent RMS {:.2} m over {} points (log shifted {:+.3} s: {})\n",
+        c.simulated_apogee_m,
+        c.measured_apogee_m,
+        c.apogee_difference_m,
+        c.apogee_difference_percent,
+        c.simulated_apogee_time_s,
+        c.measured_apogee_time_s,
+        c.ascent_rms_m,
+        c.compared_points,
+        c.offset_s,
+        c.alignment
+    )
 }
 
 pub fn sim(rocket_file: &Path, options: &SimOptions<'_>, outputs: &SimOutputs<'_>) -> Result<bool> {
     let mut prepared = prepare(rocket_file, options)?;
-    prepared.settings.record = outputs.csv.is_some() || outputs.plot.is_some();
+    prepared.settings.record =
+        outputs.csv.is_some() || outputs.plot.is_some() || outputs.compare.is_some();
     if outputs.csv_step_s.is_nan() || outputs.csv_step_s <= 0.0 {
         bail!("--csv-step must be above 0 s");
     }
@@ -807,12 +871,88 @@ pub fn sim(rocket_file: &Path, options: &SimOptions<'_>, outputs: &SimOutputs<'_
         .fly()
         .map_err(|e| anyhow!("{}: {e}", rocket_file.display()))?;
     let warnings = warnings(&prepared, &flight);
+    let compared = match &outputs.compare {
+        Some(compare) => {
+            let origin = compare.log.display();
+            let bytes =
+                std::fs::read(compare.log).with_context(|| format!("{origin}: cannot read"))?;
+            let log =
+                thrust_sim::read_flight_log(&String::from_utf8_lossy(&bytes), &compare.log_options)
+                    .map_err(|e| anyhow!("{origin}: {e}"))?;
+            let comparison = thrust_sim::compare_flight(&flight, &log, compare.offset_s)
+                .map_err(|e| anyhow!("{origin}: {e}"))?;
+            Some((log, comparison))
+        }
+        None => None,
+    };
     match outputs.format {
-        TextOrJson::Json => emit(&format!(
-            "{}\n",
-            serde_json::to_string_pretty(&json_of(&prepared, &flight, &warnings))?
-        )),
-        TextOrJson::Text => emit(&text_of(&prepared, &flight, &warnings, outputs.units)),
+        TextOrJson::Json => {
+            let mut value = json_of(&prepared, &flight, &warnings);
+            if let (Some((log, comparison)), Some(compare), Some(map)) =
+                (&compared, &outputs.compare, value.as_object_mut())
+            {
+                map.insert(
+                    "comparison".into(),
+                    comparison_json(comparison, log, compare.log),
+                );
+            }
+            emit(&format!("{}\n", serde_json::to_string_pretty(&value)?))
+        }
+        TextOrJson::Text => {
+            let mut text = text_of(&prepared, &flight, &warnings, outputs.units);
+            if let Some((_, comparison)) = &compared {
+                text.push_str(&comparison_text(comparison));
+            }
+            emit(&text)
+        }
+    }
+    if let (
+        Some((log, comparison)),
+        Some(CompareOptions {
+            plot: Some(path), ..
+        }),
+    ) = (&compared, &outputs.compare)
+    {
+        let simulated: Vec<(f64, f64)> = flight
+            .resample(0.05)
+            .iter()
+            .map(|s| (s.t_s, s.altitude_m))
+            .collect();
+        let logged: Vec<(f64, f64)> = log
+            .times_s
+            .iter()
+            .zip(&log.altitudes_m)
+            .map(|(t, h)| (t + comparison.offset_s, *h))
+            .filter(|(t, _)| *t >= 0.0)
+            .collect();
+        let series = [
+            Series {
+                label: "thrust sim".into(),
+                points: simulated,
+                style: SeriesStyle::Line,
+            },
+            Series {
+                label: format!("log ({})", log.altitude_column),
+                points: logged,
+                style: SeriesStyle::Line,
+            },
+        ];
+        let title = format!(
+            "{}: apogee {:.1} m simulated, {:.1} m measured ({:+.2} %)",
+            prepared.spec.name.as_deref().unwrap_or("rocket"),
+            comparison.simulated_apogee_m,
+            comparison.measured_apogee_m,
+            comparison.apogee_difference_percent
+        );
+        let svg = thrust_report::plot_curves(
+            &title,
+            "time (s)",
+            "altitude above the pad (m)",
+            &series,
+            &[],
+        )?;
+        write_atomically(path, svg.as_bytes(), outputs.force)?;
+        eprintln!("{}: comparison plot written", path.display());
     }
     if let Some(path) = outputs.csv {
         write_atomically(

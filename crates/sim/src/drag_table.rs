@@ -79,7 +79,9 @@ pub fn read_drag_table(text: &str, power_on: bool) -> Result<DragTable, String> 
         points.push((mach, cd));
     }
     if skipped > 0 {
-        warnings.push(format!("{skipped} rows without a Mach number or C_D skipped"));
+        warnings.push(format!(
+            "{skipped} rows without a Mach number or C_D skipped"
+        ));
     }
     if points.is_empty() {
         return Err("no (Mach, C_D) rows".into());

@@ -71,7 +71,7 @@ pub struct Air {
 }
 
 /// An atmosphere model.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub enum Atmosphere {
     /// US Standard Atmosphere 1976 to 84.852 km geopotential, isothermal above; the
     /// temperature shifted by `temperature_offset_k` (pressure kept, density from p/(R·T)).
@@ -90,6 +90,8 @@ pub enum Atmosphere {
     Mars,
     /// No air.
     Vacuum,
+    /// A weather sounding (with its wind).
+    Sounding(std::sync::Arc<crate::sounding::Sounding>),
 }
 
 /// R*, J/(mol·K) (US 1976).
@@ -269,6 +271,7 @@ impl Atmosphere {
                 density_kgpm3: 0.0,
                 speed_of_sound_mps: None,
             },
+            Atmosphere::Sounding(ref sounding) => sounding.air(altitude_asl_m),
         }
     }
 
@@ -284,8 +287,8 @@ impl Atmosphere {
     /// assert!((slope - difference).abs() < 1e-9);
     /// ```
     pub fn density_and_slope(&self, altitude_asl_m: f64) -> (f64, f64) {
-        match *self {
-            Atmosphere::Us1976 {
+        match self {
+            &Atmosphere::Us1976 {
                 temperature_offset_k,
             } => {
                 let r0 = EARTH_RADIUS_GEOPOTENTIAL_M;

@@ -5,7 +5,7 @@ use crate::integrator::{Control, Method, StepStats, dense, next_step_size, step}
 use crate::vehicle::{Deploy, Propulsion, Vehicle};
 
 /// Where and in what the rocket flies.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct Environment {
     /// The body.
     pub body: Body,
@@ -19,6 +19,43 @@ pub struct Environment {
     pub wind_mps: f64,
     /// Direction the wind blows from, degrees clockwise from north.
     pub wind_from_deg: f64,
+}
+
+impl Environment {
+    /// The wind at `altitude_asl_m` as (towards east, towards north), m/s: the sounding's
+    /// at that height, else `wind_mps` from `wind_from_deg`.
+    ///
+    /// ```
+    /// use thrust_sim::*;
+    /// let env = Environment { body: Body::EARTH, gravity: GravityModel::Constant,
+    ///     atmosphere: Atmosphere::Constant, site_altitude_m: 0.0, wind_mps: 4.0, wind_from_deg: 270.0 };
+    /// let (east, north) = env.wind_east_north_mps(100.0);
+    /// assert!((east - 4.0).abs() < 1e-12 && north.abs() < 1e-12);
+    /// ```
+    pub fn wind_east_north_mps(&self, altitude_asl_m: f64) -> (f64, f64) {
+        match &self.atmosphere {
+            Atmosphere::Sounding(sounding) => sounding.wind_east_north_mps(altitude_asl_m),
+            _ => {
+                let towards = (self.wind_from_deg + 180.0).to_radians();
+                (self.wind_mps * towards.sin(), self.wind_mps * towards.cos())
+            }
+        }
+    }
+
+    /// True when the wind changes with height (a sounding).
+    pub fn wind_varies(&self) -> bool {
+        matches!(self.atmosphere, Atmosphere::Sounding(_))
+    }
+}
+
+/// (downrange, crossrange to the right) components of an (east, north) vector for a launch
+/// plane heading `heading_deg`.
+pub(crate) fn along_heading((east, north): (f64, f64), heading_deg: f64) -> (f64, f64) {
+    let heading = heading_deg.to_radians();
+    (
+        east * heading.sin() + north * heading.cos(),
+        east * heading.cos() - north * heading.sin(),
+    )
 }
 
 /// The launch rail.
@@ -562,6 +599,8 @@ pub fn fly(
     let (mut landing, mut canopy_since) = (None::<(f64, f64)>, None::<f64>);
     let mut ejection_time = None;
     let mut burnout_state = None::<[f64; 2]>;
+    // Drift (east, north) under a canopy in a wind that changes with height.
+    let mut profile_drift = (0.0, 0.0);
     let event_at = |kind, device: Option<String>, t: f64, y: &[f64; 2]| Event {
         kind,
         device,
@@ -710,11 +749,23 @@ pub fn fly(
                 next_step_size(h_step, error)
             };
         }
+        let t_before = t;
         t = if earliest.is_none() && (target - t_next).abs() <= 1e-12 * target.abs().max(1.0) {
             target
         } else {
             t_next
         };
+        if canopy_since.is_some() && environment.wind_varies() {
+            // The trapezoid of the wind met between the step's ends.
+            let site = environment.site_altitude_m;
+            let (a, b) = (
+                environment.wind_east_north_mps(site + y[0]),
+                environment.wind_east_north_mps(site + y_next[0]),
+            );
+            let dt = t - t_before;
+            profile_drift.0 += 0.5 * (a.0 + b.0) * dt;
+            profile_drift.1 += 0.5 * (a.1 + b.1) * dt;
+        }
         y = y_next;
         // A breakpoint or an event that changes the forces starts the next step afresh.
         f_here = match earliest {
@@ -846,6 +897,11 @@ pub fn fly(
         _ => 0.0,
     };
     let towards = (environment.wind_from_deg + 180.0 - launch.heading_deg).to_radians();
+    let (downrange_m, crossrange_m) = if environment.wind_varies() {
+        along_heading(profile_drift, launch.heading_deg)
+    } else {
+        (drift * towards.cos(), drift * towards.sin())
+    };
     Ok(Flight {
         events,
         apogee_m,
@@ -869,9 +925,9 @@ pub fn fly(
         landing_time_s: landing.map(|l| l.0),
         landing_speed_mps: landing.map(|l| l.1),
         max_descent_speed_mps: max_descent,
-        downrange_m: drift * towards.cos(),
-        crossrange_m: drift * towards.sin(),
-        landing_distance_m: drift.abs(),
+        downrange_m,
+        crossrange_m,
+        landing_distance_m: downrange_m.hypot(crossrange_m),
         stats,
         samples,
         stages: Vec::new(),
@@ -990,54 +1046,62 @@ impl Flight {
         times.dedup_by(|a, b| (*a - *b).abs() < 1e-12);
         times
             .into_iter()
-            .map(|t| {
-                let i = self
-                    .samples
-                    .partition_point(|s| s.t_s <= t)
-                    .clamp(1, self.samples.len().max(2) - 1);
-                let (a, b) = match (self.samples.get(i - 1), self.samples.get(i)) {
-                    (Some(a), Some(b)) => (a, b),
-                    _ => (first, first),
-                };
-                let f = if b.t_s > a.t_s {
-                    ((t - a.t_s) / (b.t_s - a.t_s)).clamp(0.0, 1.0)
-                } else {
-                    1.0
-                };
-                let lerp = |x: f64, y: f64| x + (y - x) * f;
-                Sample {
-                    t_s: t,
-                    altitude_m: hermite(
-                        a.t_s,
-                        b.t_s,
-                        a.altitude_m,
-                        b.altitude_m,
-                        a.velocity_mps,
-                        b.velocity_mps,
-                        t,
-                    ),
-                    velocity_mps: hermite(
-                        a.t_s,
-                        b.t_s,
-                        a.velocity_mps,
-                        b.velocity_mps,
-                        a.acceleration_mps2,
-                        b.acceleration_mps2,
-                        t,
-                    ),
-                    acceleration_mps2: lerp(a.acceleration_mps2, b.acceleration_mps2),
-                    mass_kg: lerp(a.mass_kg, b.mass_kg),
-                    thrust_n: lerp(a.thrust_n, b.thrust_n),
-                    drag_n: lerp(a.drag_n, b.drag_n),
-                    mach: a.mach.zip(b.mach).map(|(x, y)| lerp(x, y)),
-                    dynamic_pressure_pa: lerp(a.dynamic_pressure_pa, b.dynamic_pressure_pa),
-                    downrange_m: lerp(a.downrange_m, b.downrange_m),
-                    horizontal_velocity_mps: lerp(
-                        a.horizontal_velocity_mps,
-                        b.horizontal_velocity_mps,
-                    ),
-                }
-            })
+            .filter_map(|t| self.sample_at(t))
             .collect()
+    }
+
+    /// The recorded flight at time `t_s` (altitude and velocity by cubic Hermite between
+    /// the steps around it, the rest linear); `None` outside the recording.
+    pub fn sample_at(&self, t_s: f64) -> Option<Sample> {
+        let (Some(first), Some(last)) = (self.samples.first(), self.samples.last()) else {
+            return None;
+        };
+        if !(t_s >= first.t_s && t_s <= last.t_s) {
+            return None;
+        }
+        let t = t_s;
+        let i = self
+            .samples
+            .partition_point(|s| s.t_s <= t)
+            .clamp(1, self.samples.len().max(2) - 1);
+        let (a, b) = match (self.samples.get(i - 1), self.samples.get(i)) {
+            (Some(a), Some(b)) => (a, b),
+            _ => (first, first),
+        };
+        let f = if b.t_s > a.t_s {
+            ((t - a.t_s) / (b.t_s - a.t_s)).clamp(0.0, 1.0)
+        } else {
+            1.0
+        };
+        let lerp = |x: f64, y: f64| x + (y - x) * f;
+        Some(Sample {
+            t_s: t,
+            altitude_m: hermite(
+                a.t_s,
+                b.t_s,
+                a.altitude_m,
+                b.altitude_m,
+                a.velocity_mps,
+                b.velocity_mps,
+                t,
+            ),
+            velocity_mps: hermite(
+                a.t_s,
+                b.t_s,
+                a.velocity_mps,
+                b.velocity_mps,
+                a.acceleration_mps2,
+                b.acceleration_mps2,
+                t,
+            ),
+            acceleration_mps2: lerp(a.acceleration_mps2, b.acceleration_mps2),
+            mass_kg: lerp(a.mass_kg, b.mass_kg),
+            thrust_n: lerp(a.thrust_n, b.thrust_n),
+            drag_n: lerp(a.drag_n, b.drag_n),
+            mach: a.mach.zip(b.mach).map(|(x, y)| lerp(x, y)),
+            dynamic_pressure_pa: lerp(a.dynamic_pressure_pa, b.dynamic_pressure_pa),
+            downrange_m: lerp(a.downrange_m, b.downrange_m),
+            horizontal_velocity_mps: lerp(a.horizontal_velocity_mps, b.horizontal_velocity_mps),
+        })
     }
 }

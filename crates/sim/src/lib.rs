@@ -12,20 +12,22 @@ mod dispersion;
 mod drag_table;
 mod environment;
 mod flight;
+mod flight_log;
 mod integrator;
 mod planar;
 mod rocket;
+mod sounding;
 mod table;
 mod vehicle;
 
-pub use drag_table::{DragTable, read_drag_table};
-pub use table::Table;
 pub use dispersion::{Dispersion, Perturbation, SampleRng, Spread, Statistics};
+pub use drag_table::{DragTable, read_drag_table};
 pub use environment::{Air, Atmosphere, Body, G0_MPS2, GravityModel, gravity_mps2};
 pub use flight::{
     Environment, Event, EventKind, Flight, Launch, Sample, Settings, SimError, StageFlight, Stop,
     fly, specific_energy_jpkg,
 };
+pub use flight_log::{Comparison, FlightLog, LogOptions, compare_flight, read_flight_log};
 pub use integrator::{Method, StepStats};
 pub use planar::{
     Guidance, LiquidEngine, PlanarState, STANDARD_PRESSURE_PA, Stage, StagePropulsion, fly_planar,
@@ -35,6 +37,8 @@ pub use rocket::{
     MotorSource, MotorSpec, PropulsionSpec, RocketFileError, RocketSpec, StageSpec,
     load_rocket_file, read_rocket_file, read_rocket_file_in,
 };
+pub use sounding::{Level, Sounding, read_sounding};
+pub use table::Table;
 pub use vehicle::{Deploy, Drag, Propulsion, RecoveryDevice, Vehicle};
 
 /// The canopy diameter that gives `descent_speed_mps` for `mass_kg` at air density

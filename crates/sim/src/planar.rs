@@ -10,7 +10,7 @@
 use crate::environment::{G0_MPS2, gravity_mps2};
 use crate::flight::{
     Environment, Event, EventKind, Flight, Launch, Sample, Settings, SimError, StageFlight, Stop,
-    find_root, first_positive, flight_path_deg, peak_between, specific_energy_jpkg,
+    along_heading, find_root, first_positive, flight_path_deg, peak_between, specific_energy_jpkg,
 };
 use crate::integrator::{Control, StepStats, dense, next_step_size, step};
 use crate::vehicle::{Deploy, Drag, Propulsion, RecoveryDevice};
@@ -428,6 +428,7 @@ struct Planar<'a> {
     guidance: Guidance,
     settings: &'a Settings,
     rail: (f64, f64),
+    /// Constant wind (no sounding): in the plane and across it (to the right), m/s.
     wind_in_plane_mps: f64,
     wind_cross_mps: f64,
     /// Body radius plus the site's altitude, m.
@@ -451,6 +452,8 @@ struct Track {
     max_descent: Option<f64>,
     rail_exit_speed: Option<f64>,
     canopy_since: Option<f64>,
+    /// Drift across the plane under a canopy, m.
+    cross_drift_m: f64,
     ejection_time: Option<f64>,
     burnout_state: Option<[f64; 4]>,
     /// Stage index, time, state, phase at the moment a stage dropped.
@@ -482,7 +485,7 @@ impl Planar<'_> {
             mass += stage.mass_kg(timeline, t);
             thrust += stage.thrust_n(timeline, thrust_time, air.pressure_pa);
         }
-        let (u_air, w_air) = (u - self.wind_in_plane_mps, w);
+        let (u_air, w_air) = (u - self.wind_at(h).0, w);
         let v_air = u_air.hypot(w_air);
         let mach = air.speed_of_sound_mps.map(|a| v_air / a);
         let bottom = &self.stages[phase.low];
@@ -584,7 +587,7 @@ impl Planar<'_> {
             .environment
             .atmosphere
             .density_and_slope(self.environment.site_altitude_m + h);
-        let (u_air, w_air) = (u - self.wind_in_plane_mps, w);
+        let (u_air, w_air) = (u - self.wind_at(h).0, w);
         let v_air_squared = u_air * u_air + w_air * w_air;
         (
             tangential,
@@ -615,6 +618,19 @@ impl Planar<'_> {
                 _ => 1.0,
             },
             Crossing::Landing => y[1],
+        }
+    }
+
+    /// The wind at height `h` above the site: (in the launch plane, across it), m/s.
+    fn wind_at(&self, h: f64) -> (f64, f64) {
+        if self.environment.wind_varies() {
+            along_heading(
+                self.environment
+                    .wind_east_north_mps(self.environment.site_altitude_m + h),
+                self.launch.heading_deg,
+            )
+        } else {
+            (self.wind_in_plane_mps, self.wind_cross_mps)
         }
     }
 
@@ -844,11 +860,17 @@ impl Planar<'_> {
                     next_step_size(h_step, error)
                 };
             }
+            let t_before = t;
             t = if earliest.is_none() && (target - t_next).abs() <= 1e-12 * target.abs().max(1.0) {
                 target
             } else {
                 t_next
             };
+            if track.canopy_since.is_some() {
+                // Drift across the plane: the trapezoid of the cross wind over the step.
+                let cross = 0.5 * (self.wind_at(y[1]).1 + self.wind_at(y_next[1]).1);
+                track.cross_drift_m += cross * (t - t_before);
+            }
             y = y_next;
             // A breakpoint or an event that changes the forces starts the next step afresh.
             f_here = match earliest {
@@ -1301,9 +1323,10 @@ impl<'a> Planar<'a> {
 impl Planar<'_> {
     /// Drift across the launch plane under a canopy, m.
     fn cross_drift(&self, track: &Track) -> f64 {
-        match (track.canopy_since, track.landing) {
-            (Some(open), Some((down, _))) => self.wind_cross_mps * (down - open),
-            _ => 0.0,
+        if track.landing.is_some() {
+            track.cross_drift_m
+        } else {
+            0.0
         }
     }
 }

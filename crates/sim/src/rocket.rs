@@ -141,6 +141,7 @@ struct RawEnvironment {
     wind_from_deg: Option<Spanned<f64>>,
     temperature_offset_k: Option<Spanned<f64>>,
     scale_height_m: Option<Spanned<f64>>,
+    sounding: Option<Spanned<String>>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -331,13 +332,19 @@ impl Checker<'_> {
         let path = folder.join(name);
         let too_big = std::fs::metadata(&path).is_ok_and(|m| m.len() > 64 << 20);
         if too_big {
-            return self.error(value.span(), format!("{key} = \"{name}\": larger than 64 MiB"));
+            return self.error(
+                value.span(),
+                format!("{key} = \"{name}\": larger than 64 MiB"),
+            );
         }
         match std::fs::read(&path) {
             Ok(bytes) => Ok(String::from_utf8_lossy(&bytes).into_owned()),
             Err(error) => self.error(
                 value.span(),
-                format!("{key} = \"{name}\": cannot read {}: {error}", path.display()),
+                format!(
+                    "{key} = \"{name}\": cannot read {}: {error}",
+                    path.display()
+                ),
             ),
         }
     }
@@ -347,7 +354,12 @@ impl Checker<'_> {
     }
 
     /// A drag table from the file named at `key`.
-    fn drag_file(&self, value: &Spanned<String>, key: &str, power_on: bool) -> Result<Drag, RocketFileError> {
+    fn drag_file(
+        &self,
+        value: &Spanned<String>,
+        key: &str,
+        power_on: bool,
+    ) -> Result<Drag, RocketFileError> {
         let text = self.data_file(value, key)?;
         match crate::drag_table::read_drag_table(&text, power_on) {
             Ok(table) => {
@@ -356,7 +368,10 @@ impl Checker<'_> {
                 }
                 Ok(Drag::MachTable(table.points))
             }
-            Err(message) => self.error(value.span(), format!("{key} \"{}\": {message}", value.get_ref())),
+            Err(message) => self.error(
+                value.span(),
+                format!("{key} \"{}\": {message}", value.get_ref()),
+            ),
         }
     }
 
@@ -724,15 +739,22 @@ fn check_motor(
     let mass = |value: &Option<Spanned<f64>>, key: &str| {
         value
             .as_ref()
-            .map(|v| c.number(v, key, 0.0, 1e5, "a motor mass lies between 0 and 100,000 kg"))
+            .map(|v| {
+                c.number(
+                    v,
+                    key,
+                    0.0,
+                    1e5,
+                    "a motor mass lies between 0 and 100,000 kg",
+                )
+            })
             .transpose()
     };
     let masses = (
         mass(&motor.propellant_mass_kg, "propellant_mass_kg")?,
         mass(&motor.total_mass_kg, "total_mass_kg")?,
     );
-    if let (Some(propellant), Some(total), Some(value)) =
-        (masses.0, masses.1, &motor.total_mass_kg)
+    if let (Some(propellant), Some(total), Some(value)) = (masses.0, masses.1, &motor.total_mass_kg)
         && total < propellant
     {
         return c.error(
@@ -918,7 +940,10 @@ pub fn load_rocket_file(path: &std::path::Path) -> Result<RocketSpec, RocketFile
         column: 1,
         message: format!("cannot read: {error}"),
     })?;
-    read_rocket_file_in(&text, Some(path.parent().unwrap_or(std::path::Path::new("."))))
+    read_rocket_file_in(
+        &text,
+        Some(path.parent().unwrap_or(std::path::Path::new("."))),
+    )
 }
 
 /// Reads and checks a rocket file's text; data files are read from `folder`.
@@ -1078,15 +1103,22 @@ pub fn read_rocket_file_in(
         "mars" => Body::MARS,
         _ => Body::EARTH,
     };
-    let atmosphere_name = match &environment.atmosphere {
-        Some(value) => c
+    let atmosphere_name = match (&environment.atmosphere, &environment.sounding) {
+        (Some(value), Some(_)) => {
+            return c.error(
+                value.span(),
+                "give atmosphere or sounding, not both (a sounding is the atmosphere)",
+            );
+        }
+        (None, Some(_)) => "sounding".to_string(),
+        (Some(value), None) => c
             .choice(
                 value,
                 "atmosphere",
                 &["us1976", "isothermal", "constant", "mars", "vacuum"],
             )?
             .to_string(),
-        None => match body_name.as_str() {
+        (None, None) => match body_name.as_str() {
             "moon" => "vacuum".into(),
             "mars" => "mars".into(),
             _ => "us1976".into(),
@@ -1104,7 +1136,46 @@ pub fn read_rocket_file_in(
     let scale_height_m = optional(&environment.scale_height_m, 8500.0, |v| {
         c.positive(v, "scale_height_m", "m")
     })?;
+    let sounding = match &environment.sounding {
+        Some(file) => {
+            let text = c.data_file(file, "sounding")?;
+            let sounding = match crate::sounding::read_sounding(&text) {
+                Ok(sounding) => sounding,
+                Err(message) => {
+                    return c.error(
+                        file.span(),
+                        format!("sounding \"{}\": {message}", file.get_ref()),
+                    );
+                }
+            };
+            if let Some(value) = environment
+                .wind_mps
+                .as_ref()
+                .or(environment.wind_from_deg.as_ref())
+            {
+                return c.error(
+                    value.span(),
+                    "the sounding gives the wind: leave out wind_mps and wind_from_deg",
+                );
+            }
+            if let Some(lowest) = sounding.levels().first()
+                && site_altitude_m < lowest.height_asl_m
+            {
+                c.warn(format!(
+                    "sounding \"{}\": the pad ({site_altitude_m} m) is below its lowest level ({} m): extrapolated down by the US 1976 shape",
+                    file.get_ref(),
+                    lowest.height_asl_m
+                ));
+            }
+            Some(std::sync::Arc::new(sounding))
+        }
+        None => None,
+    };
     let atmosphere = match atmosphere_name.as_str() {
+        "sounding" => match sounding {
+            Some(sounding) => Atmosphere::Sounding(sounding),
+            None => Atmosphere::Vacuum,
+        },
         "isothermal" => Atmosphere::Isothermal { scale_height_m },
         "constant" => Atmosphere::Constant,
         "mars" => Atmosphere::Mars,
@@ -1260,7 +1331,7 @@ impl RocketSpec {
         crate::flight::Environment {
             body: self.body,
             gravity: self.gravity,
-            atmosphere: self.atmosphere,
+            atmosphere: self.atmosphere.clone(),
             site_altitude_m: self.site_altitude_m,
             wind_mps: self.wind_mps,
             wind_from_deg: self.wind_from_deg,

@@ -65,7 +65,10 @@ impl Table {
                 // Names: the header if it comes before the data (a `#` line only when it
                 // names several columns).
                 if rows.is_empty() && (!comment || fields.len() > 1) {
-                    header = fields.iter().map(|f| f.trim_matches('"').to_lowercase()).collect();
+                    header = fields
+                        .iter()
+                        .map(|f| f.trim_matches('"').to_lowercase())
+                        .collect();
                 }
                 continue;
             }

@@ -1,0 +1,214 @@
+//! Drag tables from files, weather soundings and flight-log comparison, end to end.
+
+use crate::util::{Sandbox, repo};
+use serde_json::Value;
+
+fn number(value: &Value, field: &str) -> f64 {
+    value[field]
+        .as_f64()
+        .unwrap_or_else(|| panic!("{field} missing in {value}"))
+}
+
+/// The L850 rocket without wind (a sounding brings its own), its motor by path.
+fn l850_without_wind() -> String {
+    let text = std::fs::read_to_string(repo("examples/l850_dual_deploy.toml")).unwrap();
+    text.replace("wind_mps = 4.0\n", "")
+        .replace(
+            "wind_from_deg = 270      # a west wind drifts the rocket east\n",
+            "",
+        )
+        .replace(
+            "name = \"AeroTech L850W\"",
+            &format!("file = \"{}\"", repo("motors/AeroTech_L850.eng")),
+        )
+}
+
+#[test]
+fn a_one_value_drag_table_flies_exactly_like_that_constant() {
+    let sandbox = Sandbox::new();
+    let constant = l850_without_wind();
+    sandbox.write("constant.toml", &constant);
+    // Headerless, and as a RASAero-style export with a header and two angles of attack.
+    sandbox.write("drag.csv", "0.3,0.45\n");
+    sandbox.write(
+        "rasaero.csv",
+        "Mach,Alpha,CD,CD Power-Off,CD Power-On\n0.3,0,0.9,0.45,0.40\n0.3,2,0.9,0.6,0.55\n",
+    );
+    sandbox.write(
+        "table.toml",
+        &constant.replace("cd = 0.45", "cd_mach_file = \"drag.csv\""),
+    );
+    sandbox.write(
+        "rasaero.toml",
+        &constant.replace("cd = 0.45", "cd_mach_file = \"rasaero.csv\""),
+    );
+    let reference = sandbox.json(&["sim", "constant.toml", "--format", "json"]);
+    for file in ["table.toml", "rasaero.toml"] {
+        let flight = sandbox.json(&["sim", file, "--format", "json"]);
+        for field in ["apogee_m", "max_speed_mps", "max_q_pa", "landing_time_s"] {
+            assert_eq!(
+                number(&flight, field),
+                number(&reference, field),
+                "{file} {field}"
+            );
+        }
+    }
+    // Power-on drag while burning lowers the drag of the boost: a higher apogee.
+    sandbox.write(
+        "power_on.toml",
+        &constant.replace(
+            "cd = 0.45",
+            "cd_mach_file = \"rasaero.csv\"\ncd_mach_power_on_file = \"rasaero.csv\"",
+        ),
+    );
+    let powered = sandbox.json(&["sim", "power_on.toml", "--format", "json"]);
+    assert!(number(&powered, "apogee_m") > number(&reference, "apogee_m"));
+    // A bad row names its line; unsorted and repeated rows are fixed and warned.
+    sandbox.write("bad.csv", "0.1,0.5\n0.2,x\n");
+    sandbox.write(
+        "bad.toml",
+        &constant.replace("cd = 0.45", "cd_mach_file = \"bad.csv\""),
+    );
+    let run = sandbox.run(&["sim", "bad.toml"]);
+    assert_eq!(run.code, Some(1));
+    assert!(
+        run.stderr
+            .contains("bad.toml:8:16: cd_mach_file \"bad.csv\": line 2"),
+        "{}",
+        run.stderr
+    );
+    sandbox.write("messy.csv", "0.5,0.5\n0.1,0.45\n0.1,0.47\n");
+    sandbox.write(
+        "messy.toml",
+        &constant.replace("cd = 0.45", "cd_mach_file = \"messy.csv\""),
+    );
+    let messy = sandbox.json(&["sim", "messy.toml", "--format", "json"]);
+    let warnings = messy["warnings"].to_string();
+    assert!(
+        warnings.contains("sorted") && warnings.contains("averaged"),
+        "{warnings}"
+    );
+}
+
+/// US 1976 in the troposphere, from its formulas: T = 288.15 − 6.5 K/km · H,
+/// p = 101,325 (T/288.15)^(g0 M/(R* L)), H geopotential.
+fn us1976(z: f64) -> (f64, f64) {
+    let h = 6_356_766.0 * z / (6_356_766.0 + z);
+    let t = 288.15 - 0.0065 * h;
+    let exponent = 9.80665 * 0.0289644 / (8.31432 * 0.0065);
+    (t, 101_325.0 * (t / 288.15).powf(exponent))
+}
+
+#[test]
+fn a_us1976_sounding_flies_like_the_us1976_atmosphere() {
+    let sandbox = Sandbox::new();
+    let plain = l850_without_wind();
+    let mut profile = String::from("pressure_hPa,height_m_ASL,temperature_K\n");
+    for level in 0..20 {
+        let z = f64::from(level) * 200.0;
+        let (t, p) = us1976(z);
+        profile.push_str(&format!("{:.4},{z},{t:.4}\n", p / 100.0));
+    }
+    sandbox.write("profile.csv", &profile);
+    sandbox.write("plain.toml", &plain);
+    sandbox.write(
+        "sounding.toml",
+        &plain.replace(
+            "[environment]\n",
+            "[environment]\nsounding = \"profile.csv\"\n",
+        ),
+    );
+    let reference = sandbox.json(&["sim", "plain.toml", "--format", "json"]);
+    let flight = sandbox.json(&["sim", "sounding.toml", "--format", "json"]);
+    assert_eq!(flight["inputs"]["atmosphere"], "sounding");
+    let (a, b) = (number(&flight, "apogee_m"), number(&reference, "apogee_m"));
+    assert!((a - b).abs() < 1e-3 * b, "{a} vs {b}");
+    // A wind profile drifts the rocket under its canopies: 5 m/s from the west everywhere
+    // carries it east by the same amount as the constant wind of the same speed.
+    let windy: String = profile
+        .lines()
+        .enumerate()
+        .map(|(i, line)| {
+            if i == 0 {
+                format!("{line},wind_speed_m_s,wind_from_deg\n")
+            } else {
+                format!("{line},5.0,270\n")
+            }
+        })
+        .collect();
+    sandbox.write("windy.csv", &windy);
+    sandbox.write(
+        "windy.toml",
+        &plain.replace(
+            "[environment]\n",
+            "[environment]\nsounding = \"windy.csv\"\n",
+        ),
+    );
+    sandbox.write(
+        "constant_wind.toml",
+        &plain.replace(
+            "[environment]\n",
+            "[environment]\nwind_mps = 5.0\nwind_from_deg = 270\n",
+        ),
+    );
+    let windy = sandbox.json(&["sim", "windy.toml", "--format", "json"]);
+    let constant = sandbox.json(&["sim", "constant_wind.toml", "--format", "json"]);
+    let (d1, d2) = (
+        number(&windy, "crossrange_m"),
+        number(&constant, "crossrange_m"),
+    );
+    assert!(d2 > 100.0 && (d1 - d2).abs() < 1e-3 * d2, "{d1} vs {d2}");
+}
+
+#[test]
+fn a_log_of_the_simulation_itself_matches_it_in_metres_and_in_feet() {
+    let sandbox = Sandbox::new();
+    let rocket = repo("examples/alpha_c6.toml");
+    let run = sandbox.run(&["sim", &rocket, "--csv", "flight.csv"]);
+    assert_eq!(run.code, Some(0), "{}", run.stderr);
+    let text = std::fs::read_to_string(sandbox.path("flight.csv")).unwrap();
+    let mut reader = csv::Reader::from_reader(text.as_bytes());
+    let mut feet = String::from("Time (s), Altitude (Ft-AGL)\n");
+    for row in reader.records() {
+        let row = row.unwrap();
+        let (t, h): (f64, f64) = (row[0].parse().unwrap(), row[1].parse().unwrap());
+        feet.push_str(&format!("{t},{:.5}\n", h / 0.3048));
+    }
+    sandbox.write("feet.csv", &feet);
+    for log in ["flight.csv", "feet.csv"] {
+        let flight = sandbox.json(&[
+            "sim",
+            &rocket,
+            "--format",
+            "json",
+            "--compare",
+            log,
+            "--compare-plot",
+            &format!("{log}.svg"),
+        ]);
+        let c = &flight["comparison"];
+        assert!(
+            number(c, "apogee_difference_percent").abs() < 0.1,
+            "{log}: {c}"
+        );
+        assert!(number(c, "ascent_rms_m") < 0.5, "{log}: {c}");
+        assert!(number(c, "compared_points") > 100.0);
+        assert!(
+            (number(c, "measured_apogee_time_s") - number(&flight, "apogee_time_s")).abs() < 0.05
+        );
+        let svg = std::fs::read_to_string(sandbox.path(&format!("{log}.svg"))).unwrap();
+        assert!(svg.contains("thrust sim") && svg.contains("log ("));
+    }
+    // The feet were read as feet (by the column's name), and --log-units overrides it.
+    let wrong = sandbox.json(&[
+        "sim",
+        &rocket,
+        "--format",
+        "json",
+        "--compare",
+        "feet.csv",
+        "--log-units",
+        "m",
+    ]);
+    assert!(number(&wrong["comparison"], "apogee_difference_percent") < -60.0);
+}
