@@ -121,7 +121,7 @@ fn speed_score(name: &str) -> i32 {
 /// `options.feet`).
 ///
 /// ```
-/// let log = thrust_sim::read_flight_log("Time (s),Altitude (Ft-AGL)\n0,0\n1,100\n", &Default::default())?;
+/// let log = thrust_sim::read_flight_log("Time (s),Altitude (Ft-AGL)\n0,0\n1,100\n2,150\n", &Default::default())?;
 /// assert_eq!(log.altitude_unit, "ft");
 /// assert!((log.altitudes_m[1] - 30.48).abs() < 1e-12);
 /// # Ok::<(), String>(())
