@@ -212,3 +212,56 @@ fn a_log_of_the_simulation_itself_matches_it_in_metres_and_in_feet() {
     ]);
     assert!(number(&wrong["comparison"], "apogee_difference_percent") < -60.0);
 }
+
+#[test]
+fn the_four_real_flights_come_within_their_measured_apogees() {
+    let sandbox = Sandbox::new();
+    // (rocket file, log, measured apogee above the pad in m; from each spec.json).
+    let flights = [
+        (
+            "examples/flights/bella-lui-2020/bella-lui.toml",
+            Some("examples/flights/bella-lui-2020/bella_lui_flight_data_filtered.csv"),
+            458.97,
+        ),
+        (
+            "examples/flights/ndrt-2020/ndrt.toml",
+            Some("examples/flights/ndrt-2020/ndrt_2020_flight_data.csv"),
+            1316.736,
+        ),
+        (
+            "examples/flights/cavour-2023/cavour.toml",
+            Some("examples/flights/cavour-2023/altimeter_cavour.csv"),
+            2789.0,
+        ),
+        ("examples/flights/valetudo-2019/valetudo.toml", None, 860.0),
+    ];
+    let mut errors = Vec::new();
+    for (file, log, measured) in flights {
+        let mut args = vec!["sim", file, "--format", "json"];
+        let log_path = log.map(repo);
+        if let Some(log) = &log_path {
+            args.extend(["--compare", log.as_str()]);
+        }
+        let rocket = repo(file);
+        args[1] = rocket.as_str();
+        let flight = sandbox.json(&args);
+        let apogee = number(&flight, "apogee_m");
+        let error = 100.0 * (apogee - measured) / measured;
+        assert!(error.abs() < 6.0, "{file}: {apogee} m vs {measured} m");
+        errors.push(error.abs());
+        if log.is_some() {
+            let c = &flight["comparison"];
+            assert!(number(c, "compared_points") > 100.0, "{file}: {c}");
+            // The log's own peak, and the simulation's within the same 6 %.
+            assert!(
+                number(c, "apogee_difference_percent").abs() < 6.0,
+                "{file}: {c}"
+            );
+        }
+    }
+    let mean = errors.iter().sum::<f64>() / errors.len() as f64;
+    assert!(
+        mean <= 4.0,
+        "mean absolute apogee error {mean:.2} % ({errors:?})"
+    );
+}
