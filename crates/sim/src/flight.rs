@@ -1,7 +1,7 @@
 //! Vertical (1-DOF) flight from the pad to landing: phases, events, recovery, drift.
 
 use crate::environment::{Atmosphere, Body, GravityModel, gravity_mps2};
-use crate::integrator::{Control, Method, StepStats, dense, next_step_size, step};
+use crate::integrator::{Control, Method, StepStats, Stepper};
 use crate::vehicle::{Deploy, Propulsion, Vehicle};
 
 /// Where and in what the rocket flies.
@@ -580,16 +580,17 @@ pub fn fly(
         deployed: 0,
         ascending: true,
     };
-    let control = Control {
-        method: settings.method,
-        tolerances: (settings.rtol, settings.atol),
-    };
-    let mut stats = StepStats::default();
+    let mut stepper = Stepper::<2>::new(
+        Control {
+            method: settings.method,
+            tolerances: (settings.rtol, settings.atol),
+        },
+        settings.dt_s,
+    );
     let mut events = Vec::new();
     let mut samples = Vec::new();
     let mut t = t0;
     let mut y = [0.0f64, 0.0];
-    let mut h = settings.dt_s;
     let mut next_break = 0;
     let (mut rail_cleared, mut apogee) = (false, None::<(f64, f64)>);
     let mut rail_exit_speed = None;
@@ -619,8 +620,6 @@ pub fn fly(
     if settings.record {
         samples.push(sim.sample(t0, &y));
     }
-    // The derivative at (t, y), when the next step may start from it (first same as last).
-    let mut f_here: Option<[f64; 2]> = None;
     loop {
         if landing.is_some() || (settings.stop == Stop::Apogee && apogee.is_some()) {
             break;
@@ -637,35 +636,9 @@ pub fn fly(
             .get(next_break)
             .copied()
             .unwrap_or(settings.max_time_s);
-        let h_try = if settings.method.is_adaptive() {
-            h
-        } else {
-            settings.dt_s
-        };
-        let h_step = h_try.min(target - t);
-        let (step_start, step_end) = (t, t + h_step);
-        let derivative =
-            |time: f64, state: &[f64; 2]| sim.derivative(time, state, step_start, step_end);
-        let result = step(
-            control,
-            &derivative,
-            t,
-            &y,
-            h_step,
-            &mut stats,
-            f_here.as_ref(),
-        );
-        let (y_new, error) = (result.y, result.error);
-        if settings.method.is_adaptive() && error > 1.0 {
-            stats.rejected += 1;
-            h = next_step_size(h_step, error).max(1e-12);
-            f_here = Some(result.f_start);
-            continue;
-        }
-        stats.accepted += 1;
-        // The earliest state event inside the step, root-found on the step's dense output.
-        // (Chained, not collected: no allocation in the loop.)
+        // The state events watched in this step (chained, not collected: no allocation).
         let deployed = sim.deployed;
+        let climbing = apogee.is_none() && y[1] > 0.0;
         let watched = [
             Crossing::RailExit,
             Crossing::Apogee,
@@ -678,7 +651,7 @@ pub fn fly(
         .filter(|crossing| match *crossing {
             Crossing::RailExit => !rail_cleared,
             Crossing::Apogee => apogee.is_none(),
-            Crossing::SpeedPeak | Crossing::QPeak => apogee.is_none() && y[1] > 0.0,
+            Crossing::SpeedPeak | Crossing::QPeak => climbing,
             Crossing::Landing => apogee.is_some(),
             Crossing::Deploy(i) => {
                 apogee.is_some()
@@ -686,93 +659,44 @@ pub fn fly(
                     && matches!(vehicle.recovery[i].deploy, Deploy::Altitude(_))
             }
         });
-        let mut earliest: Option<(Crossing, f64)> = None;
-        let bounds = (step_start, step_end);
-        // The two maxima from the derivatives the step already has at its ends.
-        let climbing = apogee.is_none() && y[1] > 0.0;
-        let peaks_before = if climbing {
-            sim.peak_values_with(&y, &result.f_start)
-        } else {
-            (0.0, 0.0)
-        };
-        let peaks_after = if climbing {
-            sim.peak_values_with(&y_new, &result.f_end)
-        } else {
-            (0.0, 0.0)
-        };
-        for crossing in watched {
-            let (before, after) = match crossing {
-                Crossing::SpeedPeak => (peaks_before.0, peaks_after.0),
-                Crossing::QPeak => (peaks_before.1, peaks_after.1),
-                _ => (
-                    sim.crossing_value(crossing, t, &y, launch.rail_length_m, bounds),
-                    sim.crossing_value(crossing, step_end, &y_new, launch.rail_length_m, bounds),
-                ),
-            };
-            let crossed = match crossing {
-                Crossing::RailExit => before < 0.0 && after >= 0.0,
-                Crossing::Apogee => before > 0.0 && after <= 0.0,
-                _ => before > 0.0 && after <= 0.0,
-            };
-            if !crossed {
-                continue;
-            }
-            let value_at = |tau: f64| {
-                let state = dense(&y, &result.f_start, &y_new, &result.f_end, h_step, tau);
-                sim.crossing_value(crossing, t + tau, &state, launch.rail_length_m, bounds)
-            };
-            let tau = find_root(value_at, h_step, before, after);
-            if earliest.is_none_or(|(_, best)| tau < best) {
-                earliest = Some((crossing, tau));
-            }
-        }
-        // The event's state is integrated (not interpolated): one step of length τ.
-        let (t_next, y_next, f_next) = match earliest {
-            Some((_, tau)) => {
-                let cut = step(
-                    control,
-                    &derivative,
-                    t,
-                    &y,
-                    tau,
-                    &mut stats,
-                    Some(&result.f_start),
-                );
-                (t + tau, cut.y, cut.f_end)
-            }
-            None => (t + h_step, y_new, result.f_end),
-        };
-        if settings.method.is_adaptive() && earliest.is_none() {
-            h = if h_step < h_try {
-                h_try
-            } else {
-                next_step_size(h_step, error)
-            };
+        let rail_length_m = launch.rail_length_m;
+        let model = &sim;
+        let advanced = stepper.advance(
+            t,
+            &y,
+            target,
+            &|time, state, bounds| model.derivative(time, state, bounds.0, bounds.1),
+            watched,
+            &|crossing, time, state, f, bounds| match (crossing, f) {
+                // The maxima from a derivative already known (the step's ends).
+                (Crossing::SpeedPeak, Some(f)) => model.peak_values_with(state, f).0,
+                (Crossing::QPeak, Some(f)) => model.peak_values_with(state, f).1,
+                _ => model.crossing_value(crossing, time, state, rail_length_m, bounds),
+            },
+            &|crossing| crossing == Crossing::RailExit,
+        );
+        let earliest = advanced.event;
+        if matches!(
+            earliest,
+            Some(Crossing::SpeedPeak | Crossing::QPeak | Crossing::RailExit)
+        ) {
+            // Nothing in the forces changes there.
+            stepper.keep(advanced.f_end);
         }
         let t_before = t;
-        t = if earliest.is_none() && (target - t_next).abs() <= 1e-12 * target.abs().max(1.0) {
-            target
-        } else {
-            t_next
-        };
+        t = advanced.t;
         if canopy_since.is_some() && environment.wind_varies() {
             // The trapezoid of the wind met between the step's ends.
             let site = environment.site_altitude_m;
             let (a, b) = (
                 environment.wind_east_north_mps(site + y[0]),
-                environment.wind_east_north_mps(site + y_next[0]),
+                environment.wind_east_north_mps(site + advanced.y[0]),
             );
             let dt = t - t_before;
             profile_drift.0 += 0.5 * (a.0 + b.0) * dt;
             profile_drift.1 += 0.5 * (a.1 + b.1) * dt;
         }
-        y = y_next;
-        // A breakpoint or an event that changes the forces starts the next step afresh.
-        f_here = match earliest {
-            None if t != target => Some(f_next),
-            Some((Crossing::SpeedPeak | Crossing::QPeak | Crossing::RailExit, _)) => Some(f_next),
-            _ => None,
-        };
+        y = advanced.y;
         let now = sim.sample(t, &y);
         if apogee.is_none() {
             let speed = y[1].abs();
@@ -795,13 +719,13 @@ pub fn fly(
         let deployed_before = sim.deployed;
         match earliest {
             // Cutting the step there was the point: the maxima above saw the peak.
-            Some((Crossing::SpeedPeak | Crossing::QPeak, _)) => {}
-            Some((Crossing::RailExit, _)) => {
+            Some(Crossing::SpeedPeak | Crossing::QPeak) => {}
+            Some(Crossing::RailExit) => {
                 rail_cleared = true;
                 rail_exit_speed = Some(y[1].abs());
                 events.push(event_at(EventKind::RailExit, None, t, &y));
             }
-            Some((Crossing::Apogee, _)) => {
+            Some(Crossing::Apogee) => {
                 apogee = Some((t, y[0]));
                 sim.ascending = false;
                 events.push(event_at(EventKind::Apogee, None, t, &y));
@@ -823,7 +747,7 @@ pub fn fly(
                     }
                 }
             }
-            Some((Crossing::Deploy(i), _)) => {
+            Some(Crossing::Deploy(i)) => {
                 sim.deployed |= 1 << i;
                 canopy_since.get_or_insert(t);
                 events.push(event_at(
@@ -833,7 +757,7 @@ pub fn fly(
                     &y,
                 ));
             }
-            Some((Crossing::Landing, _)) => {
+            Some(Crossing::Landing) => {
                 landing = Some((t, y[1].abs()));
                 events.push(event_at(EventKind::Landing, None, t, &y));
             }
@@ -928,7 +852,7 @@ pub fn fly(
         downrange_m,
         crossrange_m,
         landing_distance_m: downrange_m.hypot(crossrange_m),
-        stats,
+        stats: stepper.stats,
         samples,
         stages: Vec::new(),
     })
@@ -957,49 +881,6 @@ pub fn specific_energy_jpkg(
 ) -> f64 {
     let mu = body.surface_gravity_mps2 * body.radius_m * body.radius_m;
     0.5 * speed_mps * speed_mps - mu / (body.radius_m + altitude_asl_m)
-}
-
-/// The step fraction τ in (0, h] where `value` crosses zero, by the Illinois method, to
-/// 1e-10 s.
-pub(crate) fn find_root(value: impl Fn(f64) -> f64, h: f64, at_zero: f64, at_h: f64) -> f64 {
-    let (mut a, mut fa, mut b, mut fb) = (0.0, at_zero, h, at_h);
-    let mut side = 0;
-    for _ in 0..200 {
-        if (b - a).abs() < 1e-10 {
-            break;
-        }
-        let c = if fb != fa {
-            b - fb * (b - a) / (fb - fa)
-        } else {
-            0.5 * (a + b)
-        };
-        let c = if c <= a.min(b) || c >= a.max(b) {
-            0.5 * (a + b)
-        } else {
-            c
-        };
-        let fc = value(c);
-        if fc == 0.0 {
-            return c;
-        }
-        if (fc > 0.0) == (fb > 0.0) {
-            b = c;
-            fb = fc;
-            if side == -1 {
-                fa *= 0.5;
-            }
-            side = -1;
-        } else {
-            a = c;
-            fa = fc;
-            if side == 1 {
-                fb *= 0.5;
-            }
-            side = 1;
-        }
-    }
-    // The end where the crossing has happened.
-    if (fb <= 0.0) == (at_h <= 0.0) { b } else { a }
 }
 
 pub(crate) fn hermite(t0: f64, t1: f64, y0: f64, y1: f64, m0: f64, m1: f64, t: f64) -> f64 {

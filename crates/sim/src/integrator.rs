@@ -263,6 +263,184 @@ pub(crate) fn dense<const N: usize>(
     out
 }
 
+/// Where one accepted step ended: at `target`, at the earliest state event, or after a
+/// full step.
+pub(crate) struct Advanced<const N: usize, C> {
+    pub t: f64,
+    pub y: [f64; N],
+    /// The derivative at the end (for the next step, when the forces do not change there).
+    pub f_end: [f64; N],
+    /// The event the step was cut at.
+    pub event: Option<C>,
+}
+
+/// Steps a state through time for a flight model: step-size control, rejected steps,
+/// first-same-as-last reuse, and state events located on the dense output of each accepted
+/// step, then integrated exactly to.
+pub(crate) struct Stepper<const N: usize> {
+    control: Control,
+    dt_s: f64,
+    h: f64,
+    f_here: Option<[f64; N]>,
+    pub stats: StepStats,
+}
+
+impl<const N: usize> Stepper<N> {
+    pub fn new(control: Control, dt_s: f64) -> Stepper<N> {
+        Stepper {
+            control,
+            dt_s,
+            h: dt_s,
+            f_here: None,
+            stats: StepStats::default(),
+        }
+    }
+
+    /// The next step may start from `f`, the derivative at the current state (an event
+    /// that changed nothing in the forces).
+    pub fn keep(&mut self, f: [f64; N]) {
+        self.f_here = Some(f);
+    }
+
+    /// One accepted step from (t, y), not past `target`. `derivative(t, y, bounds)` is the
+    /// model for a step over `bounds`; `value(c, t, y, f, bounds)` is the event function of
+    /// each of `watched` (with the derivative there when known), whose zero is the event,
+    /// crossed upwards when `rising(c)`, else downwards.
+    #[allow(clippy::too_many_arguments)]
+    pub fn advance<C: Copy>(
+        &mut self,
+        t: f64,
+        y: &[f64; N],
+        target: f64,
+        derivative: &impl Fn(f64, &[f64; N], (f64, f64)) -> [f64; N],
+        watched: impl Iterator<Item = C>,
+        value: &impl Fn(C, f64, &[f64; N], Option<&[f64; N]>, (f64, f64)) -> f64,
+        rising: &impl Fn(C) -> bool,
+    ) -> Advanced<N, C> {
+        let adaptive = self.control.method.is_adaptive();
+        let (h_try, h_step, bounds, result) = loop {
+            let h_try = if adaptive { self.h } else { self.dt_s };
+            let h_step = h_try.min(target - t);
+            let bounds = (t, t + h_step);
+            let f = |time: f64, state: &[f64; N]| derivative(time, state, bounds);
+            let result = step(
+                self.control,
+                &f,
+                t,
+                y,
+                h_step,
+                &mut self.stats,
+                self.f_here.as_ref(),
+            );
+            if adaptive && result.error > 1.0 {
+                self.stats.rejected += 1;
+                self.h = next_step_size(h_step, result.error).max(1e-12);
+                self.f_here = Some(result.f_start);
+                continue;
+            }
+            break (h_try, h_step, bounds, result);
+        };
+        self.stats.accepted += 1;
+        let mut earliest: Option<(C, f64)> = None;
+        for crossing in watched {
+            let before = value(crossing, t, y, Some(&result.f_start), bounds);
+            let after = value(crossing, bounds.1, &result.y, Some(&result.f_end), bounds);
+            let crossed = if rising(crossing) {
+                before < 0.0 && after >= 0.0
+            } else {
+                before > 0.0 && after <= 0.0
+            };
+            if !crossed {
+                continue;
+            }
+            let at = |tau: f64| {
+                let state = dense(y, &result.f_start, &result.y, &result.f_end, h_step, tau);
+                value(crossing, t + tau, &state, None, bounds)
+            };
+            let tau = find_root(at, h_step, before, after);
+            if earliest.is_none_or(|(_, best)| tau < best) {
+                earliest = Some((crossing, tau));
+            }
+        }
+        let f = |time: f64, state: &[f64; N]| derivative(time, state, bounds);
+        let (t_next, y_next, f_end) = match earliest {
+            Some((_, tau)) => {
+                let cut = step(
+                    self.control,
+                    &f,
+                    t,
+                    y,
+                    tau,
+                    &mut self.stats,
+                    Some(&result.f_start),
+                );
+                (t + tau, cut.y, cut.f_end)
+            }
+            None => (t + h_step, result.y, result.f_end),
+        };
+        if adaptive && earliest.is_none() {
+            self.h = if h_step < h_try {
+                h_try
+            } else {
+                next_step_size(h_step, result.error)
+            };
+        }
+        let at_target =
+            earliest.is_none() && (target - t_next).abs() <= 1e-12 * target.abs().max(1.0);
+        // A breakpoint or an event starts the next step afresh, unless `keep` says otherwise.
+        self.f_here = (earliest.is_none() && !at_target).then_some(f_end);
+        Advanced {
+            t: if at_target { target } else { t_next },
+            y: y_next,
+            f_end,
+            event: earliest.map(|(c, _)| c),
+        }
+    }
+}
+
+/// The step fraction τ in (0, h] where `value` crosses zero, by the Illinois method, to
+/// 1e-10 s.
+pub(crate) fn find_root(value: impl Fn(f64) -> f64, h: f64, at_zero: f64, at_h: f64) -> f64 {
+    let (mut a, mut fa, mut b, mut fb) = (0.0, at_zero, h, at_h);
+    let mut side = 0;
+    for _ in 0..200 {
+        if (b - a).abs() < 1e-10 {
+            break;
+        }
+        let c = if fb != fa {
+            b - fb * (b - a) / (fb - fa)
+        } else {
+            0.5 * (a + b)
+        };
+        let c = if c <= a.min(b) || c >= a.max(b) {
+            0.5 * (a + b)
+        } else {
+            c
+        };
+        let fc = value(c);
+        if fc == 0.0 {
+            return c;
+        }
+        if (fc > 0.0) == (fb > 0.0) {
+            b = c;
+            fb = fc;
+            if side == -1 {
+                fa *= 0.5;
+            }
+            side = -1;
+        } else {
+            a = c;
+            fa = fc;
+            if side == 1 {
+                fb *= 0.5;
+            }
+            side = 1;
+        }
+    }
+    // The end where the crossing has happened.
+    if (fb <= 0.0) == (at_h <= 0.0) { b } else { a }
+}
+
 /// The next step size after an error norm of `error` (Hairer's controller, order 5).
 pub(crate) fn next_step_size(h: f64, error: f64) -> f64 {
     let factor = if error == 0.0 {

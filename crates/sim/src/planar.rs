@@ -10,9 +10,9 @@
 use crate::environment::{G0_MPS2, gravity_mps2};
 use crate::flight::{
     Environment, Event, EventKind, Flight, Launch, Sample, Settings, SimError, StageFlight, Stop,
-    along_heading, find_root, first_positive, flight_path_deg, peak_between, specific_energy_jpkg,
+    along_heading, first_positive, flight_path_deg, peak_between, specific_energy_jpkg,
 };
-use crate::integrator::{Control, StepStats, dense, next_step_size, step};
+use crate::integrator::{Control, StepStats, Stepper};
 use crate::vehicle::{Deploy, Drag, Propulsion, RecoveryDevice};
 
 /// Sea-level standard pressure p0 of the Isp law, Pa.
@@ -702,10 +702,13 @@ impl Planar<'_> {
         breakpoints.push(settings.max_time_s);
         breakpoints.sort_by(f64::total_cmp);
         breakpoints.dedup();
-        let control = Control {
-            method: settings.method,
-            tolerances: (settings.rtol, settings.atol),
-        };
+        let mut stepper = Stepper::<4>::new(
+            Control {
+                method: settings.method,
+                tolerances: (settings.rtol, settings.atol),
+            },
+            settings.dt_s,
+        );
         let mut track = Track {
             max_speed: (0.0, t0, y0[1]),
             max_q: (0.0, t0, y0[1]),
@@ -713,13 +716,10 @@ impl Planar<'_> {
             ..Track::default()
         };
         let (mut t, mut y) = (t0, y0);
-        let mut h = settings.dt_s;
         let mut next_break = 0;
         if settings.record {
             track.samples.push(self.evaluate(&phase, t, &y, t).sample);
         }
-        // The derivative at (t, y), when the next step may start from it (first same as last).
-        let mut f_here: Option<[f64; 4]> = None;
         loop {
             if track.landing.is_some() || (settings.stop == Stop::Apogee && phase.apogee.is_some())
             {
@@ -740,34 +740,6 @@ impl Planar<'_> {
                 .get(next_break)
                 .copied()
                 .unwrap_or(settings.max_time_s);
-            let h_try = if settings.method.is_adaptive() {
-                h
-            } else {
-                settings.dt_s
-            };
-            let h_step = h_try.min(target - t);
-            let bounds = (t, t + h_step);
-            let frozen = phase;
-            let derivative = |time: f64, state: &[f64; 4]| {
-                self.derivative(&frozen, time, state, bounds.0, bounds.1)
-            };
-            let result = step(
-                control,
-                &derivative,
-                t,
-                &y,
-                h_step,
-                &mut track.stats,
-                f_here.as_ref(),
-            );
-            let (y_new, error) = (result.y, result.error);
-            if settings.method.is_adaptive() && error > 1.0 {
-                track.stats.rejected += 1;
-                h = next_step_size(h_step, error).max(1e-12);
-                f_here = Some(result.f_start);
-                continue;
-            }
-            track.stats.accepted += 1;
             let site = self.environment.site_altitude_m;
             let climbing = phase.apogee.is_none() && y[3] > 0.0;
             let watched = [
@@ -800,84 +772,39 @@ impl Planar<'_> {
                         )
                 }
             });
-            let peaks_before = if climbing {
-                self.peak_values_with(&y, &result.f_start)
-            } else {
-                (0.0, 0.0)
-            };
-            let peaks_after = if climbing {
-                self.peak_values_with(&y_new, &result.f_end)
-            } else {
-                (0.0, 0.0)
-            };
-            let mut earliest: Option<(Crossing, f64)> = None;
-            for crossing in watched {
-                let (before, after) = match crossing {
-                    Crossing::SpeedPeak => (peaks_before.0, peaks_after.0),
-                    Crossing::QPeak => (peaks_before.1, peaks_after.1),
-                    _ => (
-                        self.crossing_value(&phase, crossing, t, &y, bounds),
-                        self.crossing_value(&phase, crossing, bounds.1, &y_new, bounds),
-                    ),
-                };
-                let crossed = match crossing {
-                    Crossing::RailExit | Crossing::KarmanLine | Crossing::Altitude80Km => {
-                        before < 0.0 && after >= 0.0
-                    }
-                    _ => before > 0.0 && after <= 0.0,
-                };
-                if !crossed {
-                    continue;
-                }
-                let value_at = |tau: f64| {
-                    let state = dense(&y, &result.f_start, &y_new, &result.f_end, h_step, tau);
-                    self.crossing_value(&phase, crossing, t + tau, &state, bounds)
-                };
-                let tau = find_root(value_at, h_step, before, after);
-                if earliest.is_none_or(|(_, best)| tau < best) {
-                    earliest = Some((crossing, tau));
-                }
-            }
-            let (t_next, y_next, f_next) = match earliest {
-                Some((_, tau)) => {
-                    let cut = step(
-                        control,
-                        &derivative,
-                        t,
-                        &y,
-                        tau,
-                        &mut track.stats,
-                        Some(&result.f_start),
-                    );
-                    (t + tau, cut.y, cut.f_end)
-                }
-                None => (t + h_step, y_new, result.f_end),
-            };
-            if settings.method.is_adaptive() && earliest.is_none() {
-                h = if h_step < h_try {
-                    h_try
-                } else {
-                    next_step_size(h_step, error)
-                };
+            let frozen = phase;
+            let advanced = stepper.advance(
+                t,
+                &y,
+                target,
+                &|time, state, bounds| self.derivative(&frozen, time, state, bounds.0, bounds.1),
+                watched,
+                &|crossing, time, state, f, bounds| match (crossing, f) {
+                    // The maxima from a derivative already known (the step's ends).
+                    (Crossing::SpeedPeak, Some(f)) => self.peak_values_with(state, f).0,
+                    (Crossing::QPeak, Some(f)) => self.peak_values_with(state, f).1,
+                    _ => self.crossing_value(&frozen, crossing, time, state, bounds),
+                },
+                &|crossing| {
+                    matches!(
+                        crossing,
+                        Crossing::RailExit | Crossing::KarmanLine | Crossing::Altitude80Km
+                    )
+                },
+            );
+            let earliest = advanced.event;
+            if matches!(earliest, Some(Crossing::SpeedPeak | Crossing::QPeak)) {
+                // Nothing in the forces changes there.
+                stepper.keep(advanced.f_end);
             }
             let t_before = t;
-            t = if earliest.is_none() && (target - t_next).abs() <= 1e-12 * target.abs().max(1.0) {
-                target
-            } else {
-                t_next
-            };
+            t = advanced.t;
             if track.canopy_since.is_some() {
                 // Drift across the plane: the trapezoid of the cross wind over the step.
-                let cross = 0.5 * (self.wind_at(y[1]).1 + self.wind_at(y_next[1]).1);
+                let cross = 0.5 * (self.wind_at(y[1]).1 + self.wind_at(advanced.y[1]).1);
                 track.cross_drift_m += cross * (t - t_before);
             }
-            y = y_next;
-            // A breakpoint or an event that changes the forces starts the next step afresh.
-            f_here = match earliest {
-                None if t != target => Some(f_next),
-                Some((Crossing::SpeedPeak | Crossing::QPeak, _)) => Some(f_next),
-                _ => None,
-            };
+            y = advanced.y;
             let now = self.evaluate(&phase, t, &y, t);
             if phase.apogee.is_none() {
                 let speed = y[2].hypot(y[3]);
@@ -900,25 +827,25 @@ impl Planar<'_> {
             }
             let (deployed_before, low_before) = (phase.deployed, phase.low);
             match earliest {
-                Some((Crossing::SpeedPeak | Crossing::QPeak, _)) => {}
-                Some((Crossing::RailExit, _)) => {
+                Some(Crossing::SpeedPeak | Crossing::QPeak) => {}
+                Some(Crossing::RailExit) => {
                     phase.on_rail = false;
                     track.rail_exit_speed = Some(y[2].hypot(y[3]));
                     track
                         .events
                         .push(self.event(EventKind::RailExit, None, t, &y));
                 }
-                Some((Crossing::KarmanLine, _)) => {
+                Some(Crossing::KarmanLine) => {
                     track
                         .events
                         .push(self.event(EventKind::KarmanLine, None, t, &y));
                 }
-                Some((Crossing::Altitude80Km, _)) => {
+                Some(Crossing::Altitude80Km) => {
                     track
                         .events
                         .push(self.event(EventKind::Altitude80Km, None, t, &y));
                 }
-                Some((Crossing::Apogee, _)) => {
+                Some(Crossing::Apogee) => {
                     phase.apogee = Some((t, y[1]));
                     track.apogee = phase.apogee;
                     track
@@ -933,12 +860,12 @@ impl Planar<'_> {
                         }
                     });
                 }
-                Some((Crossing::Deploy(index), _)) => {
+                Some(Crossing::Deploy(index)) => {
                     self.open(&mut phase, &mut track, t, &y, |device| {
                         self.device(index).is_some_and(|d| std::ptr::eq(d, device))
                     });
                 }
-                Some((Crossing::Landing, _)) => {
+                Some(Crossing::Landing) => {
                     track.landing = Some((t, y[2].hypot(y[3])));
                     track
                         .events
@@ -953,6 +880,7 @@ impl Planar<'_> {
             }
         }
         track.end = (t, y);
+        track.stats = stepper.stats;
         Ok(track)
     }
 
