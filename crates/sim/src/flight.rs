@@ -791,30 +791,7 @@ pub fn fly(
         }
     }
     let (apogee_time_s, apogee_m) = apogee.unwrap_or((t, y[0]));
-    events.push(Event {
-        kind: EventKind::MaxSpeed,
-        device: None,
-        time_s: max_speed.1,
-        altitude_m: max_speed.2,
-        speed_mps: max_speed.0,
-    });
-    let q_speed = if max_q.0 > 0.0 {
-        (2.0 * max_q.0
-            / environment
-                .atmosphere
-                .air(environment.site_altitude_m + max_q.2)
-                .density_kgpm3)
-            .sqrt()
-    } else {
-        0.0
-    };
-    events.push(Event {
-        kind: EventKind::MaxQ,
-        device: None,
-        time_s: max_q.1,
-        altitude_m: max_q.2,
-        speed_mps: q_speed,
-    });
+    push_maxima(&mut events, max_speed, max_q, environment);
     events.sort_by(|a, b| a.time_s.total_cmp(&b.time_s));
     let drift = match (canopy_since, landing) {
         (Some(open), Some((down, _))) => environment.wind_mps * (down - open),
@@ -856,6 +833,40 @@ pub fn fly(
         samples,
         stages: Vec::new(),
     })
+}
+
+/// Adds the `max_speed` and `max_q` events, from (value, time, altitude) of each maximum;
+/// the speed at max-q is the air speed that gives that q there.
+pub(crate) fn push_maxima(
+    events: &mut Vec<Event>,
+    max_speed: (f64, f64, f64),
+    max_q: (f64, f64, f64),
+    environment: &Environment,
+) {
+    events.push(Event {
+        kind: EventKind::MaxSpeed,
+        device: None,
+        time_s: max_speed.1,
+        altitude_m: max_speed.2,
+        speed_mps: max_speed.0,
+    });
+    let q_speed = if max_q.0 > 0.0 {
+        (2.0 * max_q.0
+            / environment
+                .atmosphere
+                .air(environment.site_altitude_m + max_q.2)
+                .density_kgpm3)
+            .sqrt()
+    } else {
+        0.0
+    };
+    events.push(Event {
+        kind: EventKind::MaxQ,
+        device: None,
+        time_s: max_q.1,
+        altitude_m: max_q.2,
+        speed_mps: q_speed,
+    });
 }
 
 /// The flight-path angle γ = atan2(w, u), degrees (straight up, 90, when at rest).

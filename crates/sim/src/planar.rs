@@ -10,7 +10,8 @@
 use crate::environment::{G0_MPS2, gravity_mps2};
 use crate::flight::{
     Environment, Event, EventKind, Flight, Launch, Sample, Settings, SimError, StageFlight, Stop,
-    along_heading, first_positive, flight_path_deg, peak_between, specific_energy_jpkg,
+    along_heading, first_positive, flight_path_deg, peak_between, push_maxima,
+    specific_energy_jpkg,
 };
 use crate::integrator::{Control, StepStats, Stepper};
 use crate::vehicle::{Deploy, Drag, Propulsion, RecoveryDevice};
@@ -1159,30 +1160,7 @@ impl<'a> Planar<'a> {
         let final_burnout_s = self.final_burnout_s;
         events.append(&mut track.events);
         let (apogee_time_s, apogee_m) = track.apogee.unwrap_or((track.end.0, track.end.1[1]));
-        events.push(Event {
-            kind: EventKind::MaxSpeed,
-            device: None,
-            time_s: track.max_speed.1,
-            altitude_m: track.max_speed.2,
-            speed_mps: track.max_speed.0,
-        });
-        let q_speed = if track.max_q.0 > 0.0 {
-            (2.0 * track.max_q.0
-                / environment
-                    .atmosphere
-                    .air(environment.site_altitude_m + track.max_q.2)
-                    .density_kgpm3)
-                .sqrt()
-        } else {
-            0.0
-        };
-        events.push(Event {
-            kind: EventKind::MaxQ,
-            device: None,
-            time_s: track.max_q.1,
-            altitude_m: track.max_q.2,
-            speed_mps: q_speed,
-        });
+        push_maxima(&mut events, track.max_speed, track.max_q, environment);
         events.sort_by(|a, b| a.time_s.total_cmp(&b.time_s));
         let mut stats = track.stats;
         let mut stage_flights = Vec::new();
