@@ -571,7 +571,7 @@ fn text_of(prepared: &Prepared, flight: &Flight, warnings: &[String], units: Uni
         prepared
             .spec
             .single_motor()
-            .map_or("engine", |m| m.thrust_model.as_str()),
+            .map_or("per-stage", |m| m.thrust_model.as_str()),
         prepared.spec.flight_model,
         prepared.settings.method,
         prepared.spec.atmosphere_name,

@@ -117,3 +117,55 @@ pub fn read_drag_table(text: &str, power_on: bool) -> Result<DragTable, String> 
         warnings,
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn openrocket_flight_data_export_reads_by_column_name() {
+        // OpenRocket writes its header as a comment and rows in time order: Mach rises
+        // and falls again, with repeats; NaN-like blanks before launch.
+        let text = "# Time (s),Altitude (m),Mach number (\u{200b}),Drag coefficient (\u{200b})\n\
+                    0,0,,\n0.1,0.2,0.05,0.61\n0.2,1.0,0.2,0.52\n0.3,2.5,0.3,0.50\n\
+                    # Event APOGEE occurred at t=0.4 seconds\n0.4,3.0,0.2,0.54\n";
+        let table = read_drag_table(text, false).unwrap();
+        assert_eq!(table.points, vec![(0.05, 0.61), (0.2, 0.53), (0.3, 0.50)]);
+        let warnings = table.warnings.join("; ");
+        assert!(warnings.contains("1 rows without"), "{warnings}");
+        assert!(
+            warnings.contains("sorted") && warnings.contains("averaged"),
+            "{warnings}"
+        );
+    }
+
+    #[test]
+    fn rasaero_export_keeps_zero_alpha_and_picks_power_on_or_off() {
+        let text = "Mach,Alpha,CD,CD Power-Off,CD Power-On\n\
+                    0.1,0,0.5,0.52,0.45\n0.1,4,0.7,0.72,0.65\n0.5,0,0.48,0.50,0.44\n";
+        let off = read_drag_table(text, false).unwrap();
+        assert_eq!(off.points, vec![(0.1, 0.52), (0.5, 0.50)]);
+        let on = read_drag_table(text, true).unwrap();
+        assert_eq!(on.points, vec![(0.1, 0.45), (0.5, 0.44)]);
+        assert!(off.warnings.is_empty());
+    }
+
+    #[test]
+    fn bad_tables_say_what_and_where() {
+        assert!(
+            read_drag_table("", false)
+                .unwrap_err()
+                .contains("no (Mach, C_D) rows")
+        );
+        assert!(
+            read_drag_table("0.1,-0.5\n", false)
+                .unwrap_err()
+                .contains("line 1")
+        );
+        assert!(
+            read_drag_table("speed,cd\n1,2\n", false)
+                .unwrap_err()
+                .contains("no Mach column")
+        );
+    }
+}

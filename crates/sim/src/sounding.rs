@@ -249,3 +249,59 @@ pub fn read_sounding(text: &str) -> Result<Sounding, String> {
     }
     Sounding::new(levels)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn units_from_the_names_and_wind_as_components_or_speed() {
+        let kelvin = "height_m_ASL,pressure_hPa,temperature_K,wind_u_east_m_s,wind_v_north_m_s\n\
+                      0,1000,288,3,-4\n1000,900,282,6,-8\n";
+        let celsius = "altitude (m),pressure (Pa),temp (C),wind speed (kt),wind from (deg)\n\
+                       0,100000,14.85,10,90\n1000,90000,8.85,10,90\n";
+        let a = read_sounding(kelvin).unwrap();
+        let b = read_sounding(celsius).unwrap();
+        assert_eq!(a.levels()[1].pressure_pa, 90_000.0);
+        assert!((b.levels()[0].temperature_k - 288.0).abs() < 1e-9);
+        assert_eq!(a.wind_east_north_mps(500.0), (4.5, -6.0));
+        // 10 knots from the east blow west.
+        let (east, north) = b.wind_east_north_mps(0.0);
+        assert!((east + 5.14444).abs() < 1e-9 && north.abs() < 1e-9);
+        assert_eq!(a.air(0.0).pressure_pa, b.air(0.0).pressure_pa);
+    }
+
+    #[test]
+    fn beyond_the_ends_the_us1976_shape_carries_on() {
+        let us = Atmosphere::Us1976 {
+            temperature_offset_k: 0.0,
+        };
+        let level = |h: f64| {
+            let air = us.air(h);
+            Level {
+                height_asl_m: h,
+                pressure_pa: air.pressure_pa,
+                temperature_k: air.temperature_k + 5.0,
+                wind_east_mps: 1.0,
+                wind_north_mps: 0.0,
+            }
+        };
+        let sounding = Sounding::new(vec![level(500.0), level(1500.0)]).unwrap();
+        for h in [0.0, 3000.0] {
+            let (ours, standard) = (sounding.air(h), us.air(h));
+            assert!((ours.temperature_k - standard.temperature_k - 5.0).abs() < 1e-9);
+            assert!((ours.pressure_pa / standard.pressure_pa - 1.0).abs() < 1e-12);
+        }
+        assert_eq!(sounding.wind_east_north_mps(-100.0), (1.0, 0.0));
+        assert!(
+            read_sounding("1,2,3\n4,5,6\n")
+                .unwrap_err()
+                .contains("header")
+        );
+        assert!(
+            read_sounding("height,pressure\n0,1000\n")
+                .unwrap_err()
+                .contains("no temperature column")
+        );
+    }
+}
