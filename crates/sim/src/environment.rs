@@ -146,58 +146,86 @@ fn us1976_exact(h: f64) -> (f64, f64) {
 const TABLE_STEP_M: f64 = 10.0;
 const TABLE_FLOOR_M: f64 = -2000.0;
 
-/// (T, p) at every grid point from the floor to the top of the layers.
-fn pressure_table() -> &'static [(f64, f64)] {
-    static TABLE: std::sync::OnceLock<Vec<(f64, f64)>> = std::sync::OnceLock::new();
+/// One grid point of the table: temperature, pressure, and the hydrostatic pressure slope
+/// over one grid step, dp/ds = −p·g0·M/(R·T)·step.
+#[derive(Debug, Clone, Copy)]
+struct GridPoint {
+    temperature_k: f64,
+    pressure_pa: f64,
+    slope_pa: f64,
+}
+
+/// Every grid point from the floor to the top of the layers.
+fn pressure_table() -> &'static [GridPoint] {
+    static TABLE: std::sync::OnceLock<Vec<GridPoint>> = std::sync::OnceLock::new();
     TABLE.get_or_init(|| {
         // The last point at or below the top (84,852 m is not on the grid; above it, formulas).
         let count = ((TOP_GEOPOTENTIAL_M - TABLE_FLOOR_M) / TABLE_STEP_M).floor() as usize + 1;
+        let k = G0_MPS2 * MOLAR_MASS / GAS_CONSTANT * TABLE_STEP_M;
         (0..count)
-            .map(|i| us1976_exact(TABLE_FLOOR_M + i as f64 * TABLE_STEP_M))
+            .map(|i| {
+                let (t, p) = us1976_exact(TABLE_FLOOR_M + i as f64 * TABLE_STEP_M);
+                GridPoint {
+                    temperature_k: t,
+                    pressure_pa: p,
+                    slope_pa: -p * k / t,
+                }
+            })
             .collect()
     })
 }
 
+/// The grid points around geopotential height `h` and the fraction between them; `None`
+/// outside the table.
+fn grid_cell(h: f64) -> Option<(GridPoint, GridPoint, f64)> {
+    let table = pressure_table();
+    let position = (h - TABLE_FLOOR_M) * (1.0 / TABLE_STEP_M);
+    // A cast truncates, which is the floor for the non-negative positions kept here (and
+    // avoids a libm call per evaluation).
+    if !(position >= 0.0 && position < (table.len() - 1) as f64) {
+        return None;
+    }
+    let i = position as usize;
+    Some((*table.get(i)?, *table.get(i + 1)?, position - i as f64))
+}
+
 /// US 1976 by table: temperature linear, pressure by cubic Hermite with the hydrostatic
-/// slope dp/dH = −p·g0·M/(R·T) at both grid points (relative error below 1e-11, checked in
-/// the tests), which saves the `powf` of every evaluation. Outside the table, the formulas.
+/// slope at both grid points (relative error below 1e-11, checked in the tests), which saves
+/// the `powf` of every evaluation. Outside the table, the formulas.
 fn us1976_tabulated(h: f64) -> (f64, f64) {
-    let (temperature, pressure, _, _) = us1976_tabulated_with_slopes(h);
-    (temperature, pressure)
+    let Some((a, b, s)) = grid_cell(h) else {
+        return us1976_exact(h);
+    };
+    let (s2, s3) = (s * s, s * s * s);
+    let pressure = (2.0 * s3 - 3.0 * s2 + 1.0) * a.pressure_pa
+        + (s3 - 2.0 * s2 + s) * a.slope_pa
+        + (-2.0 * s3 + 3.0 * s2) * b.pressure_pa
+        + (s3 - s2) * b.slope_pa;
+    (
+        a.temperature_k + (b.temperature_k - a.temperature_k) * s,
+        pressure,
+    )
 }
 
 /// T, p and their slopes dT/dH, dp/dH (per geopotential metre) from the table.
 fn us1976_tabulated_with_slopes(h: f64) -> (f64, f64, f64, f64) {
-    let table = pressure_table();
-    let position = (h - TABLE_FLOOR_M) / TABLE_STEP_M;
-    // A cast truncates, which is the floor for the non-negative positions kept here (and
-    // avoids a libm call per evaluation).
-    let in_table = position >= 0.0 && position < (table.len() - 1) as f64;
-    let i = position as usize;
-    let (Some(&(t0, p0)), Some(&(t1, p1)), true) = (table.get(i), table.get(i + 1), in_table)
-    else {
+    let Some((a, b, s)) = grid_cell(h) else {
         let (t, p) = us1976_exact(h);
         let (t_up, p_up) = us1976_exact(h + 0.5);
         let (t_down, p_down) = us1976_exact(h - 0.5);
         return (t, p, t_up - t_down, p_up - p_down);
     };
-    let s = position - i as f64;
-    let k = G0_MPS2 * MOLAR_MASS / GAS_CONSTANT * TABLE_STEP_M;
-    let (m0, m1) = (-p0 * k / t0, -p1 * k / t1);
-    let (s2, s3) = (s * s, s * s * s);
-    let pressure = (2.0 * s3 - 3.0 * s2 + 1.0) * p0
-        + (s3 - 2.0 * s2 + s) * m0
-        + (-2.0 * s3 + 3.0 * s2) * p1
-        + (s3 - s2) * m1;
-    let pressure_slope = ((6.0 * s2 - 6.0 * s) * p0
-        + (3.0 * s2 - 4.0 * s + 1.0) * m0
-        + (-6.0 * s2 + 6.0 * s) * p1
-        + (3.0 * s2 - 2.0 * s) * m1)
+    let (t, p) = us1976_tabulated(h);
+    let s2 = s * s;
+    let pressure_slope = ((6.0 * s2 - 6.0 * s) * a.pressure_pa
+        + (3.0 * s2 - 4.0 * s + 1.0) * a.slope_pa
+        + (-6.0 * s2 + 6.0 * s) * b.pressure_pa
+        + (3.0 * s2 - 2.0 * s) * b.slope_pa)
         / TABLE_STEP_M;
     (
-        t0 + (t1 - t0) * s,
-        pressure,
-        (t1 - t0) / TABLE_STEP_M,
+        t,
+        p,
+        (b.temperature_k - a.temperature_k) / TABLE_STEP_M,
         pressure_slope,
     )
 }

@@ -398,22 +398,14 @@ impl Simulator<'_> {
         [v, s.acceleration_mps2]
     }
 
-    /// Acceleration and dq/dt (q = ½ρv²) at a state, for the speed and q maxima.
-    fn peak_values(&self, t: f64, y: &[f64; 2], step: (f64, f64)) -> (f64, f64) {
-        self.peak_values_with(y, &self.derivative(t, y, step.0, step.1))
-    }
-
-    /// The same, from a derivative already known.
-    fn peak_values_with(&self, y: &[f64; 2], f: &[f64; 2]) -> (f64, f64) {
-        let acceleration = f[1];
+    /// dq/dt (q = ½ρv²) at a state with derivative `f`: its fall through zero while
+    /// climbing is a dynamic-pressure maximum (the acceleration's is a speed maximum).
+    fn q_rate(&self, y: &[f64; 2], f: &[f64; 2]) -> f64 {
         let (density, slope) = self
             .environment
             .atmosphere
             .density_and_slope(self.environment.site_altitude_m + y[0]);
-        (
-            acceleration,
-            0.5 * slope * y[1].powi(3) + density * y[1] * acceleration,
-        )
+        0.5 * slope * y[1].powi(3) + density * y[1] * f[1]
     }
 
     fn crossing_value(
@@ -427,8 +419,8 @@ impl Simulator<'_> {
         match crossing {
             Crossing::RailExit => y[0] - rail_length_m,
             Crossing::Apogee => y[1],
-            Crossing::SpeedPeak => self.peak_values(t, y, step).0,
-            Crossing::QPeak => self.peak_values(t, y, step).1,
+            Crossing::SpeedPeak => self.derivative(t, y, step.0, step.1)[1],
+            Crossing::QPeak => self.q_rate(y, &self.derivative(t, y, step.0, step.1)),
             Crossing::Deploy(i) => match self.vehicle.recovery[i].deploy {
                 Deploy::Altitude(height) => y[0] - height,
                 _ => 1.0,
@@ -669,8 +661,8 @@ pub fn fly(
             watched,
             &|crossing, time, state, f, bounds| match (crossing, f) {
                 // The maxima from a derivative already known (the step's ends).
-                (Crossing::SpeedPeak, Some(f)) => model.peak_values_with(state, f).0,
-                (Crossing::QPeak, Some(f)) => model.peak_values_with(state, f).1,
+                (Crossing::SpeedPeak, Some(f)) => f[1],
+                (Crossing::QPeak, Some(f)) => model.q_rate(state, f),
                 _ => model.crossing_value(crossing, time, state, rail_length_m, bounds),
             },
             &|crossing| crossing == Crossing::RailExit,
@@ -697,8 +689,9 @@ pub fn fly(
             profile_drift.1 += 0.5 * (a.1 + b.1) * dt;
         }
         y = advanced.y;
-        let now = sim.sample(t, &y);
-        if apogee.is_none() {
+        // The full sample only where it is used: the ascent's maxima, or the recording.
+        let now = (apogee.is_none() || settings.record).then(|| sim.sample(t, &y));
+        if let (None, Some(now)) = (apogee, &now) {
             let speed = y[1].abs();
             if speed > max_speed.0 {
                 max_speed = (speed, t, y[0]);
@@ -713,7 +706,7 @@ pub fn fly(
         } else if y[1] < 0.0 {
             max_descent = Some(max_descent.map_or(-y[1], |m| m.max(-y[1])));
         }
-        if settings.record {
+        if let (true, Some(now)) = (settings.record, now) {
             samples.push(now);
         }
         let deployed_before = sim.deployed;

@@ -536,14 +536,10 @@ impl Planar<'_> {
         } else {
             (u * self.site_radius_m / r, w)
         };
-        let speed = u.hypot(w);
-        let tangential_mps2 = if speed > 0.0 {
-            (u * du + w * dw) / speed
-        } else {
-            du * self.rail.0 + dw * self.rail.1
-        };
+        let derivative = [dx_dt, dh_dt, du, dw];
         Evaluation {
-            derivative: [dx_dt, dh_dt, du, dw],
+            tangential_mps2: self.speed_rate(y, &derivative),
+            derivative,
             sample: Sample {
                 t_s: t,
                 altitude_m: h,
@@ -557,7 +553,6 @@ impl Planar<'_> {
                 downrange_m: x,
                 horizontal_velocity_mps: u,
             },
-            tangential_mps2,
         }
     }
 
@@ -569,31 +564,28 @@ impl Planar<'_> {
             .derivative
     }
 
-    /// d|v|/dt and dq/dt at a state (speed and dynamic-pressure maxima).
-    fn peak_values(&self, phase: &Phase, t: f64, y: &[f64; 4], bounds: (f64, f64)) -> (f64, f64) {
-        self.peak_values_with(y, &self.derivative(phase, t, y, bounds.0, bounds.1))
-    }
-
-    /// The same, from a derivative already known.
-    fn peak_values_with(&self, y: &[f64; 4], f: &[f64; 4]) -> (f64, f64) {
-        let [_, h, u, w] = *y;
-        let [_, _, du, dw] = *f;
+    /// d|v|/dt at a state with derivative `f` (along the rail at rest): its fall through
+    /// zero while climbing is a speed maximum.
+    fn speed_rate(&self, y: &[f64; 4], f: &[f64; 4]) -> f64 {
+        let ([_, _, u, w], [_, _, du, dw]) = (*y, *f);
         let speed = u.hypot(w);
-        let tangential = if speed > 0.0 {
+        if speed > 0.0 {
             (u * du + w * dw) / speed
         } else {
             du * self.rail.0 + dw * self.rail.1
-        };
+        }
+    }
+
+    /// dq/dt (q = ½ρv_air²) at a state with derivative `f`: a dynamic-pressure maximum.
+    fn q_rate(&self, y: &[f64; 4], f: &[f64; 4]) -> f64 {
+        let ([_, h, u, w], [_, _, du, dw]) = (*y, *f);
         let (density, slope) = self
             .environment
             .atmosphere
             .density_and_slope(self.environment.site_altitude_m + h);
         let (u_air, w_air) = (u - self.wind_at(h).0, w);
         let v_air_squared = u_air * u_air + w_air * w_air;
-        (
-            tangential,
-            0.5 * slope * w * v_air_squared + density * (u_air * du + w_air * dw),
-        )
+        0.5 * slope * w * v_air_squared + density * (u_air * du + w_air * dw)
     }
 
     fn crossing_value(
@@ -610,8 +602,10 @@ impl Planar<'_> {
                 y[0] * self.rail.0 + y[1] * self.rail.1 - self.launch.rail_length_m
             }
             Crossing::Apogee => y[3],
-            Crossing::SpeedPeak => self.peak_values(phase, t, y, bounds).0,
-            Crossing::QPeak => self.peak_values(phase, t, y, bounds).1,
+            Crossing::SpeedPeak => {
+                self.speed_rate(y, &self.derivative(phase, t, y, bounds.0, bounds.1))
+            }
+            Crossing::QPeak => self.q_rate(y, &self.derivative(phase, t, y, bounds.0, bounds.1)),
             Crossing::KarmanLine => site + y[1] - KARMAN_LINE_M,
             Crossing::Altitude80Km => site + y[1] - ALTITUDE_80_KM_M,
             Crossing::Deploy(index) => match self.device(index).map(|d| d.deploy) {
@@ -782,8 +776,8 @@ impl Planar<'_> {
                 watched,
                 &|crossing, time, state, f, bounds| match (crossing, f) {
                     // The maxima from a derivative already known (the step's ends).
-                    (Crossing::SpeedPeak, Some(f)) => self.peak_values_with(state, f).0,
-                    (Crossing::QPeak, Some(f)) => self.peak_values_with(state, f).1,
+                    (Crossing::SpeedPeak, Some(f)) => self.speed_rate(state, f),
+                    (Crossing::QPeak, Some(f)) => self.q_rate(state, f),
                     _ => self.crossing_value(&frozen, crossing, time, state, bounds),
                 },
                 &|crossing| {
@@ -806,8 +800,10 @@ impl Planar<'_> {
                 track.cross_drift_m += cross * (t - t_before);
             }
             y = advanced.y;
-            let now = self.evaluate(&phase, t, &y, t);
-            if phase.apogee.is_none() {
+            // The full evaluation only where it is used: the ascent's maxima, or the recording.
+            let now = (phase.apogee.is_none() || settings.record)
+                .then(|| self.evaluate(&phase, t, &y, t));
+            if let (None, Some(now)) = (phase.apogee, &now) {
                 let speed = y[2].hypot(y[3]);
                 if speed > track.max_speed.0 {
                     track.max_speed = (speed, t, y[1]);
@@ -823,7 +819,7 @@ impl Planar<'_> {
                 let descent = y[2].hypot(y[3]);
                 track.max_descent = Some(track.max_descent.map_or(descent, |m| m.max(descent)));
             }
-            if settings.record {
+            if let (true, Some(now)) = (settings.record, now) {
                 track.samples.push(now.sample);
             }
             let (deployed_before, low_before) = (phase.deployed, phase.low);
