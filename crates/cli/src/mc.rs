@@ -221,8 +221,8 @@ fn inputs_json(dispersion: &Dispersion, nominal: &Nominal<'_>, draws: &[Perturba
 }
 
 pub fn mc(rocket_file: &Path, options: &McOptions<'_>) -> Result<bool> {
-    if options.samples == 0 || options.samples > 100_000_000 {
-        bail!("--samples must lie between 1 and 100,000,000");
+    if options.samples == 0 || options.samples > 10_000_000 {
+        bail!("--samples must lie between 1 and 10,000,000");
     }
     if let Some(m) = options.until_ci_m
         && (m.is_nan() || m <= 0.0)
