@@ -361,6 +361,13 @@ fn the_launcher_reports_burnout_state_max_q_energy_and_downrange() {
     assert!(number(&flight, "downrange_m") > 100_000.0);
     for name in ["max_q", "apogee", "altitude_80km", "landing"] {
         event(&flight, name);
+        let count = flight["events"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .filter(|e| e["name"] == name)
+            .count();
+        assert_eq!(count, 1, "{name} reported {count} times");
     }
     let max_q = event(&flight, "max_q");
     assert_eq!(number(max_q, "time_s"), number(&flight, "max_q_time_s"));
