@@ -430,6 +430,20 @@ impl Simulator<'_> {
     }
 }
 
+impl Crossing {
+    /// A number of its own (devices after the fixed events).
+    fn id(self) -> usize {
+        match self {
+            Crossing::RailExit => 0,
+            Crossing::Apogee => 1,
+            Crossing::SpeedPeak => 2,
+            Crossing::QPeak => 3,
+            Crossing::Landing => 4,
+            Crossing::Deploy(index) => 5 + index,
+        }
+    }
+}
+
 /// Lift-off: the first time thrust exceeds the rocket's weight.
 fn liftoff_time(
     vehicle: &Vehicle,
@@ -666,6 +680,7 @@ pub fn fly(
                 _ => model.crossing_value(crossing, time, state, rail_length_m, bounds),
             },
             &|crossing| crossing == Crossing::RailExit,
+            &Crossing::id,
         );
         let earliest = advanced.event;
         if matches!(

@@ -282,6 +282,10 @@ pub(crate) struct Stepper<const N: usize> {
     dt_s: f64,
     h: f64,
     f_here: Option<[f64; N]>,
+    /// The event the last step was cut at, and when: at that instant the event function is
+    /// zero to the root-finder's tolerance, possibly still on the near side, and the same
+    /// crossing must not be found again.
+    last_event: Option<(usize, f64)>,
     pub stats: StepStats,
 }
 
@@ -292,6 +296,7 @@ impl<const N: usize> Stepper<N> {
             dt_s,
             h: dt_s,
             f_here: None,
+            last_event: None,
             stats: StepStats::default(),
         }
     }
@@ -305,7 +310,7 @@ impl<const N: usize> Stepper<N> {
     /// One accepted step from (t, y), not past `target`. `derivative(t, y, bounds)` is the
     /// model for a step over `bounds`; `value(c, t, y, f, bounds)` is the event function of
     /// each of `watched` (with the derivative there when known), whose zero is the event,
-    /// crossed upwards when `rising(c)`, else downwards.
+    /// crossed upwards when `rising(c)`, else downwards; `id(c)` tells crossings apart.
     #[allow(clippy::too_many_arguments)]
     pub fn advance<C: Copy>(
         &mut self,
@@ -316,6 +321,7 @@ impl<const N: usize> Stepper<N> {
         watched: impl Iterator<Item = C>,
         value: &impl Fn(C, f64, &[f64; N], Option<&[f64; N]>, (f64, f64)) -> f64,
         rising: &impl Fn(C) -> bool,
+        id: &impl Fn(C) -> usize,
     ) -> Advanced<N, C> {
         let adaptive = self.control.method.is_adaptive();
         let (h_try, h_step, bounds, result) = loop {
@@ -342,7 +348,8 @@ impl<const N: usize> Stepper<N> {
         };
         self.stats.accepted += 1;
         let mut earliest: Option<(C, f64)> = None;
-        for crossing in watched {
+        let just_found = self.last_event.filter(|&(_, at)| at == t).map(|(c, _)| c);
+        for crossing in watched.filter(|&c| Some(id(c)) != just_found) {
             let before = value(crossing, t, y, Some(&result.f_start), bounds);
             let after = value(crossing, bounds.1, &result.y, Some(&result.f_end), bounds);
             let crossed = if rising(crossing) {
@@ -389,6 +396,7 @@ impl<const N: usize> Stepper<N> {
             earliest.is_none() && (target - t_next).abs() <= 1e-12 * target.abs().max(1.0);
         // A breakpoint or an event starts the next step afresh, unless `keep` says otherwise.
         self.f_here = (earliest.is_none() && !at_target).then_some(f_end);
+        self.last_event = earliest.map(|(c, _)| (id(c), t_next));
         Advanced {
             t: if at_target { target } else { t_next },
             y: y_next,

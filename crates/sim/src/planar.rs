@@ -399,6 +399,22 @@ enum Crossing {
     Landing,
 }
 
+impl Crossing {
+    /// A number of its own (devices after the fixed events).
+    fn id(self) -> usize {
+        match self {
+            Crossing::RailExit => 0,
+            Crossing::Apogee => 1,
+            Crossing::SpeedPeak => 2,
+            Crossing::QPeak => 3,
+            Crossing::KarmanLine => 4,
+            Crossing::Altitude80Km => 5,
+            Crossing::Landing => 6,
+            Crossing::Deploy(index) => 7 + index,
+        }
+    }
+}
+
 /// Which stages fly together and what has happened to them.
 #[derive(Debug, Clone, Copy)]
 struct Phase {
@@ -455,9 +471,6 @@ struct Track {
     canopy_since: Option<f64>,
     /// Drift across the plane under a canopy, m.
     cross_drift_m: f64,
-    /// The 100 km and 80 km crossings (each reported once).
-    karman_line: bool,
-    altitude_80km: bool,
     ejection_time: Option<f64>,
     burnout_state: Option<[f64; 4]>,
     /// Stage index, time, state, phase at the moment a stage dropped.
@@ -758,12 +771,8 @@ impl Planar<'_> {
                 Crossing::RailExit => phase.on_rail,
                 Crossing::Apogee => phase.apogee.is_none(),
                 Crossing::SpeedPeak | Crossing::QPeak => climbing,
-                Crossing::KarmanLine => {
-                    climbing && !track.karman_line && site + y[1] < KARMAN_LINE_M
-                }
-                Crossing::Altitude80Km => {
-                    climbing && !track.altitude_80km && site + y[1] < ALTITUDE_80_KM_M
-                }
+                Crossing::KarmanLine => climbing && site + y[1] < KARMAN_LINE_M,
+                Crossing::Altitude80Km => climbing && site + y[1] < ALTITUDE_80_KM_M,
                 Crossing::Landing => phase.apogee.is_some(),
                 Crossing::Deploy(index) => {
                     phase.apogee.is_some()
@@ -793,6 +802,7 @@ impl Planar<'_> {
                         Crossing::RailExit | Crossing::KarmanLine | Crossing::Altitude80Km
                     )
                 },
+                &Crossing::id,
             );
             let earliest = advanced.event;
             if matches!(earliest, Some(Crossing::SpeedPeak | Crossing::QPeak)) {
@@ -840,13 +850,11 @@ impl Planar<'_> {
                         .push(self.event(EventKind::RailExit, None, t, &y));
                 }
                 Some(Crossing::KarmanLine) => {
-                    track.karman_line = true;
                     track
                         .events
                         .push(self.event(EventKind::KarmanLine, None, t, &y));
                 }
                 Some(Crossing::Altitude80Km) => {
-                    track.altitude_80km = true;
                     track
                         .events
                         .push(self.event(EventKind::Altitude80Km, None, t, &y));
