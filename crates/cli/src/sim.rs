@@ -102,11 +102,7 @@ pub fn fly_single(
     }
     let stage = Stage {
         name: "rocket".into(),
-        dry_mass_kg: vehicle.dry_mass_kg,
-        reference_area_m2: vehicle.reference_area_m2,
-        drag: vehicle.drag.clone(),
-        power_on_drag: vehicle.power_on_drag.clone(),
-        recovery: vehicle.recovery.clone(),
+        airframe: vehicle.clone(),
         propulsion: StagePropulsion::Motors {
             propulsion: propulsion.clone(),
             count: 1,
@@ -260,8 +256,9 @@ pub fn prepare(rocket_file: &Path, options: &SimOptions<'_>) -> Result<Prepared>
                         weighed.propellant_mass_kg
                     );
                 }
-                let (delay_s, delay_reason) = resolve_delay(motor, &stage.recovery, &loaded)
-                    .with_context(|| origin.to_string())?;
+                let (delay_s, delay_reason) =
+                    resolve_delay(motor, &stage.airframe.recovery, &loaded)
+                        .with_context(|| origin.to_string())?;
                 let kind = ModelKind::from_name(&motor.thrust_model, motor.degree)
                     .map_err(|e| anyhow!(e))?;
                 let model = AnyThrust::new(&loaded.parsed.value, kind)
@@ -287,11 +284,7 @@ pub fn prepare(rocket_file: &Path, options: &SimOptions<'_>) -> Result<Prepared>
         motors.push(motor);
         stages.push(Stage {
             name: stage.name.clone(),
-            dry_mass_kg: stage.dry_mass_kg,
-            reference_area_m2: stage.reference_area_m2,
-            drag: stage.drag.clone(),
-            power_on_drag: stage.power_on_drag.clone(),
-            recovery: stage.recovery.clone(),
+            airframe: stage.airframe.clone(),
             propulsion,
             ignition_delay_s: stage.ignition_delay_s,
             separation_delay_s: stage.separation_delay_s,
@@ -335,7 +328,8 @@ fn warnings(prepared: &Prepared, flight: &Flight) -> Vec<String> {
         ));
     }
     for stage in &prepared.stages {
-        for drag in std::iter::once(&stage.drag).chain(&stage.power_on_drag) {
+        let airframe = &stage.airframe;
+        for drag in std::iter::once(&airframe.drag).chain(&airframe.power_on_drag) {
             if let (thrust_sim::Drag::MachTable(table), Some(mach)) = (drag, flight.max_mach)
                 && let Some(&(last, cd)) = table.last()
                 && mach > last
@@ -355,7 +349,7 @@ fn warnings(prepared: &Prepared, flight: &Flight) -> Vec<String> {
     let ejection_devices: Vec<&str> = prepared
         .stages
         .iter()
-        .flat_map(|stage| &stage.recovery)
+        .flat_map(|stage| &stage.airframe.recovery)
         .filter(|d| d.deploy == Deploy::Ejection)
         .map(|d| d.name.as_str())
         .collect();
@@ -434,8 +428,8 @@ fn stage_inputs_json(prepared: &Prepared) -> Vec<Value> {
             };
             json!({
                 "name": stage.name,
-                "dry_mass_kg": stage.dry_mass_kg,
-                "reference_area_m2": stage.reference_area_m2,
+                "dry_mass_kg": stage.airframe.dry_mass_kg,
+                "reference_area_m2": stage.airframe.reference_area_m2,
                 "propulsion": propulsion,
                 "separation_delay_s": stage.separation_delay_s,
                 "ignition_delay_s": stage.ignition_delay_s,

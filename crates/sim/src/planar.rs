@@ -14,7 +14,7 @@ use crate::flight::{
     specific_energy_jpkg,
 };
 use crate::integrator::{Control, StepStats, Stepper};
-use crate::vehicle::{Deploy, Drag, Propulsion, RecoveryDevice};
+use crate::vehicle::{Deploy, Propulsion, RecoveryDevice, Vehicle};
 
 /// Sea-level standard pressure p0 of the Isp law, Pa.
 pub const STANDARD_PRESSURE_PA: f64 = 101_325.0;
@@ -177,16 +177,9 @@ pub enum StagePropulsion {
 pub struct Stage {
     /// Its name (`booster`, `capsule`).
     pub name: String,
-    /// Everything but propellant (and motors), kg.
-    pub dry_mass_kg: f64,
-    /// Reference area, m².
-    pub reference_area_m2: f64,
-    /// Drag coefficient (power off).
-    pub drag: Drag,
-    /// Drag while the stack's thrust is on, when it differs.
-    pub power_on_drag: Option<Drag>,
-    /// Parachutes and streamers.
-    pub recovery: Vec<RecoveryDevice>,
+    /// Its structure (everything but propellant and motors), drag and recovery; the power-on
+    /// drag applies while the stack's thrust is on.
+    pub airframe: Vehicle,
     /// Motors, engine or nothing.
     pub propulsion: StagePropulsion,
     /// Ignition after the stage below separates, s (the first stage lights at 0).
@@ -291,7 +284,7 @@ impl Stage {
 
     fn mass_kg(&self, timeline: &Timeline, t: f64) -> f64 {
         let tau = (t - timeline.ignition_s).max(0.0);
-        self.dry_mass_kg
+        self.airframe.dry_mass_kg
             + match &self.propulsion {
                 StagePropulsion::Unpowered => 0.0,
                 StagePropulsion::Motors { propulsion, count } => {
@@ -481,6 +474,7 @@ impl Planar<'_> {
     fn devices(&self, phase: &Phase) -> impl Iterator<Item = (usize, &RecoveryDevice)> {
         (phase.low..phase.high).flat_map(move |j| {
             self.stages[j]
+                .airframe
                 .recovery
                 .iter()
                 .enumerate()
@@ -506,11 +500,11 @@ impl Planar<'_> {
         let v_air = u_air.hypot(w_air);
         let mach = air.speed_of_sound_mps.map(|a| v_air / a);
         let bottom = &self.stages[phase.low];
-        let drag_model = match &bottom.power_on_drag {
+        let drag_model = match &bottom.airframe.power_on_drag {
             Some(power_on) if thrust > 0.0 => power_on,
-            _ => &bottom.drag,
+            _ => &bottom.airframe.drag,
         };
-        let mut drag_area = drag_model.cd(mach) * bottom.reference_area_m2;
+        let mut drag_area = drag_model.cd(mach) * bottom.airframe.reference_area_m2;
         for (index, device) in self.devices(phase) {
             if phase.deployed & (1 << index) != 0 {
                 drag_area += device.drag_area_m2;
@@ -652,6 +646,7 @@ impl Planar<'_> {
             .checked_sub(1)?;
         self.stages
             .get(stage)?
+            .airframe
             .recovery
             .get(index - self.device_offsets[stage])
     }
@@ -923,7 +918,11 @@ impl Planar<'_> {
                     .push(self.event(EventKind::Ejection, self.stage_label(j), t, y));
                 self.open(phase, track, t, y, |device| {
                     device.deploy == Deploy::Ejection
-                        && stage.recovery.iter().any(|d| std::ptr::eq(d, device))
+                        && stage
+                            .airframe
+                            .recovery
+                            .iter()
+                            .any(|d| std::ptr::eq(d, device))
                 });
             }
         }
@@ -938,7 +937,7 @@ impl Planar<'_> {
                 .push(self.event(EventKind::StageSeparation, self.stage_label(j), t, y));
             phase.low += 1;
             let first = self.device_offsets[j];
-            for k in 0..self.stages[j].recovery.len() {
+            for k in 0..self.stages[j].airframe.recovery.len() {
                 phase.deployed &= !(1 << (first + k));
             }
             // The next stage may light at the same instant.
@@ -978,8 +977,9 @@ pub struct PlanarState {
 /// use thrust_sim::*;
 /// let engine = LiquidEngine { mass_flow_kgps: 260.0, isp_sea_level_s: 285.0, isp_vacuum_s: 320.0, throttle: vec![] };
 /// let stage = Stage {
-///     name: "launcher".into(), dry_mass_kg: 21_000.0, reference_area_m2: 3.8,
-///     drag: Drag::Constant(0.3), power_on_drag: None, recovery: vec![], ignition_delay_s: 0.0, separation_delay_s: 0.0,
+///     name: "launcher".into(),
+///     airframe: Vehicle { dry_mass_kg: 21_000.0, reference_area_m2: 3.8, drag: Drag::Constant(0.3), ..Vehicle::default() },
+///     ignition_delay_s: 0.0, separation_delay_s: 0.0,
 ///     propulsion: StagePropulsion::Liquid { engine, propellant_kg: 31_000.0, landing_reserve_kg: 0.0 },
 /// };
 /// let environment = Environment {
@@ -1064,8 +1064,9 @@ pub fn fly_planar(
 ///
 /// ```
 /// use thrust_sim::*;
-/// let capsule = Stage { name: "capsule".into(), dry_mass_kg: 1000.0, reference_area_m2: 1.0,
-///     drag: Drag::Constant(0.0), power_on_drag: None, recovery: vec![], propulsion: StagePropulsion::Unpowered,
+/// let capsule = Stage { name: "capsule".into(),
+///     airframe: Vehicle { dry_mass_kg: 1000.0, reference_area_m2: 1.0, ..Vehicle::default() },
+///     propulsion: StagePropulsion::Unpowered,
 ///     ignition_delay_s: 0.0, separation_delay_s: 0.0 };
 /// let moon = Environment { body: Body::MOON, gravity: GravityModel::Constant, atmosphere: Atmosphere::Vacuum,
 ///     site_altitude_m: 0.0, wind_mps: 0.0, wind_from_deg: 0.0 };
@@ -1114,12 +1115,12 @@ impl<'a> Planar<'a> {
         if stages.is_empty() {
             return Err(SimError::Input("a vehicle needs at least one stage".into()));
         }
-        let device_count: usize = stages.iter().map(|s| s.recovery.len()).sum();
+        let device_count: usize = stages.iter().map(|s| s.airframe.recovery.len()).sum();
         if device_count > 64 {
             return Err(SimError::Input("at most 64 recovery devices".into()));
         }
         for stage in stages {
-            if stage.dry_mass_kg.is_nan() || stage.dry_mass_kg <= 0.0 {
+            if stage.airframe.dry_mass_kg.is_nan() || stage.airframe.dry_mass_kg <= 0.0 {
                 return Err(SimError::Input(format!(
                     "stage {}: the dry mass must be above 0",
                     stage.name
@@ -1138,7 +1139,7 @@ impl<'a> Planar<'a> {
         let mut offset = 0;
         for stage in stages {
             device_offsets.push(offset);
-            offset += stage.recovery.len();
+            offset += stage.airframe.recovery.len();
         }
         let final_burnout_s = timelines
             .iter()

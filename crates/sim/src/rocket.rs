@@ -229,18 +229,11 @@ pub enum PropulsionSpec {
 pub struct StageSpec {
     /// Its name (`[[stage]] name`, else `stage N`; `rocket` for `[rocket]`).
     pub name: String,
-    /// Everything but propellant and motors, kg.
-    pub dry_mass_kg: f64,
-    /// Reference area (π d²/4 from `diameter_m`, or `reference_area_m2`), m².
-    pub reference_area_m2: f64,
-    /// Drag (power off).
-    pub drag: Drag,
-    /// Drag while the motor burns (`cd_mach_power_on_file`).
-    pub power_on_drag: Option<Drag>,
+    /// Dry mass, reference area (π d²/4 from `diameter_m`, or `reference_area_m2`), drag
+    /// (`cd_mach_power_on_file` as the power-on drag) and recovery.
+    pub airframe: crate::vehicle::Vehicle,
     /// Motors, engine or nothing.
     pub propulsion: PropulsionSpec,
-    /// Recovery devices.
-    pub recovery: Vec<RecoveryDevice>,
     /// Ignition after the stage below separates, s.
     pub ignition_delay_s: f64,
     /// Separation after this stage's burnout, s.
@@ -588,12 +581,14 @@ fn check_stage(
     }
     Ok(StageSpec {
         name,
-        dry_mass_kg,
-        reference_area_m2,
-        drag,
-        power_on_drag,
+        airframe: crate::vehicle::Vehicle {
+            dry_mass_kg,
+            reference_area_m2,
+            drag,
+            power_on_drag,
+            recovery: devices,
+        },
         propulsion,
-        recovery: devices,
         ignition_delay_s: delay(&stage.ignition_delay_s, "ignition_delay_s")?,
         separation_delay_s: delay(&stage.separation_delay_s, "separation_delay_s")?,
     })
@@ -921,7 +916,7 @@ fn check_guidance(
 /// ```
 /// let text = "[rocket]\ndry_mass_kg = 0.034\ndiameter_m = 0.0248\ncd = 0.75\n\n[motor]\nname = \"C6-5\"\n";
 /// let spec = thrust_sim::read_rocket_file(text)?;
-/// assert_eq!((spec.stages[0].dry_mass_kg, spec.rail_length_m), (0.034, 1.0));
+/// assert_eq!((spec.stages[0].airframe.dry_mass_kg, spec.rail_length_m), (0.034, 1.0));
 /// assert_eq!(spec.single_motor().map(|m| m.thrust_model.as_str()), Some("linear"));
 /// assert_eq!(spec.flight_model, "1dof");
 /// let error = thrust_sim::read_rocket_file(&text.replace("0.034", "-1")).unwrap_err();
@@ -1291,19 +1286,6 @@ pub fn read_rocket_file_in(
     })
 }
 
-impl StageSpec {
-    /// This stage's airframe and recovery.
-    pub fn vehicle(&self) -> crate::vehicle::Vehicle {
-        crate::vehicle::Vehicle {
-            dry_mass_kg: self.dry_mass_kg,
-            reference_area_m2: self.reference_area_m2,
-            drag: self.drag.clone(),
-            power_on_drag: self.power_on_drag.clone(),
-            recovery: self.recovery.clone(),
-        }
-    }
-}
-
 impl RocketSpec {
     /// The motor table of a one-stage rocket with one motor (what the 1-DOF model, the
     /// motor guide and the Monte Carlo fly); `None` for stages, engines and clusters.
@@ -1323,7 +1305,9 @@ impl RocketSpec {
     pub fn vehicle(&self) -> crate::vehicle::Vehicle {
         self.stages
             .first()
-            .map_or_else(crate::vehicle::Vehicle::default, StageSpec::vehicle)
+            .map_or_else(crate::vehicle::Vehicle::default, |stage| {
+                stage.airframe.clone()
+            })
     }
 
     /// Body, atmosphere, gravity, site and wind of this file.

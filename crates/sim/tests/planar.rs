@@ -48,11 +48,13 @@ fn tight(method: Method, dt_s: f64, tolerance: f64) -> Settings {
 fn unpowered(name: &str, dry_kg: f64, cd: f64, recovery: Vec<RecoveryDevice>) -> Stage {
     Stage {
         name: name.into(),
-        dry_mass_kg: dry_kg,
-        reference_area_m2: 1.0,
-        drag: Drag::Constant(cd),
-        power_on_drag: None,
-        recovery,
+        airframe: Vehicle {
+            dry_mass_kg: dry_kg,
+            reference_area_m2: 1.0,
+            drag: Drag::Constant(cd),
+            power_on_drag: None,
+            recovery,
+        },
         propulsion: StagePropulsion::Unpowered,
         ignition_delay_s: 0.0,
         separation_delay_s: 0.0,
@@ -198,11 +200,7 @@ fn alpha(propulsion: Propulsion) -> (Vehicle, Stage) {
     };
     let stage = Stage {
         name: "alpha".into(),
-        dry_mass_kg: vehicle.dry_mass_kg,
-        reference_area_m2: vehicle.reference_area_m2,
-        drag: vehicle.drag.clone(),
-        power_on_drag: None,
-        recovery: vehicle.recovery.clone(),
+        airframe: vehicle.clone(),
         propulsion: StagePropulsion::Motors {
             propulsion,
             count: 1,
@@ -312,11 +310,12 @@ fn liquid(
 ) -> Stage {
     Stage {
         name: name.into(),
-        dry_mass_kg: dry_kg,
-        reference_area_m2: 1.0,
-        drag: Drag::Constant(0.3),
-        power_on_drag: None,
-        recovery: vec![],
+        airframe: Vehicle {
+            dry_mass_kg: dry_kg,
+            reference_area_m2: 1.0,
+            drag: Drag::Constant(0.3),
+            ..Vehicle::default()
+        },
         propulsion: StagePropulsion::Liquid {
             engine,
             propellant_kg,
