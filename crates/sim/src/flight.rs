@@ -1,7 +1,7 @@
 //! Vertical (1-DOF) flight from the pad to landing: phases, events, recovery, drift.
 
 use crate::environment::{Atmosphere, Body, GravityModel, gravity_mps2};
-use crate::integrator::{Control, Method, StepStats, Stepper};
+use crate::integrator::{Breakpoints, Control, Method, StepStats, Stepper};
 use crate::vehicle::{Deploy, Propulsion, Vehicle};
 
 /// Where and in what the rocket flies.
@@ -430,20 +430,6 @@ impl Simulator<'_> {
     }
 }
 
-impl Crossing {
-    /// A number of its own (devices after the fixed events).
-    fn id(self) -> usize {
-        match self {
-            Crossing::RailExit => 0,
-            Crossing::Apogee => 1,
-            Crossing::SpeedPeak => 2,
-            Crossing::QPeak => 3,
-            Crossing::Landing => 4,
-            Crossing::Deploy(index) => 5 + index,
-        }
-    }
-}
-
 /// Lift-off: the first time thrust exceeds the rocket's weight.
 fn liftoff_time(
     vehicle: &Vehicle,
@@ -567,18 +553,17 @@ pub fn fly(
     let burnout = propulsion.burnout_s();
     let t0 = liftoff_time(vehicle, propulsion, environment)?;
     let ejection = propulsion.delay_s.map(|d| burnout + d);
-    let mut breakpoints: Vec<f64> = propulsion
-        .motor
-        .points
-        .iter()
-        .map(|p| p.time_s)
-        .filter(|&t| t > t0)
-        .collect();
-    breakpoints.push(burnout);
-    breakpoints.extend(ejection);
-    breakpoints.push(settings.max_time_s);
-    breakpoints.sort_by(f64::total_cmp);
-    breakpoints.dedup();
+    let mut breakpoints = Breakpoints::new(
+        propulsion
+            .motor
+            .points
+            .iter()
+            .map(|p| p.time_s)
+            .chain([burnout])
+            .chain(ejection),
+        t0,
+        settings.max_time_s,
+    );
     let mut sim = Simulator {
         vehicle,
         propulsion,
@@ -586,7 +571,7 @@ pub fn fly(
         deployed: 0,
         ascending: true,
     };
-    let mut stepper = Stepper::<2>::new(
+    let mut stepper = Stepper::<2, Crossing>::new(
         Control {
             method: settings.method,
             tolerances: (settings.rtol, settings.atol),
@@ -597,7 +582,6 @@ pub fn fly(
     let mut samples = Vec::new();
     let mut t = t0;
     let mut y = [0.0f64, 0.0];
-    let mut next_break = 0;
     let (mut rail_cleared, mut apogee) = (false, None::<(f64, f64)>);
     let mut rail_exit_speed = None;
     let (mut max_speed, mut max_accel, mut max_q, mut max_mach) =
@@ -635,13 +619,7 @@ pub fn fly(
                 max_time_s: settings.max_time_s,
             });
         }
-        while next_break < breakpoints.len() && breakpoints[next_break] <= t {
-            next_break += 1;
-        }
-        let target = breakpoints
-            .get(next_break)
-            .copied()
-            .unwrap_or(settings.max_time_s);
+        let target = breakpoints.after(t);
         // The state events watched in this step (chained, not collected: no allocation).
         let deployed = sim.deployed;
         let climbing = apogee.is_none() && y[1] > 0.0;
@@ -680,7 +658,6 @@ pub fn fly(
                 _ => model.crossing_value(crossing, time, state, rail_length_m, bounds),
             },
             &|crossing| crossing == Crossing::RailExit,
-            &Crossing::id,
         );
         let earliest = advanced.event;
         if matches!(

@@ -263,6 +263,36 @@ pub(crate) fn dense<const N: usize>(
     out
 }
 
+/// The instants a step must end at (curve points, burnout, ejection...), sorted, and the
+/// next one ahead.
+pub(crate) struct Breakpoints {
+    times: Vec<f64>,
+    next: usize,
+}
+
+impl Breakpoints {
+    /// From `times` after `t0`, with `guard_s` (the time guard) last.
+    pub fn new(times: impl Iterator<Item = f64>, t0: f64, guard_s: f64) -> Breakpoints {
+        let mut times: Vec<f64> = times.filter(|&t| t > t0).collect();
+        times.push(guard_s);
+        times.sort_by(f64::total_cmp);
+        times.dedup();
+        Breakpoints { times, next: 0 }
+    }
+
+    /// The first breakpoint after `t` (the guard once they are all behind).
+    pub fn after(&mut self, t: f64) -> f64 {
+        while self.next < self.times.len() && self.times[self.next] <= t {
+            self.next += 1;
+        }
+        match (self.times.get(self.next), self.times.last()) {
+            (Some(&next), _) => next,
+            (None, Some(&last)) => last,
+            (None, None) => t,
+        }
+    }
+}
+
 /// Where one accepted step ended: at `target`, at the earliest state event, or after a
 /// full step.
 pub(crate) struct Advanced<const N: usize, C> {
@@ -277,7 +307,7 @@ pub(crate) struct Advanced<const N: usize, C> {
 /// Steps a state through time for a flight model: step-size control, rejected steps,
 /// first-same-as-last reuse, and state events located on the dense output of each accepted
 /// step, then integrated exactly to.
-pub(crate) struct Stepper<const N: usize> {
+pub(crate) struct Stepper<const N: usize, C> {
     control: Control,
     dt_s: f64,
     h: f64,
@@ -285,12 +315,12 @@ pub(crate) struct Stepper<const N: usize> {
     /// The event the last step was cut at, and when: at that instant the event function is
     /// zero to the root-finder's tolerance, possibly still on the near side, and the same
     /// crossing must not be found again.
-    last_event: Option<(usize, f64)>,
+    last_event: Option<(C, f64)>,
     pub stats: StepStats,
 }
 
-impl<const N: usize> Stepper<N> {
-    pub fn new(control: Control, dt_s: f64) -> Stepper<N> {
+impl<const N: usize, C: Copy + PartialEq> Stepper<N, C> {
+    pub fn new(control: Control, dt_s: f64) -> Stepper<N, C> {
         Stepper {
             control,
             dt_s,
@@ -310,9 +340,8 @@ impl<const N: usize> Stepper<N> {
     /// One accepted step from (t, y), not past `target`. `derivative(t, y, bounds)` is the
     /// model for a step over `bounds`; `value(c, t, y, f, bounds)` is the event function of
     /// each of `watched` (with the derivative there when known), whose zero is the event,
-    /// crossed upwards when `rising(c)`, else downwards; `id(c)` tells crossings apart.
-    #[allow(clippy::too_many_arguments)]
-    pub fn advance<C: Copy>(
+    /// crossed upwards when `rising(c)`, else downwards.
+    pub fn advance(
         &mut self,
         t: f64,
         y: &[f64; N],
@@ -321,7 +350,6 @@ impl<const N: usize> Stepper<N> {
         watched: impl Iterator<Item = C>,
         value: &impl Fn(C, f64, &[f64; N], Option<&[f64; N]>, (f64, f64)) -> f64,
         rising: &impl Fn(C) -> bool,
-        id: &impl Fn(C) -> usize,
     ) -> Advanced<N, C> {
         let adaptive = self.control.method.is_adaptive();
         let (h_try, h_step, bounds, result) = loop {
@@ -349,7 +377,7 @@ impl<const N: usize> Stepper<N> {
         self.stats.accepted += 1;
         let mut earliest: Option<(C, f64)> = None;
         let just_found = self.last_event.filter(|&(_, at)| at == t).map(|(c, _)| c);
-        for crossing in watched.filter(|&c| Some(id(c)) != just_found) {
+        for crossing in watched.filter(|&c| Some(c) != just_found) {
             let before = value(crossing, t, y, Some(&result.f_start), bounds);
             let after = value(crossing, bounds.1, &result.y, Some(&result.f_end), bounds);
             let crossed = if rising(crossing) {
@@ -396,7 +424,7 @@ impl<const N: usize> Stepper<N> {
             earliest.is_none() && (target - t_next).abs() <= 1e-12 * target.abs().max(1.0);
         // A breakpoint or an event starts the next step afresh, unless `keep` says otherwise.
         self.f_here = (earliest.is_none() && !at_target).then_some(f_end);
-        self.last_event = earliest.map(|(c, _)| (id(c), t_next));
+        self.last_event = earliest.map(|(c, _)| (c, t_next));
         Advanced {
             t: if at_target { target } else { t_next },
             y: y_next,

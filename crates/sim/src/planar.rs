@@ -13,7 +13,7 @@ use crate::flight::{
     along_heading, first_positive, flight_path_deg, peak_between, push_maxima,
     specific_energy_jpkg,
 };
-use crate::integrator::{Control, StepStats, Stepper};
+use crate::integrator::{Breakpoints, Control, StepStats, Stepper};
 use crate::vehicle::{Deploy, Propulsion, RecoveryDevice, Vehicle};
 
 /// Sea-level standard pressure p0 of the Isp law, Pa.
@@ -392,22 +392,6 @@ enum Crossing {
     Landing,
 }
 
-impl Crossing {
-    /// A number of its own (devices after the fixed events).
-    fn id(self) -> usize {
-        match self {
-            Crossing::RailExit => 0,
-            Crossing::Apogee => 1,
-            Crossing::SpeedPeak => 2,
-            Crossing::QPeak => 3,
-            Crossing::KarmanLine => 4,
-            Crossing::Altitude80Km => 5,
-            Crossing::Landing => 6,
-            Crossing::Deploy(index) => 7 + index,
-        }
-    }
-}
-
 /// Which stages fly together and what has happened to them.
 #[derive(Debug, Clone, Copy)]
 struct Phase {
@@ -698,17 +682,18 @@ impl Planar<'_> {
         strict: bool,
     ) -> Result<Track, SimError> {
         let settings = self.settings;
-        let mut breakpoints: Vec<f64> = (phase.low..phase.high)
-            .flat_map(|j| self.stages[j].breakpoints(&self.timelines[j], j + 1 < phase.high))
-            .filter(|&t| t > t0)
-            .collect();
-        if let Guidance::PitchProgram { start_s, end_s, .. } = self.guidance {
-            breakpoints.extend([start_s, end_s].into_iter().filter(|&t| t > t0));
-        }
-        breakpoints.push(settings.max_time_s);
-        breakpoints.sort_by(f64::total_cmp);
-        breakpoints.dedup();
-        let mut stepper = Stepper::<4>::new(
+        let turn = match self.guidance {
+            Guidance::PitchProgram { start_s, end_s, .. } => vec![start_s, end_s],
+            Guidance::GravityTurn => Vec::new(),
+        };
+        let mut breakpoints = Breakpoints::new(
+            (phase.low..phase.high)
+                .flat_map(|j| self.stages[j].breakpoints(&self.timelines[j], j + 1 < phase.high))
+                .chain(turn),
+            t0,
+            settings.max_time_s,
+        );
+        let mut stepper = Stepper::<4, Crossing>::new(
             Control {
                 method: settings.method,
                 tolerances: (settings.rtol, settings.atol),
@@ -722,7 +707,6 @@ impl Planar<'_> {
             ..Track::default()
         };
         let (mut t, mut y) = (t0, y0);
-        let mut next_break = 0;
         if settings.record {
             track.samples.push(self.evaluate(&phase, t, &y, t).sample);
         }
@@ -739,13 +723,7 @@ impl Planar<'_> {
                 }
                 break;
             }
-            while next_break < breakpoints.len() && breakpoints[next_break] <= t {
-                next_break += 1;
-            }
-            let target = breakpoints
-                .get(next_break)
-                .copied()
-                .unwrap_or(settings.max_time_s);
+            let target = breakpoints.after(t);
             let site = self.environment.site_altitude_m;
             let climbing = phase.apogee.is_none() && y[3] > 0.0;
             let watched = [
@@ -797,7 +775,6 @@ impl Planar<'_> {
                         Crossing::RailExit | Crossing::KarmanLine | Crossing::Altitude80Km
                     )
                 },
-                &Crossing::id,
             );
             let earliest = advanced.event;
             if matches!(earliest, Some(Crossing::SpeedPeak | Crossing::QPeak)) {
