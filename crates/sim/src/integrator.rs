@@ -341,6 +341,7 @@ impl<const N: usize, C: Copy + PartialEq> Stepper<N, C> {
     /// model for a step over `bounds`; `value(c, t, y, f, bounds)` is the event function of
     /// each of `watched` (with the derivative there when known), whose zero is the event,
     /// crossed upwards when `rising(c)`, else downwards.
+    #[allow(clippy::too_many_arguments)]
     pub fn advance(
         &mut self,
         t: f64,
