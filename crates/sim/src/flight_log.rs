@@ -250,6 +250,13 @@ pub fn compare_flight(
     if flight.samples.len() < 2 {
         return Err("the flight was not recorded".into());
     }
+    let rows = log.times_s.len();
+    if rows == 0
+        || log.altitudes_m.len() != rows
+        || log.speeds_mps.as_ref().is_some_and(|s| s.len() != rows)
+    {
+        return Err("the log's columns are empty or of different lengths".into());
+    }
     let (offset_s, alignment) = match offset_s {
         Some(offset) => (offset, "given (--log-offset)".to_string()),
         None => {
@@ -274,10 +281,11 @@ pub fn compare_flight(
             .fold((0, f64::NEG_INFINITY), |best, (i, h)| {
                 if h > best.1 { (i, h) } else { best }
             });
-    let measured_apogee_time_s = log.times_s[peak] + offset_s;
+    let measured_apogee_time_s = log.times_s.get(peak).copied().unwrap_or(f64::NAN) + offset_s;
     let measured_max_speed_mps = log.speeds_mps.as_ref().map(|speeds| {
-        speeds[..=peak]
+        speeds
             .iter()
+            .take(peak + 1)
             .copied()
             .filter(|v| v.is_finite())
             .map(f64::abs)
