@@ -590,8 +590,13 @@ pub fn fly(
     let (mut landing, mut canopy_since) = (None::<(f64, f64)>, None::<f64>);
     let mut ejection_time = None;
     let mut burnout_state = None::<[f64; 2]>;
-    // Drift (east, north) under a canopy in a wind that changes with height.
-    let mut profile_drift = (0.0, 0.0);
+    // Drift (east, north) under a canopy; a constant wind is worked out once.
+    let mut drift = (0.0, 0.0);
+    let constant_wind = (!environment.wind_varies()).then(|| environment.wind_east_north_mps(0.0));
+    let wind_at = |h: f64| {
+        constant_wind
+            .unwrap_or_else(|| environment.wind_east_north_mps(environment.site_altitude_m + h))
+    };
     let event_at = |kind, device: Option<String>, t: f64, y: &[f64; 2]| Event {
         kind,
         device,
@@ -669,16 +674,12 @@ pub fn fly(
         }
         let t_before = t;
         t = advanced.t;
-        if canopy_since.is_some() && environment.wind_varies() {
+        if canopy_since.is_some() {
             // The trapezoid of the wind met between the step's ends.
-            let site = environment.site_altitude_m;
-            let (a, b) = (
-                environment.wind_east_north_mps(site + y[0]),
-                environment.wind_east_north_mps(site + advanced.y[0]),
-            );
+            let (a, b) = (wind_at(y[0]), wind_at(advanced.y[0]));
             let dt = t - t_before;
-            profile_drift.0 += 0.5 * (a.0 + b.0) * dt;
-            profile_drift.1 += 0.5 * (a.1 + b.1) * dt;
+            drift.0 += 0.5 * (a.0 + b.0) * dt;
+            drift.1 += 0.5 * (a.1 + b.1) * dt;
         }
         y = advanced.y;
         // The full sample only where it is used: the ascent's maxima, or the recording.
@@ -778,15 +779,9 @@ pub fn fly(
     let (apogee_time_s, apogee_m) = apogee.unwrap_or((t, y[0]));
     push_maxima(&mut events, max_speed, max_q, environment);
     events.sort_by(|a, b| a.time_s.total_cmp(&b.time_s));
-    let drift = match (canopy_since, landing) {
-        (Some(open), Some((down, _))) => environment.wind_mps * (down - open),
-        _ => 0.0,
-    };
-    let towards = (environment.wind_from_deg + 180.0 - launch.heading_deg).to_radians();
-    let (downrange_m, crossrange_m) = if environment.wind_varies() {
-        along_heading(profile_drift, launch.heading_deg)
-    } else {
-        (drift * towards.cos(), drift * towards.sin())
+    let (downrange_m, crossrange_m) = match landing {
+        Some(_) => along_heading(drift, launch.heading_deg),
+        None => (0.0, 0.0),
     };
     Ok(Flight {
         events,
