@@ -17,3 +17,5 @@ mod sim;
 mod sweeps;
 // drag files, soundings, flight logs.
 mod flights;
+// golden outputs kept under tests/golden, numbers to 1e-9.
+mod golden;
