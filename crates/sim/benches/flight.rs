@@ -1,30 +1,27 @@
 //! One Alpha flight on the Estes A8-3 (`examples/alpha_a8.toml`), to apogee and to landing,
-//! with DP45 (rtol 1e-6) and RK4 (dt 1 ms). Run: `cargo bench -p thrust-sim --bench flight`.
+//! with DP45 (rtol 1e-6) and RK4 (dt 1 ms); the Alpha off a tilted rail and a liquid launcher
+//! in 3-DOF. Run: `cargo bench -p thrust-sim --bench flight`.
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
 use thrust_interp::{AnyThrust, ModelKind};
 use thrust_parser::{SourceFormat, read_motors};
-use thrust_sim::{Method, Propulsion, Stop, fly, read_rocket_file};
+use thrust_sim::{
+    Atmosphere, Body, Drag, Environment, GravityModel, Guidance, Launch, LiquidEngine, Method,
+    Propulsion, Stage, StagePropulsion, Stop, Vehicle, fly, fly_planar, read_rocket_file,
+};
 
 fn flights(c: &mut Criterion) {
     let root = concat!(env!("CARGO_MANIFEST_DIR"), "/../..");
-    let (Ok(text), Ok(bytes)) = (
-        std::fs::read_to_string(format!("{root}/examples/alpha_a8.toml")),
-        std::fs::read(format!("{root}/motors/Estes_A8.eng")),
-    ) else {
-        return;
-    };
-    let (Ok(spec), Ok(mut motors)) = (
-        read_rocket_file(&text),
-        read_motors(&bytes, SourceFormat::Eng),
-    ) else {
-        return;
-    };
-    let motor = motors.remove(0).value;
-    let Ok(model) = AnyThrust::new(&motor, ModelKind::Linear) else {
-        return;
-    };
+    let text = std::fs::read_to_string(format!("{root}/examples/alpha_a8.toml"))
+        .expect("examples/alpha_a8.toml");
+    let bytes = std::fs::read(format!("{root}/motors/Estes_A8.eng")).expect("motors/Estes_A8.eng");
+    let spec = read_rocket_file(&text).expect("the Alpha's rocket file reads");
+    let motor = read_motors(&bytes, SourceFormat::Eng)
+        .expect("the A8 reads")
+        .remove(0)
+        .value;
+    let model = AnyThrust::new(&motor, ModelKind::Linear).expect("a linear model of the A8");
     let propulsion = Propulsion {
         motor,
         model,
@@ -68,6 +65,101 @@ fn flights(c: &mut Criterion) {
             });
         }
     }
+    group.finish();
+
+    // The same Alpha off a rail tilted 5 degrees (3-DOF), and a liquid launcher's pitch
+    // programme to apogee (the `fly_planar` doc example).
+    let mut group = c.benchmark_group("flight_planar");
+    let tilted = Launch {
+        elevation_deg: 85.0,
+        ..launch
+    };
+    let alpha = Stage {
+        name: "alpha".into(),
+        airframe: vehicle.clone(),
+        propulsion: StagePropulsion::Motors {
+            propulsion: propulsion.clone(),
+            count: 1,
+        },
+        ignition_delay_s: 0.0,
+        separation_delay_s: 0.0,
+    };
+    let settings = thrust_sim::Settings {
+        rtol: 1e-8,
+        atol: 1e-8,
+        ..spec.settings()
+    };
+    group.bench_function("alpha_a8_tilted/landing", |b| {
+        b.iter(|| {
+            fly_planar(
+                black_box(std::slice::from_ref(&alpha)),
+                Guidance::GravityTurn,
+                &environment,
+                &tilted,
+                &settings,
+            )
+            .map(|f| f.apogee_m)
+        })
+    });
+    let engine = LiquidEngine {
+        mass_flow_kgps: 260.0,
+        isp_sea_level_s: 285.0,
+        isp_vacuum_s: 320.0,
+        throttle: vec![],
+    };
+    let launcher = Stage {
+        name: "launcher".into(),
+        airframe: Vehicle {
+            dry_mass_kg: 21_000.0,
+            reference_area_m2: 3.8,
+            drag: Drag::Constant(0.3),
+            ..Vehicle::default()
+        },
+        ignition_delay_s: 0.0,
+        separation_delay_s: 0.0,
+        propulsion: StagePropulsion::Liquid {
+            engine,
+            propellant_kg: 31_000.0,
+            landing_reserve_kg: 0.0,
+        },
+    };
+    let earth = Environment {
+        body: Body::EARTH,
+        gravity: GravityModel::InverseSquare,
+        atmosphere: Atmosphere::Us1976 {
+            temperature_offset_k: 0.0,
+        },
+        site_altitude_m: 0.0,
+        wind_mps: 0.0,
+        wind_from_deg: 0.0,
+    };
+    let pad = Launch {
+        rail_length_m: 0.0,
+        elevation_deg: 90.0,
+        heading_deg: 90.0,
+    };
+    let turn = Guidance::PitchProgram {
+        initial_deg: 90.0,
+        start_s: 12.0,
+        final_deg: 15.0,
+        end_s: 140.0,
+    };
+    let to_apogee = thrust_sim::Settings {
+        stop: Stop::Apogee,
+        ..thrust_sim::Settings::default()
+    };
+    group.bench_function("launcher/apogee", |b| {
+        b.iter(|| {
+            fly_planar(
+                black_box(std::slice::from_ref(&launcher)),
+                turn,
+                &earth,
+                &pad,
+                &to_apogee,
+            )
+            .map(|f| f.apogee_m)
+        })
+    });
     group.finish();
 }
 
