@@ -683,7 +683,7 @@ fn csv_of(flight: &Flight, step_s: f64) -> String {
             "{},{},{},{},{},{},{},{mach},{},{},{},{}\n",
             s.t_s,
             s.altitude_m,
-            s.horizontal_velocity_mps.hypot(s.velocity_mps),
+            s.horizontal_velocity_mps.hypot(s.vertical_velocity_mps),
             s.acceleration_mps2,
             s.mass_kg,
             s.thrust_n,
@@ -691,7 +691,7 @@ fn csv_of(flight: &Flight, step_s: f64) -> String {
             s.dynamic_pressure_pa,
             s.downrange_m,
             s.horizontal_velocity_mps,
-            s.velocity_mps
+            s.vertical_velocity_mps
         ));
     }
     text
@@ -717,7 +717,7 @@ fn plot_of(prepared: &Prepared, flight: &Flight) -> Result<String> {
             Panel {
                 y_label: "speed (m/s)".into(),
                 series: vec![series("speed", &|s| {
-                    s.horizontal_velocity_mps.hypot(s.velocity_mps)
+                    s.horizontal_velocity_mps.hypot(s.vertical_velocity_mps)
                 })],
             },
             Panel {
@@ -731,10 +731,10 @@ fn plot_of(prepared: &Prepared, flight: &Flight) -> Result<String> {
             Panel {
                 y_label: "flight path (deg)".into(),
                 series: vec![series("flight-path angle", &|s| {
-                    if s.horizontal_velocity_mps == 0.0 && s.velocity_mps == 0.0 {
+                    if s.horizontal_velocity_mps == 0.0 && s.vertical_velocity_mps == 0.0 {
                         90.0
                     } else {
-                        s.velocity_mps.atan2(s.horizontal_velocity_mps).to_degrees()
+                        s.vertical_velocity_mps.atan2(s.horizontal_velocity_mps).to_degrees()
                     }
                 })],
             },
@@ -752,7 +752,7 @@ fn plot_of(prepared: &Prepared, flight: &Flight) -> Result<String> {
                     thrust_sim::specific_energy_jpkg(
                         body,
                         site + s.altitude_m,
-                        s.horizontal_velocity_mps.hypot(s.velocity_mps),
+                        s.horizontal_velocity_mps.hypot(s.vertical_velocity_mps),
                     ) / 1e6
                 })],
             },
@@ -765,7 +765,7 @@ fn plot_of(prepared: &Prepared, flight: &Flight) -> Result<String> {
             },
             Panel {
                 y_label: "speed (m/s)".into(),
-                series: vec![series("speed", &|s| s.velocity_mps.abs())],
+                series: vec![series("speed", &|s| s.vertical_velocity_mps.abs())],
             },
             Panel {
                 y_label: "acceleration (m/s²)".into(),

@@ -263,6 +263,16 @@ pub(crate) fn dense<const N: usize>(
     out
 }
 
+/// One value by cubic Hermite between (t0, y0, slope m0) and (t1, y1, slope m1) at `t`: the
+/// same basis as [`dense`], for recorded samples.
+pub(crate) fn hermite(t0: f64, t1: f64, y0: f64, y1: f64, m0: f64, m1: f64, t: f64) -> f64 {
+    let h = t1 - t0;
+    if h <= 0.0 {
+        return y1;
+    }
+    dense(&[y0], &[m0], &[y1], &[m1], h, t - t0)[0]
+}
+
 /// The instants a step must end at (curve points, burnout, ejection...), sorted, and the
 /// next one ahead.
 pub(crate) struct Breakpoints {
@@ -291,6 +301,29 @@ impl Breakpoints {
             (None, None) => t,
         }
     }
+}
+
+/// What the [`Stepper`] steps: a derivative over a step's bounds and the event functions
+/// watched inside it.
+pub(crate) trait Stepped<const N: usize> {
+    /// Names the events.
+    type Event: Copy + PartialEq;
+
+    /// d(y)/dt at (t, y) for a step over `bounds`.
+    fn derivative(&self, t: f64, y: &[f64; N], bounds: (f64, f64)) -> [f64; N];
+
+    /// The function whose zero is `event`, with the derivative there when known.
+    fn event_value(
+        &self,
+        event: Self::Event,
+        t: f64,
+        y: &[f64; N],
+        f: Option<&[f64; N]>,
+        bounds: (f64, f64),
+    ) -> f64;
+
+    /// True when `event` is crossed upwards, false when downwards.
+    fn rising(&self, event: Self::Event) -> bool;
 }
 
 /// Where one accepted step ended: at `target`, at the earliest state event, or after a
@@ -337,27 +370,22 @@ impl<const N: usize, C: Copy + PartialEq> Stepper<N, C> {
         self.f_here = Some(f);
     }
 
-    /// One accepted step from (t, y), not past `target`. `derivative(t, y, bounds)` is the
-    /// model for a step over `bounds`; `value(c, t, y, f, bounds)` is the event function of
-    /// each of `watched` (with the derivative there when known), whose zero is the event,
-    /// crossed upwards when `rising(c)`, else downwards.
-    #[allow(clippy::too_many_arguments)]
+    /// One accepted step from (t, y), not past `target`, of `model`, watching the events
+    /// `watched`: the earliest one crossed inside the step ends it there.
     pub fn advance(
         &mut self,
         t: f64,
         y: &[f64; N],
         target: f64,
-        derivative: &impl Fn(f64, &[f64; N], (f64, f64)) -> [f64; N],
+        model: &impl Stepped<N, Event = C>,
         watched: impl Iterator<Item = C>,
-        value: &impl Fn(C, f64, &[f64; N], Option<&[f64; N]>, (f64, f64)) -> f64,
-        rising: &impl Fn(C) -> bool,
     ) -> Advanced<N, C> {
         let adaptive = self.control.method.is_adaptive();
         let (h_try, h_step, bounds, result) = loop {
             let h_try = if adaptive { self.h } else { self.dt_s };
             let h_step = h_try.min(target - t);
             let bounds = (t, t + h_step);
-            let f = |time: f64, state: &[f64; N]| derivative(time, state, bounds);
+            let f = |time: f64, state: &[f64; N]| model.derivative(time, state, bounds);
             let result = step(
                 self.control,
                 &f,
@@ -379,9 +407,10 @@ impl<const N: usize, C: Copy + PartialEq> Stepper<N, C> {
         let mut earliest: Option<(C, f64)> = None;
         let just_found = self.last_event.filter(|&(_, at)| at == t).map(|(c, _)| c);
         for crossing in watched.filter(|&c| Some(c) != just_found) {
-            let before = value(crossing, t, y, Some(&result.f_start), bounds);
-            let after = value(crossing, bounds.1, &result.y, Some(&result.f_end), bounds);
-            let crossed = if rising(crossing) {
+            let before = model.event_value(crossing, t, y, Some(&result.f_start), bounds);
+            let after =
+                model.event_value(crossing, bounds.1, &result.y, Some(&result.f_end), bounds);
+            let crossed = if model.rising(crossing) {
                 before < 0.0 && after >= 0.0
             } else {
                 before > 0.0 && after <= 0.0
@@ -391,14 +420,14 @@ impl<const N: usize, C: Copy + PartialEq> Stepper<N, C> {
             }
             let at = |tau: f64| {
                 let state = dense(y, &result.f_start, &result.y, &result.f_end, h_step, tau);
-                value(crossing, t + tau, &state, None, bounds)
+                model.event_value(crossing, t + tau, &state, None, bounds)
             };
             let tau = find_root(at, h_step, before, after);
             if earliest.is_none_or(|(_, best)| tau < best) {
                 earliest = Some((crossing, tau));
             }
         }
-        let f = |time: f64, state: &[f64; N]| derivative(time, state, bounds);
+        let f = |time: f64, state: &[f64; N]| model.derivative(time, state, bounds);
         let (t_next, y_next, f_end) = match earliest {
             Some((_, tau)) => {
                 let cut = step(

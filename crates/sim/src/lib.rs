@@ -10,6 +10,7 @@
 
 mod dispersion;
 mod drag_table;
+pub mod engine;
 mod environment;
 mod flight;
 mod flight_log;
@@ -17,22 +18,22 @@ mod integrator;
 mod planar;
 mod rocket;
 mod sounding;
+mod stage;
 mod table;
 mod vehicle;
+mod vertical;
 
 pub use dispersion::{Dispersion, Perturbation, SampleRng, Spread, Statistics};
 pub use drag_table::{DragTable, read_drag_table};
 pub use environment::{Air, Atmosphere, Body, G0_MPS2, GravityModel, gravity_mps2};
 pub use flight::{
     Environment, Event, EventKind, Flight, Launch, Sample, Settings, SimError, StageFlight, Stop,
-    fly, specific_energy_jpkg,
+    specific_energy_jpkg,
 };
 pub use flight_log::{Comparison, FlightLog, LogOptions, compare_flight, read_flight_log};
 pub use integrator::{Method, StepStats};
-pub use planar::{
-    Guidance, LiquidEngine, PlanarState, STANDARD_PRESSURE_PA, Stage, StagePropulsion, fly_planar,
-    fly_planar_from,
-};
+pub use planar::{PlanarState, fly_planar, fly_planar_from};
+pub use stage::{Guidance, LiquidEngine, STANDARD_PRESSURE_PA, Stage, StagePropulsion};
 pub use rocket::{
     MotorSource, MotorSpec, PropulsionSpec, RocketFileError, RocketSpec, StageSpec,
     load_rocket_file, read_rocket_file, read_rocket_file_in,
@@ -40,6 +41,7 @@ pub use rocket::{
 pub use sounding::{Level, Sounding, read_sounding};
 pub use table::Table;
 pub use vehicle::{Deploy, Drag, Propulsion, RecoveryDevice, Vehicle};
+pub use vertical::{VerticalState, fly};
 
 /// The canopy diameter that gives `descent_speed_mps` for `mass_kg` at air density
 /// `density_kgpm3`: d = sqrt(8 m g / (π ρ C_D v²)), m.

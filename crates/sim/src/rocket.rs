@@ -4,7 +4,7 @@
 use crate::environment::{Atmosphere, Body, GravityModel};
 use crate::flight::Stop;
 use crate::integrator::Method;
-use crate::planar::{Guidance, LiquidEngine};
+use crate::stage::{Guidance, LiquidEngine};
 use crate::vehicle::{Deploy, Drag, RecoveryDevice};
 use serde::Deserialize;
 use toml::Spanned;

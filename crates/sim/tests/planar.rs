@@ -81,6 +81,7 @@ fn vertical_coast_reaches_the_inverse_square_apogee() {
         &vacuum(Body::EARTH, GravityModel::InverseSquare),
         &VERTICAL,
         &tight(Method::Dp45, 0.01, 1e-11),
+        0.0,
         start,
     )
     .unwrap();
@@ -112,12 +113,13 @@ fn specific_energy_is_conserved_in_a_vacuum_coast() {
         &vacuum(body, GravityModel::InverseSquare),
         &VERTICAL,
         &settings,
+        0.0,
         start,
     )
     .unwrap();
     let energy = |s: &Sample| {
         // Independent of the crate's helper: v²/2 − g0 R² / (R + h).
-        let v2 = s.horizontal_velocity_mps.powi(2) + s.velocity_mps.powi(2);
+        let v2 = s.horizontal_velocity_mps.powi(2) + s.vertical_velocity_mps.powi(2);
         0.5 * v2 - G0 * R_EARTH * R_EARTH / (R_EARTH + s.altitude_m)
     };
     let initial = energy(&flight.samples[0]);
@@ -154,6 +156,7 @@ fn a_circular_orbit_keeps_its_altitude_for_one_orbit() {
         &vacuum(Body::EARTH, GravityModel::InverseSquare),
         &VERTICAL,
         &settings,
+        0.0,
         start,
     )
     .unwrap();
@@ -452,12 +455,12 @@ fn staging_drops_exactly_the_spent_stage_and_the_rest_flies_on() {
         &us1976(),
         &VERTICAL,
         &settings,
+        separation_s,
         PlanarState {
-            t_s: separation_s,
             downrange_m: at[1].downrange_m,
             altitude_m: at[1].altitude_m,
             horizontal_velocity_mps: at[1].horizontal_velocity_mps,
-            vertical_velocity_mps: at[1].velocity_mps,
+            vertical_velocity_mps: at[1].vertical_velocity_mps,
         },
     )
     .unwrap();

@@ -1,0 +1,697 @@
+//! The one flight engine: every model (1-DOF vertical, 3-DOF planar, and any later one)
+//! supplies its state, its derivative and its structural events through [`Dynamics`]; the
+//! engine does the rest once — lift-off, the stepper and its breakpoints, the watched
+//! crossings (rail exit, the speed and dynamic-pressure maxima, apogee, altitude marks,
+//! altitude deployments, landing), running maxima, recovery devices, drift under a canopy,
+//! recording and the assembly of the [`Flight`].
+
+use crate::environment::gravity_mps2;
+use crate::flight::{
+    Environment, Event, EventKind, Flight, Launch, Sample, Settings, SimError, Stop,
+    flight_path_deg, specific_energy_jpkg,
+};
+use crate::integrator::{Breakpoints, Control, StepStats, Stepped, Stepper};
+use crate::vehicle::{Deploy, RecoveryDevice};
+
+/// What the engine reads off any model's state: position and velocity in the launch plane.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Kinematics {
+    /// Distance along the surface in the launch plane, m.
+    pub downrange_m: f64,
+    /// Height above the site, m.
+    pub altitude_m: f64,
+    /// Horizontal velocity in the launch plane, m/s.
+    pub horizontal_velocity_mps: f64,
+    /// Vertical velocity (up positive), m/s.
+    pub vertical_velocity_mps: f64,
+}
+
+impl Kinematics {
+    /// The speed, m/s.
+    pub fn speed_mps(&self) -> f64 {
+        self.horizontal_velocity_mps.hypot(self.vertical_velocity_mps)
+    }
+}
+
+/// What has happened to the vehicle that changes its forces, kept by the engine.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Mode {
+    /// Bit i: recovery device i (the model's numbering) is open.
+    pub deployed: u64,
+    /// Still guided by the rail.
+    pub on_rail: bool,
+    /// (time, height) of apogee once passed; until then the ground holds the rocket up.
+    pub apogee: Option<(f64, f64)>,
+}
+
+impl Mode {
+    /// True while recovery device `index` is open.
+    pub fn is_deployed(&self, index: usize) -> bool {
+        self.deployed & (1 << index) != 0
+    }
+}
+
+/// A model's derivative at one instant, with the quantities reported for it.
+#[derive(Debug, Clone, Copy)]
+pub struct Evaluation<S> {
+    /// d(state)/dt.
+    pub derivative: S,
+    /// The state and its forces as reported.
+    pub sample: Sample,
+}
+
+/// A flight model: its state, its derivative and what happens at its breakpoints. The
+/// engine owns time, the stepper, the [`Mode`], the crossings and the bookkeeping.
+pub trait Dynamics<const N: usize> {
+    /// The model's state, by name; the stepper works on its `[f64; N]` form.
+    type State: Copy + From<[f64; N]> + Into<[f64; N]>;
+
+    /// Position and velocity in the launch plane.
+    fn kinematics(&self, y: &Self::State) -> Kinematics;
+
+    /// The derivative at (t, y) under `mode`, with thrust taken at `thrust_time_s` (a step
+    /// at a discontinuity sees the side it lies on).
+    fn evaluate(
+        &self,
+        mode: &Mode,
+        t: f64,
+        y: &Self::State,
+        thrust_time_s: f64,
+    ) -> Evaluation<Self::State>;
+
+    /// d|v|/dt given the derivative `f`: its fall through zero while climbing is a speed
+    /// maximum; also the acceleration whose maximum is reported.
+    fn speed_rate(&self, y: &Self::State, f: &Self::State) -> f64;
+
+    /// dq/dt (q = ½ρv²) given the derivative `f`: a dynamic-pressure maximum.
+    fn q_rate(&self, y: &Self::State, f: &Self::State) -> f64;
+
+    /// Distance travelled along the rail, m.
+    fn rail_distance_m(&self, y: &Self::State) -> f64;
+
+    /// Instants where the forces change abruptly: each ends a step exactly.
+    fn breakpoints(&self) -> Vec<f64>;
+
+    /// The recovery devices flying now, with their indices (at most 64).
+    fn devices(&self) -> impl Iterator<Item = (usize, &RecoveryDevice)>;
+
+    /// What happens at breakpoint `t` (burnout, ejection, separation, ignition). Returns
+    /// true when the vehicle itself changed (a stage dropped).
+    fn at_breakpoint(&mut self, t: f64, y: &Self::State, happenings: &mut Happenings) -> bool;
+
+    /// When powered flight ends, s.
+    fn final_burnout_s(&self) -> f64;
+
+    /// Drift velocity under a canopy that the state does not carry: (along the launch
+    /// heading, across it to the right), m/s.
+    fn drift_mps(&self, y: &Self::State) -> (f64, f64);
+
+    /// Heights above sea level whose crossing on the way up is an event.
+    fn altitude_marks(&self) -> &[(EventKind, f64)] {
+        &[]
+    }
+
+    /// False when leaving the rail changes the equations of motion.
+    fn rail_exit_keeps_forces(&self) -> bool {
+        false
+    }
+
+    /// The label of the first ignition event (the stage's name when there are several).
+    fn ignition_label(&self) -> Option<String> {
+        None
+    }
+
+    /// Lift-off search: the instants bracketing the thrust curve on the pad.
+    fn pad_times(&self) -> Vec<f64>;
+
+    /// Thrust on the pad at `t`, N.
+    fn pad_thrust_n(&self, t: f64) -> f64;
+
+    /// Mass on the pad at `t`, kg.
+    fn pad_mass_kg(&self, t: f64) -> f64;
+
+    /// The sine of the rail's elevation (the part of the weight along the rail).
+    fn rail_sine(&self) -> f64;
+}
+
+/// What a breakpoint or a crossing changes: events, the mode, deployments.
+pub struct Happenings<'a> {
+    mode: &'a mut Mode,
+    events: &'a mut Vec<Event>,
+    canopy_open: &'a mut bool,
+    ejection_time_s: &'a mut Option<f64>,
+    t: f64,
+    kinematics: Kinematics,
+}
+
+impl Happenings<'_> {
+    /// The mode as it stands.
+    pub fn mode(&mut self) -> &mut Mode {
+        self.mode
+    }
+
+    /// Records an event now.
+    pub fn event(&mut self, kind: EventKind, device: Option<String>) {
+        self.events
+            .push(event_at(kind, device, self.t, &self.kinematics));
+    }
+
+    /// An ejection charge fires now.
+    pub fn eject(&mut self, label: Option<String>) {
+        *self.ejection_time_s = Some(self.t);
+        self.event(EventKind::Ejection, label);
+    }
+
+    /// Opens every closed device of `devices` for which `opens` holds, in order.
+    pub fn open<'d>(
+        &mut self,
+        devices: impl Iterator<Item = (usize, &'d RecoveryDevice)>,
+        opens: impl Fn(usize, &RecoveryDevice) -> bool,
+    ) {
+        for (index, device) in devices {
+            if !self.mode.is_deployed(index) && opens(index, device) {
+                self.mode.deployed |= 1 << index;
+                *self.canopy_open = true;
+                self.event(EventKind::Deployment, Some(device.name.clone()));
+            }
+        }
+    }
+}
+
+fn event_at(kind: EventKind, device: Option<String>, t: f64, k: &Kinematics) -> Event {
+    Event {
+        kind,
+        device,
+        time_s: t,
+        altitude_m: k.altitude_m,
+        speed_mps: k.speed_mps(),
+    }
+}
+
+/// A state event watched inside each step.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Crossing {
+    RailExit,
+    Apogee,
+    /// d|v|/dt falls through zero while climbing.
+    SpeedPeak,
+    /// dq/dt falls through zero while climbing.
+    QPeak,
+    /// An altitude mark of the model, by index.
+    Mark(usize),
+    Deploy(usize),
+    Landing,
+}
+
+/// A model under a fixed mode, as the stepper sees it during one step.
+struct Frozen<'a, D, const N: usize> {
+    model: &'a D,
+    mode: Mode,
+    rail_length_m: f64,
+    site_altitude_m: f64,
+}
+
+impl<'a, const N: usize, D: Dynamics<N>> Frozen<'a, D, N> {
+    fn derivative_over(&self, t: f64, y: &D::State, bounds: (f64, f64)) -> D::State {
+        let inset = 1e-9 * (bounds.1 - bounds.0);
+        self.model
+            .evaluate(&self.mode, t, y, t.clamp(bounds.0 + inset, bounds.1 - inset))
+            .derivative
+    }
+
+    fn device(&self, index: usize) -> Option<&'a RecoveryDevice> {
+        let model: &'a D = self.model;
+        model.devices().find(|(i, _)| *i == index).map(|(_, d)| d)
+    }
+}
+
+impl<const N: usize, D: Dynamics<N>> Stepped<N> for Frozen<'_, D, N> {
+    type Event = Crossing;
+
+    fn derivative(&self, t: f64, y: &[f64; N], bounds: (f64, f64)) -> [f64; N] {
+        self.derivative_over(t, &D::State::from(*y), bounds).into()
+    }
+
+    fn event_value(
+        &self,
+        crossing: Crossing,
+        t: f64,
+        y: &[f64; N],
+        f: Option<&[f64; N]>,
+        bounds: (f64, f64),
+    ) -> f64 {
+        let state = D::State::from(*y);
+        let known = |f: Option<&[f64; N]>| match f {
+            Some(f) => D::State::from(*f),
+            None => self.derivative_over(t, &state, bounds),
+        };
+        let k = || self.model.kinematics(&state);
+        match crossing {
+            Crossing::RailExit => self.model.rail_distance_m(&state) - self.rail_length_m,
+            Crossing::Apogee => k().vertical_velocity_mps,
+            Crossing::SpeedPeak => self.model.speed_rate(&state, &known(f)),
+            Crossing::QPeak => self.model.q_rate(&state, &known(f)),
+            Crossing::Mark(i) => {
+                let height = self.model.altitude_marks().get(i).map_or(0.0, |m| m.1);
+                self.site_altitude_m + k().altitude_m - height
+            }
+            Crossing::Deploy(index) => match self.device(index).map(|d| d.deploy) {
+                Some(Deploy::Altitude(height)) => k().altitude_m - height,
+                _ => 1.0,
+            },
+            Crossing::Landing => k().altitude_m,
+        }
+    }
+
+    fn rising(&self, crossing: Crossing) -> bool {
+        matches!(crossing, Crossing::RailExit | Crossing::Mark(_))
+    }
+}
+
+/// One body flown from its start to its end.
+#[derive(Debug, Clone, Default)]
+pub struct Track {
+    /// Events in the order they happened.
+    pub events: Vec<Event>,
+    /// Recorded samples.
+    pub samples: Vec<Sample>,
+    /// Step counts.
+    pub stats: StepStats,
+    /// (time, height) of apogee.
+    pub apogee: Option<(f64, f64)>,
+    /// (time, speed) at landing.
+    pub landing: Option<(f64, f64)>,
+    /// Time and position at the end.
+    pub end: (f64, Kinematics),
+    /// (speed, time, height) at the highest speed before apogee.
+    pub max_speed: (f64, f64, f64),
+    /// (q, time, height) at the highest dynamic pressure before apogee.
+    pub max_q: (f64, f64, f64),
+    /// Highest acceleration before apogee, m/s².
+    pub max_acceleration_mps2: f64,
+    /// Highest Mach before apogee.
+    pub max_mach: Option<f64>,
+    /// Highest descent speed, m/s.
+    pub max_descent_mps: Option<f64>,
+    /// Speed leaving the rail, m/s.
+    pub rail_exit_speed_mps: Option<f64>,
+    /// Drift under a canopy (along the heading, across it), m.
+    pub drift_m: (f64, f64),
+    /// The last ejection, s.
+    pub ejection_time_s: Option<f64>,
+    /// The state at the final burnout.
+    pub burnout: Option<Kinematics>,
+    /// The mode at the end.
+    pub mode: Mode,
+}
+
+/// Flies `model` from (t0, y0) under `mode` to landing (or apogee, per `settings.stop`). At
+/// the time guard: an error when `strict`, else the track so far.
+pub fn run<const N: usize, D: Dynamics<N>>(
+    model: &mut D,
+    mut mode: Mode,
+    t0: f64,
+    y0: D::State,
+    environment: &Environment,
+    launch: &Launch,
+    settings: &Settings,
+    strict: bool,
+) -> Result<Track, SimError> {
+    let mut breakpoints = Breakpoints::new(model.breakpoints().into_iter(), t0, settings.max_time_s);
+    let mut stepper = Stepper::<N, Crossing>::new(
+        Control {
+            method: settings.method,
+            tolerances: (settings.rtol, settings.atol),
+        },
+        settings.dt_s,
+    );
+    let start = model.kinematics(&y0);
+    let mut track = Track {
+        max_speed: (0.0, t0, start.altitude_m),
+        max_q: (0.0, t0, start.altitude_m),
+        apogee: mode.apogee,
+        ..Track::default()
+    };
+    let mut canopy_open = false;
+    let (mut t, mut y) = (t0, y0);
+    if settings.record {
+        track.samples.push(model.evaluate(&mode, t, &y, t).sample);
+    }
+    let site = environment.site_altitude_m;
+    let mark_count = model.altitude_marks().len();
+    loop {
+        if track.landing.is_some() || (settings.stop == Stop::Apogee && mode.apogee.is_some()) {
+            break;
+        }
+        if t >= settings.max_time_s {
+            if strict {
+                return Err(SimError::DoesNotEnd {
+                    max_time_s: settings.max_time_s,
+                });
+            }
+            break;
+        }
+        let target = breakpoints.after(t);
+        let here = model.kinematics(&y);
+        let climbing = mode.apogee.is_none() && here.vertical_velocity_mps > 0.0;
+        let marks = model.altitude_marks();
+        let device_crossings = model
+            .devices()
+            .filter(|(index, device)| {
+                mode.apogee.is_some()
+                    && !mode.is_deployed(*index)
+                    && matches!(device.deploy, Deploy::Altitude(_))
+            })
+            .map(|(index, _)| Crossing::Deploy(index));
+        let watched = [
+            Crossing::RailExit,
+            Crossing::Apogee,
+            Crossing::SpeedPeak,
+            Crossing::QPeak,
+        ]
+        .into_iter()
+        .chain((0..mark_count).map(Crossing::Mark))
+        .chain([Crossing::Landing])
+        .filter(|crossing| match *crossing {
+            Crossing::RailExit => mode.on_rail,
+            Crossing::Apogee => mode.apogee.is_none(),
+            Crossing::SpeedPeak | Crossing::QPeak => climbing,
+            Crossing::Mark(i) => climbing && marks.get(i).is_some_and(|m| site + here.altitude_m < m.1),
+            Crossing::Landing => mode.apogee.is_some(),
+            Crossing::Deploy(_) => true,
+        })
+        .chain(device_crossings);
+        let frozen = Frozen::<D, N> {
+            model: &*model,
+            mode,
+            rail_length_m: launch.rail_length_m,
+            site_altitude_m: site,
+        };
+        let advanced = stepper.advance(t, &y.into(), target, &frozen, watched);
+        let earliest = advanced.event;
+        let keeps = match earliest {
+            Some(Crossing::SpeedPeak | Crossing::QPeak) => true,
+            Some(Crossing::RailExit) => model.rail_exit_keeps_forces(),
+            _ => false,
+        };
+        if keeps {
+            // Nothing in the forces changes there.
+            stepper.keep(advanced.f_end);
+        }
+        let t_before = t;
+        t = advanced.t;
+        let next = D::State::from(advanced.y);
+        if canopy_open {
+            // The trapezoid of the drift velocity met between the step's ends.
+            let (a, b) = (model.drift_mps(&y), model.drift_mps(&next));
+            let dt = t - t_before;
+            track.drift_m.0 += 0.5 * (a.0 + b.0) * dt;
+            track.drift_m.1 += 0.5 * (a.1 + b.1) * dt;
+        }
+        y = next;
+        let k = model.kinematics(&y);
+        // The full evaluation only where it is used: the ascent's maxima, or the recording.
+        let now = (mode.apogee.is_none() || settings.record).then(|| model.evaluate(&mode, t, &y, t));
+        if let (None, Some(now)) = (mode.apogee, &now) {
+            let speed = k.speed_mps();
+            if speed > track.max_speed.0 {
+                track.max_speed = (speed, t, k.altitude_m);
+            }
+            if now.sample.dynamic_pressure_pa > track.max_q.0 {
+                track.max_q = (now.sample.dynamic_pressure_pa, t, k.altitude_m);
+            }
+            track.max_acceleration_mps2 = track
+                .max_acceleration_mps2
+                .max(model.speed_rate(&y, &now.derivative));
+            if let Some(mach) = now.sample.mach {
+                track.max_mach = Some(track.max_mach.map_or(mach, |m| m.max(mach)));
+            }
+        } else if k.vertical_velocity_mps < 0.0 {
+            let descent = k.speed_mps();
+            track.max_descent_mps = Some(track.max_descent_mps.map_or(descent, |m| m.max(descent)));
+        }
+        if let (true, Some(now)) = (settings.record, now) {
+            track.samples.push(now.sample);
+        }
+        let deployed_before = mode.deployed;
+        let mut happenings = Happenings {
+            mode: &mut mode,
+            events: &mut track.events,
+            canopy_open: &mut canopy_open,
+            ejection_time_s: &mut track.ejection_time_s,
+            t,
+            kinematics: k,
+        };
+        let mut reshaped = false;
+        match earliest {
+            // Cutting the step there was the point: the maxima above saw the peak.
+            Some(Crossing::SpeedPeak | Crossing::QPeak) => {}
+            Some(Crossing::RailExit) => {
+                happenings.mode.on_rail = false;
+                track.rail_exit_speed_mps = Some(k.speed_mps());
+                happenings.event(EventKind::RailExit, None);
+            }
+            Some(Crossing::Mark(i)) => {
+                if let Some(&(kind, _)) = model.altitude_marks().get(i) {
+                    happenings.event(kind, None);
+                }
+            }
+            Some(Crossing::Apogee) => {
+                happenings.mode.apogee = Some((t, k.altitude_m));
+                track.apogee = happenings.mode.apogee;
+                happenings.event(EventKind::Apogee, None);
+                let height = k.altitude_m;
+                happenings.open(model.devices(), |_, device| match device.deploy {
+                    Deploy::Apogee => true,
+                    Deploy::Altitude(at) => height <= at,
+                    Deploy::Ejection => false,
+                });
+            }
+            Some(Crossing::Deploy(index)) => {
+                happenings.open(model.devices(), |i, _| i == index);
+            }
+            Some(Crossing::Landing) => {
+                track.landing = Some((t, k.speed_mps()));
+                happenings.event(EventKind::Landing, None);
+            }
+            None => {
+                if t == model.final_burnout_s() {
+                    track.burnout = Some(k);
+                }
+                reshaped = model.at_breakpoint(t, &y, &mut happenings);
+            }
+        }
+        if settings.record && (mode.deployed != deployed_before || reshaped) {
+            // A device opened or a stage dropped: the sample above is the left limit, this
+            // the right one, so interpolation never spans the change.
+            track.samples.push(model.evaluate(&mode, t, &y, t).sample);
+        }
+    }
+    track.end = (t, model.kinematics(&y));
+    track.stats = stepper.stats;
+    track.mode = mode;
+    Ok(track)
+}
+
+/// Flies `model` from the pad: it rests until thrust exceeds the weight along the rail,
+/// then [`run`]s to the end.
+pub fn fly_from_pad<const N: usize, D: Dynamics<N>>(
+    model: &mut D,
+    environment: &Environment,
+    launch: &Launch,
+    settings: &Settings,
+) -> Result<(Track, f64, Vec<Event>), SimError> {
+    check_settings(settings)?;
+    let g = gravity_mps2(
+        environment.body,
+        environment.gravity,
+        environment.site_altitude_m,
+    );
+    let times = model.pad_times();
+    let sine = model.rail_sine();
+    let t0 = first_positive(
+        |t| model.pad_thrust_n(t) - model.pad_mass_kg(t) * g * sine,
+        &times,
+    )
+    .ok_or_else(|| SimError::NeverLeavesPad {
+        peak_thrust_n: peak_between(|t| model.pad_thrust_n(t), &times),
+        weight_n: model.pad_mass_kg(0.0) * g * sine,
+    })?;
+    let mode = Mode {
+        deployed: 0,
+        on_rail: launch.rail_length_m > 0.0,
+        apogee: None,
+    };
+    let y0 = D::State::from([0.0; N]);
+    let opening = vec![
+        Event {
+            kind: EventKind::Ignition,
+            device: model.ignition_label(),
+            time_s: 0.0,
+            altitude_m: 0.0,
+            speed_mps: 0.0,
+        },
+        event_at(EventKind::Liftoff, None, t0, &model.kinematics(&y0)),
+    ];
+    let track = run(model, mode, t0, y0, environment, launch, settings, true)?;
+    Ok((track, t0, opening))
+}
+
+/// The integration settings every model needs.
+pub fn check_settings(settings: &Settings) -> Result<(), SimError> {
+    for (what, value) in [("step", settings.dt_s), ("time guard", settings.max_time_s)] {
+        if value.is_nan() || value <= 0.0 {
+            return Err(SimError::Input(format!(
+                "the {what} must be above 0, not {value}"
+            )));
+        }
+    }
+    Ok(())
+}
+
+/// The [`Flight`] of a track flown from `t0`, after the `opening` events (ignition,
+/// lift-off), with powered flight ending at `burnout_s`.
+pub fn assemble(
+    mut track: Track,
+    t0: f64,
+    mut events: Vec<Event>,
+    burnout_s: f64,
+    environment: &Environment,
+) -> Flight {
+    events.append(&mut track.events);
+    let (apogee_time_s, apogee_m) = track
+        .apogee
+        .unwrap_or((track.end.0, track.end.1.altitude_m));
+    push_maxima(&mut events, track.max_speed, track.max_q, environment);
+    events.sort_by(|a, b| a.time_s.total_cmp(&b.time_s));
+    let landed = track.landing.is_some();
+    let drift = if landed { track.drift_m } else { (0.0, 0.0) };
+    let downrange_m = track.end.1.downrange_m + drift.0;
+    let crossrange_m = drift.1;
+    let burnout = track.burnout;
+    Flight {
+        events,
+        apogee_m,
+        apogee_time_s,
+        max_speed_mps: track.max_speed.0,
+        max_acceleration_mps2: track.max_acceleration_mps2,
+        max_mach: track.max_mach,
+        max_q_pa: track.max_q.0,
+        max_q_time_s: track.max_q.1,
+        liftoff_time_s: t0,
+        burnout_time_s: burnout_s,
+        burnout_altitude_m: burnout.map(|k| k.altitude_m),
+        burnout_speed_mps: burnout.map(|k| k.speed_mps()),
+        burnout_flight_path_deg: burnout
+            .map(|k| flight_path_deg(k.horizontal_velocity_mps, k.vertical_velocity_mps)),
+        specific_energy_jpkg: burnout.map(|k| {
+            specific_energy_jpkg(
+                environment.body,
+                environment.site_altitude_m + k.altitude_m,
+                k.speed_mps(),
+            )
+        }),
+        rail_exit_speed_mps: track.rail_exit_speed_mps,
+        optimal_delay_s: apogee_time_s - burnout_s,
+        ejection_time_s: track.ejection_time_s,
+        landing_time_s: track.landing.map(|l| l.0),
+        landing_speed_mps: track.landing.map(|l| l.1),
+        max_descent_speed_mps: track.max_descent_mps,
+        downrange_m,
+        crossrange_m,
+        landing_distance_m: downrange_m.hypot(crossrange_m),
+        stats: track.stats,
+        samples: track.samples,
+        stages: Vec::new(),
+    }
+}
+
+/// Adds the `max_speed` and `max_q` events, from (value, time, altitude) of each maximum;
+/// the speed at max-q is the air speed that gives that q there.
+fn push_maxima(
+    events: &mut Vec<Event>,
+    max_speed: (f64, f64, f64),
+    max_q: (f64, f64, f64),
+    environment: &Environment,
+) {
+    events.push(Event {
+        kind: EventKind::MaxSpeed,
+        device: None,
+        time_s: max_speed.1,
+        altitude_m: max_speed.2,
+        speed_mps: max_speed.0,
+    });
+    let q_speed = if max_q.0 > 0.0 {
+        (2.0 * max_q.0
+            / environment
+                .atmosphere
+                .air(environment.site_altitude_m + max_q.2)
+                .density_kgpm3)
+            .sqrt()
+    } else {
+        0.0
+    };
+    events.push(Event {
+        kind: EventKind::MaxQ,
+        device: None,
+        time_s: max_q.1,
+        altitude_m: max_q.2,
+        speed_mps: q_speed,
+    });
+}
+
+/// The sample instants of the lift-off search: each interval of `times` in 16 parts (the
+/// spline and polynomial curves bend between points).
+fn search_grid(times: &[f64]) -> impl Iterator<Item = f64> + '_ {
+    times
+        .windows(2)
+        .flat_map(|pair| (1..=16).map(move |k| pair[0] + (pair[1] - pair[0]) * f64::from(k) / 16.0))
+}
+
+/// The first time `excess` turns positive, from 0 through `times`: the first grid sample above
+/// zero brackets it with the one before, then bisection to 1e-13 s. `None` if it never does.
+fn first_positive(excess: impl Fn(f64) -> f64, times: &[f64]) -> Option<f64> {
+    if excess(0.0) > 0.0 {
+        return Some(0.0);
+    }
+    let mut previous = 0.0;
+    for sample in search_grid(times) {
+        if excess(sample) > 0.0 {
+            let (mut low, mut high) = (previous, sample);
+            for _ in 0..200 {
+                let middle = 0.5 * (low + high);
+                if excess(middle) > 0.0 {
+                    high = middle
+                } else {
+                    low = middle
+                }
+                if high - low < 1e-13 {
+                    break;
+                }
+            }
+            return Some(high);
+        }
+        previous = sample;
+    }
+    None
+}
+
+/// The highest value of `thrust` on the lift-off search grid, N (for the error message).
+fn peak_between(thrust: impl Fn(f64) -> f64, times: &[f64]) -> f64 {
+    search_grid(times).map(thrust).fold(0.0, f64::max)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn lift_off_is_bisected_inside_the_first_positive_interval() {
+        // Thrust 10·t against a weight of 3: lift-off at 0.3 s exactly.
+        let t = first_positive(|t| 10.0 * t - 3.0, &[0.0, 1.0]).unwrap_or(f64::NAN);
+        assert!((t - 0.3).abs() < 1e-12, "{t}");
+        assert_eq!(first_positive(|_| -1.0, &[0.0, 1.0]), None);
+        assert_eq!(first_positive(|_| 1.0, &[0.0, 1.0]), Some(0.0));
+        assert_eq!(peak_between(|t| 5.0 - (t - 0.5).abs(), &[0.0, 1.0]), 5.0);
+    }
+}
