@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Builds every fuzz target and runs each for SECONDS (default 60) on the committed seeds plus
-# the motor files of `motors/` and `../shared/corpus` (read-only; new inputs go to a temporary
+# the motor files of `motors/`, `tests/corpus-sample` and `../shared/corpus` (when there) (read-only; new inputs go to a temporary
 # folder). A crash, hang (10 s) or out-of-memory fails the run; its input is kept under
 # fuzz/artifacts/TARGET/. Usage: bash fuzz/run.sh [SECONDS]
 set -euo pipefail
@@ -14,14 +14,15 @@ cargo fuzz build
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 shared=../../shared/corpus
+sample=../tests/corpus-sample
 status=0
 for target in eng rse csv round_trip rocket; do
   seeds=()
   [[ -d "seeds/$target" ]] && seeds+=("seeds/$target")
   case "$target" in
-    eng) extra=(../motors "$shared/eng"); dict=(-dict=dict/eng.dict) ;;
-    rse) extra=(../motors "$shared/rse"); dict=(-dict=dict/rse.dict) ;;
-    round_trip) extra=(../motors "$shared/eng" "$shared/rse"); dict=(-dict=dict/eng.dict) ;;
+    eng) extra=(../motors "$sample/eng" "$shared/eng"); dict=(-dict=dict/eng.dict) ;;
+    rse) extra=(../motors "$sample/rse" "$shared/rse"); dict=(-dict=dict/rse.dict) ;;
+    round_trip) extra=(../motors "$sample/eng" "$sample/rse" "$shared/eng" "$shared/rse"); dict=(-dict=dict/eng.dict) ;;
     csv) extra=(); dict=() ;;
     rocket) extra=(../examples); dict=(-dict=dict/rocket.dict) ;;
   esac

@@ -3,17 +3,30 @@
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
-/// The `thrust` binary that `cargo test --workspace` built beside this test.
+/// The `thrust` binary beside this test, built (or found up to date) once per run, so that
+/// `cargo test -p thrust-tests` works on its own.
 pub fn binary() -> PathBuf {
-    let exe = std::env::current_exe().unwrap();
-    let dir = exe.parent().and_then(Path::parent).unwrap();
-    let binary = dir.join(format!("thrust{}", std::env::consts::EXE_SUFFIX));
-    assert!(
-        binary.exists(),
-        "{} not built: run `cargo test --workspace`",
-        binary.display()
-    );
-    binary
+    static BUILT: std::sync::OnceLock<PathBuf> = std::sync::OnceLock::new();
+    BUILT
+        .get_or_init(|| {
+            let exe = std::env::current_exe().unwrap();
+            let dir = exe.parent().and_then(Path::parent).unwrap();
+            let binary = dir.join(format!("thrust{}", std::env::consts::EXE_SUFFIX));
+            // Always asked for, so that it is never stale (a no-op when it is up to date).
+            {
+                let release = dir.file_name().is_some_and(|n| n == "release");
+                let mut build = Command::new(env!("CARGO"));
+                build.args(["build", "-p", "thrust-cli", "--bin", "thrust"]);
+                if release {
+                    build.arg("--release");
+                }
+                let status = build.current_dir(repo("")).status().unwrap();
+                assert!(status.success(), "cargo build -p thrust-cli failed");
+            }
+            assert!(binary.exists(), "{} not built", binary.display());
+            binary
+        })
+        .clone()
 }
 
 /// A test's own working folder and user library.
@@ -77,12 +90,12 @@ impl Sandbox {
     }
 }
 
+/// A real motor file of the committed corpus sample (`eng/Estes_A8.eng`).
 pub fn corpus(name: &str) -> String {
-    let root = match std::env::var_os("THRUST_CORPUS") {
-        Some(dir) => PathBuf::from(dir),
-        None => Path::new(env!("CARGO_MANIFEST_DIR")).join("../../shared/corpus"),
-    };
-    root.join(name).display().to_string()
+    thrust_testdata::sample_dir()
+        .join(name)
+        .display()
+        .to_string()
 }
 
 pub fn repo(name: &str) -> String {

@@ -734,7 +734,9 @@ fn plot_of(prepared: &Prepared, flight: &Flight) -> Result<String> {
                     if s.horizontal_velocity_mps == 0.0 && s.vertical_velocity_mps == 0.0 {
                         90.0
                     } else {
-                        s.vertical_velocity_mps.atan2(s.horizontal_velocity_mps).to_degrees()
+                        s.vertical_velocity_mps
+                            .atan2(s.horizontal_velocity_mps)
+                            .to_degrees()
                     }
                 })],
             },

@@ -2,7 +2,7 @@
 //! motor of the corpus.
 
 use proptest::prelude::*;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use thrust_interp::{
     AnyThrust, FitReport, LinearThrust, MassModel, MassSource, ModelKind, MotorStatistics,
     SplineThrust, ThrustModel, propellant_mass_kg,
@@ -90,11 +90,9 @@ fn triangle_by_hand() {
     assert!(report.rms_error_n < 1e-9);
 }
 
+/// The full corpus when it is there, else the committed sample.
 fn corpus_dir() -> PathBuf {
-    match std::env::var_os("THRUST_CORPUS") {
-        Some(dir) => PathBuf::from(dir),
-        None => Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/corpus"),
-    }
+    thrust_testdata::full_corpus("models").unwrap_or_else(thrust_testdata::sample_dir)
 }
 
 fn corpus_motors() -> Vec<(String, Motor)> {
@@ -124,7 +122,7 @@ fn corpus_motors() -> Vec<(String, Motor)> {
 
 #[test]
 fn estes_a8_and_c6_under_every_model() {
-    let root = corpus_dir();
+    let root = thrust_testdata::sample_dir();
     for (file, trapezoid) in [("eng/Estes_A8.eng", 2.3202), ("eng/Estes_C6_1.eng", 8.8172)] {
         let bytes = std::fs::read(root.join(file)).unwrap();
         let motor = thrust_parser::read_motors(&bytes, SourceFormat::Eng)
@@ -164,7 +162,8 @@ fn estes_a8_and_c6_under_every_model() {
 #[test]
 fn every_corpus_motor_spline_within_two_percent_and_quartic_reported() {
     let motors = corpus_motors();
-    assert!(motors.len() > 4000, "{} motors", motors.len());
+    // The full corpus holds 5,047 motors; the sample 300 files, two of them 889-motor files.
+    assert!(motors.len() > 1500, "{} motors", motors.len());
     let mut spline_within = 0;
     let mut quartic_errors: Vec<f64> = Vec::new();
     for (name, motor) in &motors {
@@ -260,63 +259,5 @@ proptest! {
         }
         let linear = LinearThrust::new(&motor).total_impulse_ns();
         prop_assert!((linear - trapezoid).abs() <= 1e-12 * trapezoid);
-    }
-}
-
-#[test]
-#[ignore]
-fn spline_worst_cases() {
-    let mut rows: Vec<(f64, String)> = corpus_motors()
-        .iter()
-        .map(|(name, motor)| {
-            let trapezoid = LinearThrust::new(motor).total_impulse_ns();
-            let spline = SplineThrust::new(motor).total_impulse_ns();
-            (
-                100.0 * (spline - trapezoid) / trapezoid,
-                format!("{name} {} n={}", motor.designation, motor.points.len()),
-            )
-        })
-        .collect();
-    rows.sort_by(|a, b| b.0.abs().total_cmp(&a.0.abs()));
-    for row in rows.iter().take(25) {
-        println!("{:8.3} % {}", row.0, row.1);
-    }
-    let over = rows.iter().filter(|r| r.0.abs() > 2.0).count();
-    let by_file: std::collections::BTreeMap<String, usize> = rows
-        .iter()
-        .filter(|r| r.0.abs() > 2.0)
-        .fold(Default::default(), |mut m, r| {
-            *m.entry(r.1.split(' ').next().unwrap().to_string())
-                .or_default() += 1;
-            m
-        });
-    println!(
-        "{over} over 2 %; by file: {:?}",
-        by_file.iter().filter(|e| *e.1 > 3).collect::<Vec<_>>()
-    );
-}
-
-#[test]
-#[ignore]
-fn quartic_worst_cases() {
-    let mut rows: Vec<(f64, String)> = corpus_motors()
-        .iter()
-        .map(|(name, motor)| {
-            let model = AnyThrust::new(motor, ModelKind::Polynomial { degree: 4 }).unwrap();
-            let r = FitReport::new(motor, &model);
-            (
-                r.impulse_error_percent,
-                format!(
-                    "{name} {} n={} spans={:?}",
-                    motor.designation,
-                    motor.points.len(),
-                    r.linear_spans_s
-                ),
-            )
-        })
-        .collect();
-    rows.sort_by(|a, b| b.0.abs().total_cmp(&a.0.abs()));
-    for row in rows.iter().take(12) {
-        println!("{:10.3} % {}", row.0, row.1);
     }
 }

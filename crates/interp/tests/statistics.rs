@@ -1,16 +1,11 @@
 //! Statistics of real motors against values computed here independently: a trapezoid sum
 //! over the numbers as they stand in the file, with its own minimal reading of the lines.
 
-use std::path::Path;
 use thrust_interp::{MotorStatistics, designation_warning};
 use thrust_parser::{Motor, SourceFormat, read_motors};
 
 fn corpus_file(name: &str) -> Vec<u8> {
-    let root = match std::env::var_os("THRUST_CORPUS") {
-        Some(dir) => std::path::PathBuf::from(dir),
-        None => Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/corpus"),
-    };
-    std::fs::read(root.join(name)).unwrap()
+    thrust_testdata::sample_file(name)
 }
 
 fn motor(name: &str) -> Motor {

@@ -1,28 +1,26 @@
 //! Parses the whole motor-file corpus, `.eng` and `.rse` separately, and reports MB/s.
-//! Run: `cargo bench -p thrust-parser --bench parse_corpus` (the corpus is `../shared/corpus`,
-//! or `$THRUST_CORPUS`).
+//! Run: `cargo bench -p thrust-parser --bench parse_corpus` (the corpus is `$THRUST_CORPUS`,
+//! else `../shared/corpus`, else the committed sample).
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use std::hint::black_box;
-use std::path::{Path, PathBuf};
 use thrust_parser::{SourceFormat, read_motor_entries};
 
-fn corpus_dir() -> PathBuf {
-    match std::env::var_os("THRUST_CORPUS") {
-        Some(dir) => PathBuf::from(dir),
-        None => Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/corpus"),
-    }
-}
-
+/// The files of `folder` in the full corpus, else in the committed sample (which is said).
 fn files(folder: &str) -> Vec<Vec<u8>> {
-    let Ok(entries) = std::fs::read_dir(corpus_dir().join(folder)) else {
-        eprintln!("no corpus at {}", corpus_dir().display());
-        return Vec::new();
-    };
-    entries
-        .filter_map(Result::ok)
-        .filter_map(|e| std::fs::read(e.path()).ok())
-        .collect()
+    let root =
+        thrust_testdata::full_corpus("parse_corpus").unwrap_or_else(thrust_testdata::sample_dir);
+    let files: Vec<Vec<u8>> = thrust_testdata::motor_files(&root)
+        .into_iter()
+        .filter(|(name, _)| name.starts_with(folder))
+        .map(|(name, path)| std::fs::read(&path).unwrap_or_else(|e| panic!("{name}: {e}")))
+        .collect();
+    assert!(
+        !files.is_empty(),
+        "no {folder} files under {}",
+        root.display()
+    );
+    files
 }
 
 fn parse_corpus(c: &mut Criterion) {

@@ -1,33 +1,11 @@
-//! Every real motor file of `../shared/corpus`: it parses (warnings allowed) or fails with a
+//! Every real motor file of the committed sample and (when it is there) of the full corpus: it parses (warnings allowed) or fails with a
 //! positioned error listed in `corpus_failures.txt`; every motor that parses round-trips
 //! through both writers; CRLF and LF copies of one curve give the same motors.
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
 use thrust_parser::{Motor, SourceFormat, read_motor_entries, round_trip_difference};
-
-fn corpus_dir() -> PathBuf {
-    match std::env::var_os("THRUST_CORPUS") {
-        Some(dir) => PathBuf::from(dir),
-        None => Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/corpus"),
-    }
-}
-
-fn corpus_files() -> Vec<(String, PathBuf)> {
-    let root = corpus_dir();
-    let mut files = Vec::new();
-    for folder in ["eng", "rse"] {
-        let entries = std::fs::read_dir(root.join(folder))
-            .unwrap_or_else(|e| panic!("corpus folder {}: {e}", root.join(folder).display()));
-        for entry in entries {
-            let path = entry.unwrap().path();
-            let name = format!("{folder}/{}", path.file_name().unwrap().to_string_lossy());
-            files.push((name, path));
-        }
-    }
-    files.sort();
-    files
-}
+use thrust_testdata::{full_corpus, motor_files, sample_dir};
 
 fn expected_failures() -> BTreeMap<String, String> {
     let text = include_str!("corpus_failures.txt");
@@ -41,13 +19,34 @@ fn expected_failures() -> BTreeMap<String, String> {
 }
 
 #[test]
+fn every_sample_file_parses_or_fails_as_expected_and_round_trips() {
+    let files = motor_files(&sample_dir());
+    assert_eq!(files.len(), 300, "the committed sample");
+    parses_or_fails_as_expected(&files);
+}
+
+#[test]
 fn every_corpus_file_parses_or_fails_as_expected_and_round_trips() {
-    let files = corpus_files();
+    let Some(root) = full_corpus("every_corpus_file_parses") else {
+        return;
+    };
+    let files = motor_files(&root);
     assert!(files.len() > 3000, "corpus holds {} files", files.len());
+    let failures = parses_or_fails_as_expected(&files);
+    assert!(
+        failures * 100 < files.len(),
+        "{failures} of {} files fail",
+        files.len()
+    );
+}
+
+/// Checks `files` against `corpus_failures.txt` (the entries for files among them) and the
+/// round trip; the number of files that fail.
+fn parses_or_fails_as_expected(files: &[(String, PathBuf)]) -> usize {
     let mut failures = BTreeMap::new();
     let mut motors_read = 0;
     let mut round_trip_problems = Vec::new();
-    for (name, path) in &files {
+    for (name, path) in files {
         let bytes = std::fs::read(path).unwrap();
         let format = SourceFormat::from_path(name).unwrap();
         match read_motor_entries(&bytes, format) {
@@ -86,7 +85,8 @@ fn every_corpus_file_parses_or_fails_as_expected_and_round_trips() {
         "{}",
         round_trip_problems.join("\n")
     );
-    let expected = expected_failures();
+    let mut expected = expected_failures();
+    expected.retain(|file, _| files.iter().any(|(name, _)| name == file));
     let got: BTreeSet<_> = failures.keys().collect();
     let want: BTreeSet<_> = expected.keys().collect();
     let listing: Vec<String> = failures.iter().map(|(f, e)| format!("{f}\t{e}")).collect();
@@ -98,19 +98,14 @@ fn every_corpus_file_parses_or_fails_as_expected_and_round_trips() {
             "{file}: {message} (expected {reason})"
         );
     }
-    assert!(
-        failures.len() * 100 < files.len(),
-        "{} of {} files fail",
-        failures.len(),
-        files.len()
-    );
     assert!(motors_read > files.len() + 800, "{motors_read} motors read");
+    failures.len()
 }
 
 /// The 889-motor RASAero file: one entry has grams in a kilogram field; the other 888 read.
 #[test]
 fn one_bad_entry_does_not_hide_the_other_motors() {
-    let bytes = std::fs::read(corpus_dir().join("eng/RASAero_Motors.eng")).unwrap();
+    let bytes = thrust_testdata::sample_file("eng/RASAero_Motors.eng");
     let entries = read_motor_entries(&bytes, SourceFormat::Eng).unwrap();
     assert_eq!(entries.len(), 889);
     let bad: Vec<_> = entries.iter().filter_map(|e| e.as_ref().err()).collect();
@@ -122,7 +117,19 @@ fn one_bad_entry_does_not_hide_the_other_motors() {
 /// whitespace: they must give the same motors.
 #[test]
 fn crlf_and_lf_copies_give_the_same_motors() {
-    let manifest = std::fs::read_to_string(corpus_dir().join("MANIFEST.csv")).unwrap();
+    assert!(
+        twins_read_alike(&sample_dir()) > 0,
+        "the sample holds twins"
+    );
+    if let Some(root) = full_corpus("crlf_and_lf_copies") {
+        let compared = twins_read_alike(&root);
+        assert!(compared > 1000, "{compared} twins compared");
+    }
+}
+
+/// Reads every pair of files in one `norm_group` of `root`'s manifest alike; how many.
+fn twins_read_alike(root: &Path) -> usize {
+    let manifest = std::fs::read_to_string(root.join("MANIFEST.csv")).unwrap();
     let mut groups: BTreeMap<String, Vec<String>> = BTreeMap::new();
     let mut lines = manifest.lines();
     let header: Vec<&str> = lines.next().unwrap().split(',').collect();
@@ -138,7 +145,7 @@ fn crlf_and_lf_copies_give_the_same_motors() {
     let mut compared = 0;
     for files in groups.values().filter(|f| f.len() > 1) {
         let read = |file: &String| {
-            let bytes = std::fs::read(corpus_dir().join(file)).unwrap();
+            let bytes = std::fs::read(root.join(file)).unwrap();
             read_motor_entries(&bytes, SourceFormat::from_path(file).unwrap()).map(|entries| {
                 entries
                     .into_iter()
@@ -152,5 +159,5 @@ fn crlf_and_lf_copies_give_the_same_motors() {
             compared += 1;
         }
     }
-    assert!(compared > 1000, "{compared} twins compared");
+    compared
 }

@@ -2,7 +2,7 @@
 //! error with a position (or one about the whole file), never a panic. A watchdog aborts the
 //! run if one input takes more than 10 s: it only catches hangs, it is not a speed test.
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::sync::Arc;
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::time::{Duration, Instant};
@@ -93,14 +93,14 @@ fn mutate(rng: &mut Rng, input: &[u8]) -> Vec<u8> {
     bytes
 }
 
+/// The seeds: the committed sample's files of `folder` (the full corpus when it is there).
 fn corpus(folder: &str) -> Vec<Vec<u8>> {
-    let root = match std::env::var_os("THRUST_CORPUS") {
-        Some(dir) => PathBuf::from(dir),
-        None => Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/corpus"),
-    };
-    let mut paths: Vec<PathBuf> = std::fs::read_dir(root.join(folder))
-        .unwrap()
-        .map(|e| e.unwrap().path())
+    let root =
+        thrust_testdata::full_corpus("mutations").unwrap_or_else(thrust_testdata::sample_dir);
+    let mut paths: Vec<PathBuf> = thrust_testdata::motor_files(&root)
+        .into_iter()
+        .filter(|(name, _)| name.starts_with(folder))
+        .map(|(_, path)| path)
         .collect();
     paths.sort();
     // The 889-motor files make slow seeds without adding cases; the rest cover every quirk.

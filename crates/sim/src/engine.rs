@@ -29,7 +29,8 @@ pub struct Kinematics {
 impl Kinematics {
     /// The speed, m/s.
     pub fn speed_mps(&self) -> f64 {
-        self.horizontal_velocity_mps.hypot(self.vertical_velocity_mps)
+        self.horizontal_velocity_mps
+            .hypot(self.vertical_velocity_mps)
     }
 }
 
@@ -215,7 +216,12 @@ impl<'a, const N: usize, D: Dynamics<N>> Frozen<'a, D, N> {
     fn derivative_over(&self, t: f64, y: &D::State, bounds: (f64, f64)) -> D::State {
         let inset = 1e-9 * (bounds.1 - bounds.0);
         self.model
-            .evaluate(&self.mode, t, y, t.clamp(bounds.0 + inset, bounds.1 - inset))
+            .evaluate(
+                &self.mode,
+                t,
+                y,
+                t.clamp(bounds.0 + inset, bounds.1 - inset),
+            )
             .derivative
     }
 
@@ -317,7 +323,8 @@ pub fn run<const N: usize, D: Dynamics<N>>(
     settings: &Settings,
     strict: bool,
 ) -> Result<Track, SimError> {
-    let mut breakpoints = Breakpoints::new(model.breakpoints().into_iter(), t0, settings.max_time_s);
+    let mut breakpoints =
+        Breakpoints::new(model.breakpoints().into_iter(), t0, settings.max_time_s);
     let mut stepper = Stepper::<N, Crossing>::new(
         Control {
             method: settings.method,
@@ -376,7 +383,9 @@ pub fn run<const N: usize, D: Dynamics<N>>(
             Crossing::RailExit => mode.on_rail,
             Crossing::Apogee => mode.apogee.is_none(),
             Crossing::SpeedPeak | Crossing::QPeak => climbing,
-            Crossing::Mark(i) => climbing && marks.get(i).is_some_and(|m| site + here.altitude_m < m.1),
+            Crossing::Mark(i) => {
+                climbing && marks.get(i).is_some_and(|m| site + here.altitude_m < m.1)
+            }
             Crossing::Landing => mode.apogee.is_some(),
             Crossing::Deploy(_) => true,
         })
@@ -411,7 +420,8 @@ pub fn run<const N: usize, D: Dynamics<N>>(
         y = next;
         let k = model.kinematics(&y);
         // The full evaluation only where it is used: the ascent's maxima, or the recording.
-        let now = (mode.apogee.is_none() || settings.record).then(|| model.evaluate(&mode, t, &y, t));
+        let now =
+            (mode.apogee.is_none() || settings.record).then(|| model.evaluate(&mode, t, &y, t));
         if let (None, Some(now)) = (mode.apogee, &now) {
             let speed = k.speed_mps();
             if speed > track.max_speed.0 {

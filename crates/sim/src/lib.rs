@@ -33,12 +33,12 @@ pub use flight::{
 pub use flight_log::{Comparison, FlightLog, LogOptions, compare_flight, read_flight_log};
 pub use integrator::{Method, StepStats};
 pub use planar::{PlanarState, fly_planar, fly_planar_from};
-pub use stage::{Guidance, LiquidEngine, STANDARD_PRESSURE_PA, Stage, StagePropulsion};
 pub use rocket::{
     MotorSource, MotorSpec, PropulsionSpec, RocketFileError, RocketSpec, StageSpec,
     load_rocket_file, read_rocket_file, read_rocket_file_in,
 };
 pub use sounding::{Level, Sounding, read_sounding};
+pub use stage::{Guidance, LiquidEngine, STANDARD_PRESSURE_PA, Stage, StagePropulsion};
 pub use table::Table;
 pub use vehicle::{Deploy, Drag, Propulsion, RecoveryDevice, Vehicle};
 pub use vertical::{VerticalState, fly};

@@ -238,7 +238,11 @@ impl Dynamics<4> for Planar<'_> {
     }
 
     fn q_rate(&self, y: &PlanarState, f: &PlanarState) -> f64 {
-        let (h, u, w) = (y.altitude_m, y.horizontal_velocity_mps, y.vertical_velocity_mps);
+        let (h, u, w) = (
+            y.altitude_m,
+            y.horizontal_velocity_mps,
+            y.vertical_velocity_mps,
+        );
         let (du, dw) = (f.horizontal_velocity_mps, f.vertical_velocity_mps);
         let (density, slope) = self
             .environment
@@ -474,7 +478,18 @@ pub fn fly_planar(
     };
     let mut model = plan.model(stages, everything, guidance, environment, launch);
     let (track, t0, opening) = engine::fly_from_pad(&mut model, environment, launch, settings)?;
-    finish(&plan, stages, guidance, environment, launch, settings, model.dropped, track, t0, opening)
+    finish(
+        &plan,
+        stages,
+        guidance,
+        environment,
+        launch,
+        settings,
+        model.dropped,
+        track,
+        t0,
+        opening,
+    )
 }
 
 /// Flies a stack of stages in the plane from `start` at `start_s`, off the rail (a stage
@@ -517,8 +532,28 @@ pub fn fly_planar_from(
         on_rail: false,
         apogee: falling.then_some((start_s, start.altitude_m)),
     };
-    let track = engine::run(&mut model, mode, start_s, start, environment, launch, settings, false)?;
-    finish(&plan, stages, guidance, environment, launch, settings, model.dropped, track, start_s, Vec::new())
+    let track = engine::run(
+        &mut model,
+        mode,
+        start_s,
+        start,
+        environment,
+        launch,
+        settings,
+        false,
+    )?;
+    finish(
+        &plan,
+        stages,
+        guidance,
+        environment,
+        launch,
+        settings,
+        model.dropped,
+        track,
+        start_s,
+        Vec::new(),
+    )
 }
 
 /// The flight's summary from the stack's track, with the spent stages flown on.
@@ -543,7 +578,14 @@ fn finish(
         };
         let mut model = plan.model(stages, alone, guidance, environment, launch);
         let flown = engine::run(
-            &mut model, drop.mode, drop.time_s, drop.state, environment, launch, settings, false,
+            &mut model,
+            drop.mode,
+            drop.time_s,
+            drop.state,
+            environment,
+            launch,
+            settings,
+            false,
         )?;
         flight.stats.accepted += flown.stats.accepted;
         flight.stats.rejected += flown.stats.rejected;

@@ -364,4 +364,3 @@ pub(crate) fn timelines(stages: &[Stage], start_s: f64) -> Vec<Timeline> {
     }
     result
 }
-

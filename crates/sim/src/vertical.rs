@@ -3,7 +3,9 @@
 
 use crate::engine::{self, Dynamics, Evaluation, Happenings, Kinematics, Mode};
 use crate::environment::gravity_mps2;
-use crate::flight::{Environment, EventKind, Flight, Launch, Sample, Settings, SimError, along_heading};
+use crate::flight::{
+    Environment, EventKind, Flight, Launch, Sample, Settings, SimError, along_heading,
+};
 use crate::vehicle::{Deploy, Propulsion, RecoveryDevice, Vehicle};
 
 /// The 1-DOF state.
@@ -87,7 +89,11 @@ impl Dynamics<2> for Vertical<'_> {
         if ascending && h <= 0.0 && v <= 0.0 && acceleration < 0.0 {
             acceleration = 0.0;
         }
-        let climb = if ascending && h <= 0.0 && v < 0.0 { 0.0 } else { v };
+        let climb = if ascending && h <= 0.0 && v < 0.0 {
+            0.0
+        } else {
+            v
+        };
         Evaluation {
             derivative: VerticalState {
                 altitude_m: climb,
@@ -147,7 +153,9 @@ impl Dynamics<2> for Vertical<'_> {
         }
         if Some(t) == self.ejection_s {
             happenings.eject(None);
-            happenings.open(self.devices(), |_, device| device.deploy == Deploy::Ejection);
+            happenings.open(self.devices(), |_, device| {
+                device.deploy == Deploy::Ejection
+            });
         }
         false
     }
@@ -169,7 +177,12 @@ impl Dynamics<2> for Vertical<'_> {
     }
 
     fn pad_times(&self) -> Vec<f64> {
-        self.propulsion.motor.points.iter().map(|p| p.time_s).collect()
+        self.propulsion
+            .motor
+            .points
+            .iter()
+            .map(|p| p.time_s)
+            .collect()
     }
 
     fn pad_thrust_n(&self, t: f64) -> f64 {
