@@ -1,15 +1,15 @@
 //! The subcommands: each returns `Ok(true)` when all input was good, `Ok(false)` when some
 //! input was bad (already reported on stderr), `Err` when it could not run at all.
 
-use crate::library::{
-    FileMotors, LoadedMotor, PositionedError, read_file, resolve, user_library_dir,
-};
 use crate::output::{Outcome, write_atomically};
 use crate::summary::{Summary, Units, positioned};
 use crate::{CurveFlags, Target, TextOrJson, emit};
 use anyhow::{Context, Result, anyhow, bail};
 use serde_json::{Value, json};
 use std::path::{Path, PathBuf};
+use thrust_library::{
+    FileMotors, LoadedMotor, PositionedError, read_file, resolve, user_library_dir,
+};
 use thrust_parser::{
     CurveMetadata, Motor, SourceFormat, read_csv_curve, write_csv_curve, write_eng, write_rse,
 };
@@ -194,7 +194,7 @@ fn lint_rocket_file(path: &Path, origin: &str) -> Vec<Problem> {
             }];
         }
     };
-    match thrust_sim::read_rocket_file_in(&text, Some(path.parent().unwrap_or(Path::new(".")))) {
+    match thrust_design::read_rocket_file_in(&text, Some(path.parent().unwrap_or(Path::new(".")))) {
         Ok(spec) => spec
             .warnings
             .into_iter()
@@ -245,7 +245,7 @@ pub fn lint(
         let loaded = if is_csv(&origin) {
             read_csv_file(path, flags)
         } else {
-            read_file(path)
+            read_file(path).map_err(anyhow::Error::from)
         };
         match loaded {
             Ok(file) => {
@@ -272,7 +272,11 @@ pub fn lint(
                 }
             }
             Err(error) => {
-                let (span, message, hint) = match error.downcast_ref::<PositionedError>() {
+                let positioned = match error.downcast_ref::<thrust_library::LibraryError>() {
+                    Some(thrust_library::LibraryError::Parse(p)) => Some(p),
+                    _ => error.downcast_ref::<PositionedError>(),
+                };
+                let (span, message, hint) = match positioned {
                     Some(p) => (
                         p.error.span(),
                         p.error.kind().to_string(),

@@ -1,13 +1,13 @@
 //! `thrust compare` and `thrust motors`: motor comparison reports and library search.
 
 use crate::emit;
-use crate::library::{LoadedMotor, library_motors};
 use crate::output::write_atomically;
 use crate::summary::Summary;
 use anyhow::{Result, anyhow, bail};
 use serde_json::Value;
 use std::path::Path;
 use thrust_interp::{AnyThrust, ImpulseClass, ModelKind, ThrustModel};
+use thrust_library::{LoadedMotor, library_motors};
 use thrust_parser::manufacturer_matches;
 use thrust_report::{
     MotorRow, Series, SeriesStyle, Span, html_page, plot_curves, table_csv, table_markdown,

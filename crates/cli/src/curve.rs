@@ -1,6 +1,5 @@
 //! `thrust curve`: a thrust model sampled in time, with its mass, and how well it fits.
 
-use crate::library::LoadedMotor;
 use crate::output::write_atomically;
 use crate::{CsvOrJson, MassChoice, emit};
 use anyhow::{Result, anyhow, bail};
@@ -10,6 +9,7 @@ use thrust_interp::{
     AnyThrust, DEGREES, FitReport, MassModel, MassSource, ModelKind, ThrustModel,
     point_mass_difference_kg,
 };
+use thrust_library::LoadedMotor;
 use thrust_report::{Series, SeriesStyle, plot_curves};
 
 /// Most samples one run prints (a day-long burn at 1 ms is 86 million: ask for a longer step).

@@ -2,7 +2,6 @@
 
 use crate::compare::class_range;
 use crate::emit;
-use crate::library::{LoadedMotor, scan_library};
 use crate::output::{progress, write_atomically};
 use crate::sim::{Prepared, SimOptions, fly_single, prepare};
 use anyhow::{Result, bail};
@@ -10,6 +9,7 @@ use rayon::prelude::*;
 use serde_json::{Value, json};
 use std::path::Path;
 use thrust_interp::{AnyThrust, ModelKind, MotorStatistics};
+use thrust_library::{LoadedMotor, scan_library};
 use thrust_sim::{Deploy, G0_MPS2, Propulsion, SimError, Stop};
 
 /// How `thrust guide` prints its ranking.

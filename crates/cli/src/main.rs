@@ -8,7 +8,6 @@ mod commands;
 mod compare;
 mod curve;
 mod guide;
-mod library;
 mod mc;
 mod output;
 mod sim;
@@ -431,7 +430,7 @@ fn main() -> ExitCode {
         ),
         Command::Curve(args) => commands::curve(&args),
         Command::Sim(args) => {
-            let library = library::user_library_dir(args.library.as_deref()).ok();
+            let library = thrust_library::user_library_dir(args.library.as_deref()).ok();
             let options = sim::SimOptions {
                 motor: args.motor.as_deref(),
                 integrator: args.integrator.as_deref(),
@@ -474,7 +473,7 @@ fn main() -> ExitCode {
             },
         ),
         Command::Motors(args) => {
-            let library = library::user_library_dir(args.library.as_deref()).ok();
+            let library = thrust_library::user_library_dir(args.library.as_deref()).ok();
             compare::motors(
                 args.class.as_deref(),
                 args.diameter,
@@ -484,7 +483,7 @@ fn main() -> ExitCode {
             )
         }
         Command::Guide(args) => {
-            let library = library::user_library_dir(args.library.as_deref()).ok();
+            let library = thrust_library::user_library_dir(args.library.as_deref()).ok();
             let options = guide::GuideOptions {
                 library: library.as_deref(),
                 class: args.class.as_deref(),
@@ -495,7 +494,7 @@ fn main() -> ExitCode {
             guide::guide(&args.rocket, &options)
         }
         Command::Mc(args) => {
-            let library = library::user_library_dir(args.library.as_deref()).ok();
+            let library = thrust_library::user_library_dir(args.library.as_deref()).ok();
             let options = mc::McOptions {
                 samples: args.samples,
                 seed: args.seed,

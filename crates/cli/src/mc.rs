@@ -8,12 +8,12 @@ use anyhow::{Context, Result, anyhow, bail};
 use rayon::prelude::*;
 use serde_json::{Value, json};
 use std::path::Path;
+use thrust_design::{Dispersion, Perturbation, Spread, Statistics};
 use thrust_interp::{AnyThrust, ModelKind};
 use thrust_parser::Motor;
 use thrust_report::{Histogram, plot_dispersion};
 use thrust_sim::{
-    Dispersion, Drag, Environment, Flight, Launch, Perturbation, Propulsion, SimError, Spread,
-    Stage, StagePropulsion, Statistics, Vehicle,
+    Drag, Environment, Flight, Launch, Propulsion, SimError, Stage, StagePropulsion, Vehicle,
 };
 
 /// Samples flown between two checks of `--until-ci`.

@@ -1,20 +1,20 @@
 //! `thrust sim` and `thrust chute`.
 
-use crate::library::{LoadedMotor, resolve};
 use crate::output::write_atomically;
 use crate::summary::Units;
 use crate::{TextOrJson, emit};
 use anyhow::{Context, Result, anyhow, bail};
 use serde_json::{Value, json};
 use std::path::Path;
+use thrust_design::{MotorSource, MotorSpec, PropulsionSpec, RocketSpec, read_rocket_file_in};
 use thrust_interp::{AnyThrust, ModelKind};
+use thrust_library::{LoadedMotor, resolve};
 use thrust_parser::{Motor, SelectedDelay, manufacturer_matches};
 use thrust_report::{Panel, Series, SeriesStyle, plot_panels};
 use thrust_sim::{
     Atmosphere, Deploy, Environment, EventKind, Flight, G0_MPS2, GravityModel, Guidance, Launch,
-    Method, MotorSource, MotorSpec, Propulsion, PropulsionSpec, RecoveryDevice, RocketSpec,
-    Settings, SimError, Stage, StagePropulsion, Stop, Vehicle, descent_speed_mps, fly, fly_planar,
-    parachute_diameter_m, read_rocket_file_in,
+    Method, Propulsion, RecoveryDevice, Settings, SimError, Stage, StagePropulsion, Stop, Vehicle,
+    descent_speed_mps, fly, fly_planar, parachute_diameter_m,
 };
 
 /// Overrides from the command line.

@@ -1,8 +1,8 @@
 //! A motor's summary: the JSON object of `thrust info` and its text form.
 
-use crate::library::LoadedMotor;
 use serde_json::{Value, json};
 use thrust_interp::{MotorStatistics, designation_warning};
+use thrust_library::LoadedMotor;
 use thrust_parser::{Motor, SelectedDelay, Warning};
 
 /// Units for human-readable output.

@@ -7,16 +7,13 @@ use std::hint::black_box;
 use thrust_interp::{AnyThrust, ModelKind};
 use thrust_parser::{SourceFormat, read_motors};
 use thrust_sim::{
-    Atmosphere, Body, Drag, Environment, GravityModel, Guidance, Launch, LiquidEngine, Method,
-    Propulsion, Stage, StagePropulsion, Stop, Vehicle, fly, fly_planar, read_rocket_file,
+    Atmosphere, Body, Deploy, Drag, Environment, GravityModel, Guidance, Launch, LiquidEngine,
+    Method, Propulsion, RecoveryDevice, Stage, StagePropulsion, Stop, Vehicle, fly, fly_planar,
 };
 
 fn flights(c: &mut Criterion) {
     let root = concat!(env!("CARGO_MANIFEST_DIR"), "/../..");
-    let text = std::fs::read_to_string(format!("{root}/examples/alpha_a8.toml"))
-        .expect("examples/alpha_a8.toml");
     let bytes = std::fs::read(format!("{root}/motors/Estes_A8.eng")).expect("motors/Estes_A8.eng");
-    let spec = read_rocket_file(&text).expect("the Alpha's rocket file reads");
     let motor = read_motors(&bytes, SourceFormat::Eng)
         .expect("the A8 reads")
         .remove(0)
@@ -27,7 +24,33 @@ fn flights(c: &mut Criterion) {
         model,
         delay_s: Some(3.0),
     };
-    let (vehicle, environment, launch) = (spec.vehicle(), spec.environment(), spec.launch());
+    // examples/alpha_a8.toml: 34 g, 24.8 mm, C_D 0.75, a 0.9 m rod, a 12 in parachute (C_D 0.8).
+    let vehicle = Vehicle {
+        dry_mass_kg: 0.034,
+        reference_area_m2: std::f64::consts::PI * 0.0248f64.powi(2) / 4.0,
+        drag: Drag::Constant(0.75),
+        power_on_drag: None,
+        recovery: vec![RecoveryDevice {
+            name: "parachute".into(),
+            drag_area_m2: 0.8 * std::f64::consts::PI * 0.305f64.powi(2) / 4.0,
+            deploy: Deploy::Ejection,
+        }],
+    };
+    let environment = Environment {
+        body: Body::EARTH,
+        gravity: GravityModel::Constant,
+        atmosphere: Atmosphere::Us1976 {
+            temperature_offset_k: 0.0,
+        },
+        site_altitude_m: 0.0,
+        wind_mps: 0.0,
+        wind_from_deg: 0.0,
+    };
+    let launch = Launch {
+        rail_length_m: 0.9,
+        elevation_deg: 90.0,
+        heading_deg: 0.0,
+    };
     let mut group = c.benchmark_group("flight_a8_3");
     for (label, method, dt_s, rtol) in [
         ("dp45_rtol1e-6", Method::Dp45, 1e-3, 1e-6),
@@ -41,7 +64,7 @@ fn flights(c: &mut Criterion) {
                 rtol,
                 atol: rtol,
                 stop,
-                ..spec.settings()
+                ..thrust_sim::Settings::default()
             };
             let name = format!(
                 "{label}/{}",
@@ -87,7 +110,7 @@ fn flights(c: &mut Criterion) {
     let settings = thrust_sim::Settings {
         rtol: 1e-8,
         atol: 1e-8,
-        ..spec.settings()
+        ..thrust_sim::Settings::default()
     };
     group.bench_function("alpha_a8_tilted/landing", |b| {
         b.iter(|| {

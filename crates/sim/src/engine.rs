@@ -311,18 +311,31 @@ pub struct Track {
     pub mode: Mode,
 }
 
+/// What every flight is flown in and with.
+#[derive(Debug, Clone, Copy)]
+pub struct Conditions<'a> {
+    /// The air, gravity and wind.
+    pub environment: &'a Environment,
+    /// The rail.
+    pub launch: &'a Launch,
+    /// The integrator and when to stop.
+    pub settings: &'a Settings,
+}
+
 /// Flies `model` from (t0, y0) under `mode` to landing (or apogee, per `settings.stop`). At
 /// the time guard: an error when `strict`, else the track so far.
 pub fn run<const N: usize, D: Dynamics<N>>(
     model: &mut D,
     mut mode: Mode,
-    t0: f64,
-    y0: D::State,
-    environment: &Environment,
-    launch: &Launch,
-    settings: &Settings,
+    (t0, y0): (f64, D::State),
+    conditions: &Conditions<'_>,
     strict: bool,
 ) -> Result<Track, SimError> {
+    let Conditions {
+        environment,
+        launch,
+        settings,
+    } = *conditions;
     let mut breakpoints =
         Breakpoints::new(model.breakpoints().into_iter(), t0, settings.max_time_s);
     let mut stepper = Stepper::<N, Crossing>::new(
@@ -543,7 +556,12 @@ pub fn fly_from_pad<const N: usize, D: Dynamics<N>>(
         },
         event_at(EventKind::Liftoff, None, t0, &model.kinematics(&y0)),
     ];
-    let track = run(model, mode, t0, y0, environment, launch, settings, true)?;
+    let conditions = Conditions {
+        environment,
+        launch,
+        settings,
+    };
+    let track = run(model, mode, (t0, y0), &conditions, true)?;
     Ok((track, t0, opening))
 }
 

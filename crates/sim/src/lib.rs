@@ -8,7 +8,6 @@
 #![deny(missing_docs)]
 #![deny(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
-mod dispersion;
 mod drag_table;
 pub mod engine;
 mod environment;
@@ -16,14 +15,12 @@ mod flight;
 mod flight_log;
 mod integrator;
 mod planar;
-mod rocket;
 mod sounding;
 mod stage;
 mod table;
 mod vehicle;
 mod vertical;
 
-pub use dispersion::{Dispersion, Perturbation, SampleRng, Spread, Statistics};
 pub use drag_table::{DragTable, read_drag_table};
 pub use environment::{Air, Atmosphere, Body, G0_MPS2, GravityModel, gravity_mps2};
 pub use flight::{
@@ -33,10 +30,6 @@ pub use flight::{
 pub use flight_log::{Comparison, FlightLog, LogOptions, compare_flight, read_flight_log};
 pub use integrator::{Method, StepStats};
 pub use planar::{PlanarState, fly_planar, fly_planar_from};
-pub use rocket::{
-    MotorSource, MotorSpec, PropulsionSpec, RocketFileError, RocketSpec, StageSpec,
-    load_rocket_file, read_rocket_file, read_rocket_file_in,
-};
 pub use sounding::{Level, Sounding, read_sounding};
 pub use stage::{Guidance, LiquidEngine, STANDARD_PRESSURE_PA, Stage, StagePropulsion};
 pub use table::Table;

@@ -477,19 +477,14 @@ pub fn fly_planar(
         high: stages.len(),
     };
     let mut model = plan.model(stages, everything, guidance, environment, launch);
-    let (track, t0, opening) = engine::fly_from_pad(&mut model, environment, launch, settings)?;
-    finish(
-        &plan,
-        stages,
-        guidance,
+    let flown = engine::fly_from_pad(&mut model, environment, launch, settings)?;
+    let conditions = engine::Conditions {
         environment,
         launch,
         settings,
-        model.dropped,
-        track,
-        t0,
-        opening,
-    )
+    };
+    let dropped = std::mem::take(&mut model.dropped);
+    finish(&plan, stages, guidance, &conditions, dropped, flown)
 }
 
 /// Flies a stack of stages in the plane from `start` at `start_s`, off the rail (a stage
@@ -532,44 +527,34 @@ pub fn fly_planar_from(
         on_rail: false,
         apogee: falling.then_some((start_s, start.altitude_m)),
     };
-    let track = engine::run(
-        &mut model,
-        mode,
-        start_s,
-        start,
+    let conditions = engine::Conditions {
         environment,
         launch,
         settings,
-        false,
-    )?;
+    };
+    let track = engine::run(&mut model, mode, (start_s, start), &conditions, false)?;
+    let dropped = std::mem::take(&mut model.dropped);
     finish(
         &plan,
         stages,
         guidance,
-        environment,
-        launch,
-        settings,
-        model.dropped,
-        track,
-        start_s,
-        Vec::new(),
+        &conditions,
+        dropped,
+        (track, start_s, Vec::new()),
     )
 }
 
-/// The flight's summary from the stack's track, with the spent stages flown on.
-#[allow(clippy::too_many_arguments)]
+/// The flight's summary from the stack's track (flown from `t0` after the `opening`
+/// events), with the spent stages flown on.
 fn finish(
     plan: &Plan,
     stages: &[Stage],
     guidance: Guidance,
-    environment: &Environment,
-    launch: &Launch,
-    settings: &Settings,
+    conditions: &engine::Conditions<'_>,
     dropped: Vec<Dropped>,
-    track: Track,
-    t0: f64,
-    opening: Vec<Event>,
+    (track, t0, opening): (Track, f64, Vec<Event>),
 ) -> Result<Flight, SimError> {
+    let (environment, launch) = (conditions.environment, conditions.launch);
     let mut flight = engine::assemble(track, t0, opening, plan.final_burnout_s, environment);
     for drop in dropped {
         let alone = Stack {
@@ -580,11 +565,8 @@ fn finish(
         let flown = engine::run(
             &mut model,
             drop.mode,
-            drop.time_s,
-            drop.state,
-            environment,
-            launch,
-            settings,
+            (drop.time_s, drop.state),
+            conditions,
             false,
         )?;
         flight.stats.accepted += flown.stats.accepted;

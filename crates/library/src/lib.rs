@@ -1,6 +1,16 @@
-//! Where motors come from: a file path, or a name in the bundled and user libraries.
+//! The motor library: where motors come from — a file path, or a name in the bundled files
+//! (embedded in the crate from the workspace's `motors/`) and the user library folders.
+//!
+//! ```
+//! let c6 = thrust_library::resolve("Estes C6-5", None)?;
+//! assert_eq!(c6.motors[0].parsed.value.designation, "C6");
+//! assert_eq!(c6.motors[0].delay, Some(thrust_parser::SelectedDelay::Seconds(5.0)));
+//! assert!(thrust_library::resolve("Z9000", None).is_err());
+//! # Ok::<(), thrust_library::LibraryError>(())
+//! ```
+#![deny(missing_docs)]
+#![deny(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
-use anyhow::{Context, Result, anyhow, bail};
 use std::path::{Path, PathBuf};
 use thrust_parser::{
     Error, Motor, Parsed, SelectedDelay, SourceFormat, find_motor, read_motor_entries,
@@ -8,6 +18,31 @@ use thrust_parser::{
 
 mod bundled {
     include!(concat!(env!("OUT_DIR"), "/bundled.rs"));
+}
+
+/// Why a motor argument or a library could not be read.
+#[derive(Debug, thiserror::Error)]
+pub enum LibraryError {
+    /// A file that cannot be read.
+    #[error("{path}: cannot read: {source}")]
+    Read {
+        /// The file.
+        path: String,
+        /// The reason.
+        source: std::io::Error,
+    },
+    /// A path that does not exist.
+    #[error("{0}: no such file")]
+    NoSuchFile(String),
+    /// A file whose contents do not read as motors.
+    #[error(transparent)]
+    Parse(#[from] PositionedError),
+    /// A name the library does not know, or knows several motors by.
+    #[error("{0}")]
+    Lookup(String),
+    /// No user library folder could be found.
+    #[error("no data directory on this platform; give --library DIR or set THRUST_LIBRARY")]
+    NoDataDirectory,
 }
 
 /// A motor with where it came from.
@@ -23,14 +58,18 @@ pub struct LoadedMotor {
 
 /// A file's motors, and the entries that failed (with the error's position).
 pub struct FileMotors {
+    /// The motors that read.
     pub motors: Vec<LoadedMotor>,
+    /// The entries that did not.
     pub errors: Vec<PositionedError>,
 }
 
 /// A parser error with the file it came from; displays as `file:line:col: message (hint)`.
 #[derive(Debug, Clone)]
 pub struct PositionedError {
+    /// The file (or `bundled:NAME`).
     pub origin: String,
+    /// The parser's error, with its position.
     pub error: Error,
 }
 
@@ -44,7 +83,7 @@ impl std::error::Error for PositionedError {}
 
 /// The user library folder: `--library`, else `$THRUST_LIBRARY`, else the platform data
 /// directory (`~/.local/share/thrust/motors` on Linux).
-pub fn user_library_dir(flag: Option<&Path>) -> Result<PathBuf> {
+pub fn user_library_dir(flag: Option<&Path>) -> Result<PathBuf, LibraryError> {
     if let Some(dir) = flag {
         return Ok(dir.to_path_buf());
     }
@@ -53,9 +92,7 @@ pub fn user_library_dir(flag: Option<&Path>) -> Result<PathBuf> {
     }
     dirs::data_dir()
         .map(|d| d.join("thrust").join("motors"))
-        .ok_or_else(|| {
-            anyhow!("no data directory on this platform; give --library DIR or set THRUST_LIBRARY")
-        })
+        .ok_or(LibraryError::NoDataDirectory)
 }
 
 fn format_of(path: &str) -> Option<SourceFormat> {
@@ -100,13 +137,17 @@ fn sniff(bytes: &[u8]) -> SourceFormat {
 }
 
 /// Reads a motor file from disk.
-pub fn read_file(path: &Path) -> Result<FileMotors> {
-    let bytes = std::fs::read(path).with_context(|| format!("{}: cannot read", path.display()))?;
+pub fn read_file(path: &Path) -> Result<FileMotors, LibraryError> {
+    let bytes = std::fs::read(path).map_err(|source| LibraryError::Read {
+        path: path.display().to_string(),
+        source,
+    })?;
     Ok(read_file_bytes(&path.display().to_string(), &bytes)?)
 }
 
 /// The motors of a library, and the files that did not read.
 pub struct LibraryScan {
+    /// Every motor that read.
     pub motors: Vec<LoadedMotor>,
     /// Files skipped because they do not parse (with the first error).
     pub skipped: Vec<String>,
@@ -142,7 +183,7 @@ pub fn scan_library(user_dir: Option<&Path>) -> LibraryScan {
     });
     let user = paths
         .par_iter()
-        .map(|path| read_file(path).map_err(|e| format!("{e:#}")));
+        .map(|path| read_file(path).map_err(|e| e.to_string()));
     let files: Vec<Result<FileMotors, String>> = bundled.chain(user).collect();
     let mut scan = LibraryScan {
         motors: Vec::new(),
@@ -185,17 +226,17 @@ fn looks_like_path(argument: &str) -> bool {
 
 /// Resolves a motor argument: a path gives every motor of that file; a name gives the one
 /// library motor it means (ambiguous names are an error listing the candidates).
-pub fn resolve(argument: &str, user_dir: Option<&Path>) -> Result<FileMotors> {
+pub fn resolve(argument: &str, user_dir: Option<&Path>) -> Result<FileMotors, LibraryError> {
     let path = Path::new(argument);
     if path.is_file() {
         return read_file(path);
     }
     if looks_like_path(argument) {
-        bail!("{argument}: no such file");
+        return Err(LibraryError::NoSuchFile(argument.to_string()));
     }
     let library = library_motors(user_dir);
     let plain: Vec<Motor> = library.iter().map(|m| m.parsed.value.clone()).collect();
-    let found = find_motor(&plain, argument).map_err(|e| anyhow!("{e}"))?;
+    let found = find_motor(&plain, argument).map_err(|e| LibraryError::Lookup(e.to_string()))?;
     let mut motor = library[found.index].clone();
     motor.delay = found.delay;
     Ok(FileMotors {

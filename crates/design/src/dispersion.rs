@@ -23,7 +23,7 @@ impl Spread {
     /// The distribution's standard deviation (a uniform's is half-width/√3).
     ///
     /// ```
-    /// use thrust_sim::Spread;
+    /// use thrust_design::Spread;
     /// assert_eq!(Spread::Normal { sd: 2.0 }.sd(), 2.0);
     /// assert!((Spread::Uniform { half_width: 3.0f64.sqrt() }.sd() - 1.0).abs() < 1e-15);
     /// ```
@@ -97,7 +97,7 @@ impl Dispersion {
     /// pair, whichever thread draws it.
     ///
     /// ```
-    /// use thrust_sim::{Dispersion, Spread};
+    /// use thrust_design::{Dispersion, Spread};
     /// let d = Dispersion { dry_mass_kg: Some(Spread::Normal { sd: 0.002 }), ..Dispersion::default() };
     /// assert_eq!(d.draw(7, 41), d.draw(7, 41));
     /// assert_ne!(d.draw(7, 41), d.draw(7, 42));
@@ -196,7 +196,7 @@ impl Statistics {
     /// between order statistics.
     ///
     /// ```
-    /// let s = thrust_sim::Statistics::of(&[1.0, 2.0, 3.0, 4.0, 5.0]);
+    /// let s = thrust_design::Statistics::of(&[1.0, 2.0, 3.0, 4.0, 5.0]);
     /// assert_eq!((s.mean, s.p50, s.min, s.max), (3.0, 3.0, 1.0, 5.0));
     /// assert!((s.std - 2.5f64.sqrt()).abs() < 1e-15);
     /// assert!((s.p05 - 1.2).abs() < 1e-12);

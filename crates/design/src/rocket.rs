@@ -1,12 +1,11 @@
 //! The rocket file (TOML): every key of the documented table, unknown keys refused with
 //! their line, every value checked with its position.
 
-use crate::environment::{Atmosphere, Body, GravityModel};
-use crate::flight::Stop;
-use crate::integrator::Method;
-use crate::stage::{Guidance, LiquidEngine};
-use crate::vehicle::{Deploy, Drag, RecoveryDevice};
 use serde::Deserialize;
+use thrust_sim::{
+    Atmosphere, Body, Deploy, Drag, Environment, G0_MPS2, GravityModel, Guidance, Launch,
+    LiquidEngine, Method, RecoveryDevice, Settings, Stop, Vehicle,
+};
 use toml::Spanned;
 
 /// A problem in a rocket file, with its position.
@@ -231,7 +230,7 @@ pub struct StageSpec {
     pub name: String,
     /// Dry mass, reference area (π d²/4 from `diameter_m`, or `reference_area_m2`), drag
     /// (`cd_mach_power_on_file` as the power-on drag) and recovery.
-    pub airframe: crate::vehicle::Vehicle,
+    pub airframe: Vehicle,
     /// Motors, engine or nothing.
     pub propulsion: PropulsionSpec,
     /// Ignition after the stage below separates, s.
@@ -354,7 +353,7 @@ impl Checker<'_> {
         power_on: bool,
     ) -> Result<Drag, RocketFileError> {
         let text = self.data_file(value, key)?;
-        match crate::drag_table::read_drag_table(&text, power_on) {
+        match thrust_sim::read_drag_table(&text, power_on) {
             Ok(table) => {
                 for warning in table.warnings {
                     self.warn(format!("{key} \"{}\": {warning}", value.get_ref()));
@@ -581,7 +580,7 @@ fn check_stage(
     }
     Ok(StageSpec {
         name,
-        airframe: crate::vehicle::Vehicle {
+        airframe: Vehicle {
             dry_mass_kg,
             reference_area_m2,
             drag,
@@ -810,9 +809,7 @@ fn check_engine(
         };
     let mass_flow_kgps = match (&engine.mass_flow_kgps, &engine.thrust_n) {
         (Some(flow), None) => c.positive(flow, "mass_flow_kgps", "kg/s")?,
-        (None, Some(thrust)) => {
-            c.positive(thrust, "thrust_n", "N")? / (crate::environment::G0_MPS2 * isp_sea_level_s)
-        }
+        (None, Some(thrust)) => c.positive(thrust, "thrust_n", "N")? / (G0_MPS2 * isp_sea_level_s),
         _ => {
             return c.error(
                 table.span(),
@@ -915,13 +912,13 @@ fn check_guidance(
 ///
 /// ```
 /// let text = "[rocket]\ndry_mass_kg = 0.034\ndiameter_m = 0.0248\ncd = 0.75\n\n[motor]\nname = \"C6-5\"\n";
-/// let spec = thrust_sim::read_rocket_file(text)?;
+/// let spec = thrust_design::read_rocket_file(text)?;
 /// assert_eq!((spec.stages[0].airframe.dry_mass_kg, spec.rail_length_m), (0.034, 1.0));
 /// assert_eq!(spec.single_motor().map(|m| m.thrust_model.as_str()), Some("linear"));
 /// assert_eq!(spec.flight_model, "1dof");
-/// let error = thrust_sim::read_rocket_file(&text.replace("0.034", "-1")).unwrap_err();
+/// let error = thrust_design::read_rocket_file(&text.replace("0.034", "-1")).unwrap_err();
 /// assert_eq!((error.line, error.column), (2, 15));
-/// # Ok::<(), thrust_sim::RocketFileError>(())
+/// # Ok::<(), thrust_design::RocketFileError>(())
 /// ```
 pub fn read_rocket_file(text: &str) -> Result<RocketSpec, RocketFileError> {
     read_rocket_file_in(text, None)
@@ -1134,7 +1131,7 @@ pub fn read_rocket_file_in(
     let sounding = match &environment.sounding {
         Some(file) => {
             let text = c.data_file(file, "sounding")?;
-            let sounding = match crate::sounding::read_sounding(&text) {
+            let sounding = match thrust_sim::read_sounding(&text) {
                 Ok(sounding) => sounding,
                 Err(message) => {
                     return c.error(
@@ -1302,17 +1299,15 @@ impl RocketSpec {
     }
 
     /// The first stage's airframe and recovery.
-    pub fn vehicle(&self) -> crate::vehicle::Vehicle {
+    pub fn vehicle(&self) -> Vehicle {
         self.stages
             .first()
-            .map_or_else(crate::vehicle::Vehicle::default, |stage| {
-                stage.airframe.clone()
-            })
+            .map_or_else(Vehicle::default, |stage| stage.airframe.clone())
     }
 
     /// Body, atmosphere, gravity, site and wind of this file.
-    pub fn environment(&self) -> crate::flight::Environment {
-        crate::flight::Environment {
+    pub fn environment(&self) -> Environment {
+        Environment {
             body: self.body,
             gravity: self.gravity,
             atmosphere: self.atmosphere.clone(),
@@ -1323,8 +1318,8 @@ impl RocketSpec {
     }
 
     /// The launch rail of this file.
-    pub fn launch(&self) -> crate::flight::Launch {
-        crate::flight::Launch {
+    pub fn launch(&self) -> Launch {
+        Launch {
             rail_length_m: self.rail_effective_length_m.unwrap_or(self.rail_length_m),
             elevation_deg: self.elevation_deg,
             heading_deg: self.heading_deg,
@@ -1332,8 +1327,8 @@ impl RocketSpec {
     }
 
     /// The integration settings of this file (no recording).
-    pub fn settings(&self) -> crate::flight::Settings {
-        crate::flight::Settings {
+    pub fn settings(&self) -> Settings {
+        Settings {
             method: self.method,
             dt_s: self.dt_s,
             rtol: self.rtol,

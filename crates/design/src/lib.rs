@@ -1,0 +1,14 @@
+//! What to fly: a rocket file (TOML) read, every key and value checked with its position,
+//! into a [`RocketSpec`] — the stages, launch, environment and settings a flight needs but
+//! the motors themselves — and the Monte Carlo spreads of its `[dispersion]` table.
+#![deny(missing_docs)]
+#![deny(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
+
+mod dispersion;
+mod rocket;
+
+pub use dispersion::{Dispersion, Perturbation, SampleRng, Spread, Statistics};
+pub use rocket::{
+    MotorSource, MotorSpec, PropulsionSpec, RocketFileError, RocketSpec, StageSpec,
+    load_rocket_file, read_rocket_file, read_rocket_file_in,
+};
