@@ -3,12 +3,13 @@
 use crate::compare::class_range;
 use crate::emit;
 use crate::output::{progress, write_atomically};
-use crate::sim::{Prepared, SimOptions, fly_single, prepare};
 use anyhow::{Result, bail};
 use rayon::prelude::*;
 use serde_json::{Value, json};
 use std::path::Path;
+use thrust_design::{MIN_RAIL_EXIT_SPEED_MPS, Overrides, Scenario, fly_single, prepare};
 use thrust_interp::{AnyThrust, ModelKind, MotorStatistics};
+use thrust_library::Library;
 use thrust_library::{LoadedMotor, scan_library};
 use thrust_sim::{Deploy, G0_MPS2, Propulsion, SimError, Stop};
 
@@ -22,7 +23,6 @@ pub enum GuideFormat {
 }
 
 /// Below this rail exit speed the rocket may weathercock or tip, m/s.
-const MIN_RAIL_EXIT_MPS: f64 = 15.0;
 /// Below this average thrust-to-weight ratio the rocket is sluggish off the pad.
 const MIN_THRUST_TO_WEIGHT: f64 = 5.0;
 /// A delay further than this from the optimum opens the parachute too far from apogee, s.
@@ -70,7 +70,7 @@ impl Row {
 /// The motor flown in the rocket, with its own delays: once without ejection for the
 /// optimum delay, then (when a device opens at ejection) with the listed delay nearest it,
 /// exactly as `thrust sim --motor NAME-DELAY` flies it.
-fn assess(prepared: &Prepared, loaded: &LoadedMotor, kind: ModelKind) -> Row {
+fn assess(prepared: &Scenario, loaded: &LoadedMotor, kind: ModelKind) -> Row {
     let motor = &loaded.parsed.value;
     let stats = MotorStatistics::of(motor);
     let vehicle = prepared.spec.vehicle();
@@ -156,8 +156,8 @@ fn assess(prepared: &Prepared, loaded: &LoadedMotor, kind: ModelKind) -> Row {
     row.delay_error_s = best.map(|d| d - optimal);
     let mut unsuitable = false;
     match flight.rail_exit_speed_mps {
-        Some(speed) if speed < MIN_RAIL_EXIT_MPS => row.reasons.push(format!(
-            "rail exit {speed:.1} m/s below {MIN_RAIL_EXIT_MPS} m/s"
+        Some(speed) if speed < MIN_RAIL_EXIT_SPEED_MPS => row.reasons.push(format!(
+            "rail exit {speed:.1} m/s below {MIN_RAIL_EXIT_SPEED_MPS} m/s"
         )),
         None => row.reasons.push("does not clear the rail".into()),
         _ => {}
@@ -344,15 +344,21 @@ pub fn guide(rocket_file: &Path, options: &GuideOptions<'_>) -> Result<bool> {
     let classes = options.class.map(class_range).transpose()?;
     // The file's own motor only gives the mount: found among the bundled motors first (a
     // big library such as a whole corpus makes short names ambiguous), else in the library.
-    let sim_options = |library| SimOptions {
+    let (bundled, library) = (
+        Library { user_dir: None },
+        Library {
+            user_dir: options.library,
+        },
+    );
+    let sim_options = |resolver| Overrides {
         motor: None,
         integrator: None,
         dt_s: None,
         rtol: None,
-        library,
+        resolver,
     };
-    let prepared = prepare(rocket_file, &sim_options(None))
-        .or_else(|_| prepare(rocket_file, &sim_options(options.library)))?;
+    let prepared = prepare(rocket_file, &sim_options(&bundled))
+        .or_else(|_| prepare(rocket_file, &sim_options(&library)))?;
     let (Some(spec_motor), Some(configured)) =
         (prepared.spec.single_motor(), prepared.first_motor())
     else {

@@ -431,12 +431,15 @@ fn main() -> ExitCode {
         Command::Curve(args) => commands::curve(&args),
         Command::Sim(args) => {
             let library = thrust_library::user_library_dir(args.library.as_deref()).ok();
-            let options = sim::SimOptions {
+            let resolver = thrust_library::Library {
+                user_dir: library.as_deref(),
+            };
+            let options = thrust_design::Overrides {
                 motor: args.motor.as_deref(),
                 integrator: args.integrator.as_deref(),
                 dt_s: args.dt,
                 rtol: args.rtol,
-                library: library.as_deref(),
+                resolver: &resolver,
             };
             let outputs = sim::SimOutputs {
                 format: args.format,

@@ -2,13 +2,13 @@
 //! `[dispersion]` table.
 
 use crate::output::{progress, write_atomically};
-use crate::sim::{Prepared, SimOptions, fly_single, prepare};
 use crate::{TextOrJson, emit};
 use anyhow::{Context, Result, anyhow, bail};
 use rayon::prelude::*;
 use serde_json::{Value, json};
 use std::path::Path;
 use thrust_design::{Dispersion, Perturbation, Spread, Statistics};
+use thrust_design::{Overrides, Scenario, fly_single, prepare};
 use thrust_interp::{AnyThrust, ModelKind};
 use thrust_parser::Motor;
 use thrust_report::{Histogram, plot_dispersion};
@@ -46,7 +46,7 @@ impl Outcome {
 
 /// The nominal rocket, everything a sample varies.
 struct Nominal<'a> {
-    prepared: &'a Prepared,
+    prepared: &'a Scenario,
     vehicle: Vehicle,
     propulsion: &'a Propulsion,
     kind: ModelKind,
@@ -229,12 +229,15 @@ pub fn mc(rocket_file: &Path, options: &McOptions<'_>) -> Result<bool> {
     {
         bail!("--until-ci must be above 0 m");
     }
-    let sim_options = SimOptions {
+    let library = thrust_library::Library {
+        user_dir: options.library,
+    };
+    let sim_options = Overrides {
         motor: None,
         integrator: None,
         dt_s: None,
         rtol: None,
-        library: options.library,
+        resolver: &library,
     };
     let prepared = prepare(rocket_file, &sim_options)?;
     let propulsion = match prepared.stages.as_slice() {

@@ -6,379 +6,16 @@ use crate::{TextOrJson, emit};
 use anyhow::{Context, Result, anyhow, bail};
 use serde_json::{Value, json};
 use std::path::Path;
-use thrust_design::{MotorSource, MotorSpec, PropulsionSpec, RocketSpec, read_rocket_file_in};
-use thrust_interp::{AnyThrust, ModelKind};
-use thrust_library::{LoadedMotor, resolve};
-use thrust_parser::{Motor, SelectedDelay, manufacturer_matches};
+use thrust_design::{Overrides, PropulsionSpec, Scenario, flight_warnings, prepare};
+use thrust_parser::Motor;
 use thrust_report::{Panel, Series, SeriesStyle, plot_panels};
 use thrust_sim::{
-    Atmosphere, Deploy, Environment, EventKind, Flight, G0_MPS2, GravityModel, Guidance, Launch,
-    Method, Propulsion, RecoveryDevice, Settings, SimError, Stage, StagePropulsion, Stop, Vehicle,
-    descent_speed_mps, fly, fly_planar, parachute_diameter_m,
+    Atmosphere, EventKind, Flight, G0_MPS2, GravityModel, Guidance, Stop, descent_speed_mps,
+    parachute_diameter_m,
 };
-
-/// Overrides from the command line.
-pub struct SimOptions<'a> {
-    pub motor: Option<&'a str>,
-    pub integrator: Option<&'a str>,
-    pub dt_s: Option<f64>,
-    pub rtol: Option<f64>,
-    pub library: Option<&'a Path>,
-}
-
-/// A stage's motor as found: the file it came from and where its delay came from.
-pub struct StageMotor {
-    pub loaded: LoadedMotor,
-    pub delay_s: Option<f64>,
-    pub delay_reason: &'static str,
-}
-
-/// A rocket file read, its motors found, ready to fly.
-pub struct Prepared {
-    pub spec: RocketSpec,
-    /// The motor of each stage that has motors, by stage.
-    pub motors: Vec<Option<StageMotor>>,
-    pub stages: Vec<Stage>,
-    pub environment: Environment,
-    pub launch: Launch,
-    pub settings: Settings,
-}
-
-impl Prepared {
-    /// The first motor (a model rocket's only one).
-    pub fn first_motor(&self) -> Option<&StageMotor> {
-        self.motors.iter().flatten().next()
-    }
-
-    /// Flies it with the model the file asks for.
-    pub fn fly(&self) -> Result<Flight, SimError> {
-        match self.stages.as_slice() {
-            [
-                Stage {
-                    propulsion:
-                        StagePropulsion::Motors {
-                            propulsion,
-                            count: 1,
-                        },
-                    ..
-                },
-            ] => fly_single(
-                &self.spec.vehicle(),
-                propulsion,
-                &self.environment,
-                &self.launch,
-                &self.settings,
-                self.planar(),
-                self.spec.guidance,
-            ),
-            _ => fly_planar(
-                &self.stages,
-                self.spec.guidance,
-                &self.environment,
-                &self.launch,
-                &self.settings,
-            ),
-        }
-    }
-
-    /// True when the file asks for the 3-DOF model.
-    pub fn planar(&self) -> bool {
-        self.spec.flight_model == "3dof"
-    }
-}
-
-/// Flies a one-motor rocket: the 1-DOF model, or (`planar`, or a tilted rail) the 3-DOF one.
-pub fn fly_single(
-    vehicle: &Vehicle,
-    propulsion: &Propulsion,
-    environment: &Environment,
-    launch: &Launch,
-    settings: &Settings,
-    planar: bool,
-    guidance: Guidance,
-) -> Result<Flight, SimError> {
-    if !planar && launch.elevation_deg == 90.0 {
-        return fly(vehicle, propulsion, environment, launch, settings);
-    }
-    let stage = Stage {
-        name: "rocket".into(),
-        airframe: vehicle.clone(),
-        propulsion: StagePropulsion::Motors {
-            propulsion: propulsion.clone(),
-            count: 1,
-        },
-        ignition_delay_s: 0.0,
-        separation_delay_s: 0.0,
-    };
-    fly_planar(&[stage], guidance, environment, launch, settings)
-}
-
-fn pick_motor(
-    spec: &MotorSpec,
-    rocket_dir: &Path,
-    options: &SimOptions<'_>,
-) -> Result<LoadedMotor> {
-    let argument = match (options.motor, &spec.source) {
-        (Some(motor), _) => motor.to_string(),
-        (None, MotorSource::File(file)) => rocket_dir.join(file).display().to_string(),
-        (None, MotorSource::Name(name)) => match &spec.manufacturer {
-            Some(maker) if !name.contains(' ') => format!("{maker} {name}"),
-            _ => name.clone(),
-        },
-    };
-    let file = resolve(&argument, options.library).with_context(|| "[motor]".to_string())?;
-    if let Some(error) = file.errors.first() {
-        bail!("{error}");
-    }
-    let mut motors = file.motors;
-    if let Some(designation) = &spec.designation {
-        motors.retain(|m| {
-            let motor = &m.parsed.value;
-            motor.designation.eq_ignore_ascii_case(designation)
-                || motor.common_name.eq_ignore_ascii_case(designation)
-        });
-    }
-    if let Some(maker) = &spec.manufacturer {
-        motors.retain(|m| manufacturer_matches(maker, &m.parsed.value.manufacturer));
-    }
-    match motors.len() {
-        1 => Ok(motors.remove(0)),
-        0 => bail!("{argument}: no motor matches [motor] designation / manufacturer"),
-        n => {
-            let names: Vec<String> = motors
-                .iter()
-                .map(|m| {
-                    format!(
-                        "{} {}",
-                        m.parsed.value.manufacturer, m.parsed.value.designation
-                    )
-                })
-                .collect();
-            bail!(
-                "{argument} holds {n} motors ({}); pick one with [motor] designation",
-                names.join(", ")
-            )
-        }
-    }
-}
-
-/// The ejection delay by the rocket-file rules: `delay_s`; else the delay in the name; else
-/// the motor's only delay; else (only when a device opens at ejection) an error.
-fn resolve_delay(
-    spec: &MotorSpec,
-    recovery: &[RecoveryDevice],
-    loaded: &LoadedMotor,
-) -> Result<(Option<f64>, &'static str)> {
-    let motor = &loaded.parsed.value;
-    let at_ejection = recovery.iter().any(|d| d.deploy == Deploy::Ejection);
-    let listed = || motor.delays.listed("P");
-    if let Some(delay) = spec.delay_s {
-        return Ok((Some(delay), "[motor] delay_s"));
-    }
-    match loaded.delay {
-        Some(SelectedDelay::Seconds(s)) => return Ok((Some(s), "the motor name")),
-        Some(SelectedDelay::Plugged) if at_ejection => {
-            bail!(
-                "{} is plugged (no ejection charge) but a recovery device deploys at ejection; use deploy = \"apogee\"",
-                motor.designation
-            )
-        }
-        Some(SelectedDelay::Plugged) => return Ok((None, "plugged")),
-        None => {}
-    }
-    if !at_ejection {
-        return Ok((None, "no device deploys at ejection"));
-    }
-    match (motor.delays.seconds.as_slice(), motor.delays.plugged) {
-        ([only], _) => Ok((Some(*only), "the motor's only delay")),
-        ([], true) => bail!(
-            "{} is plugged (no ejection charge) but a recovery device deploys at ejection; use deploy = \"apogee\"",
-            motor.designation
-        ),
-        ([], false) => bail!(
-            "{} lists no delays; give [motor] delay_s",
-            motor.designation
-        ),
-        _ => bail!(
-            "{} comes with delays {}; choose one with [motor] delay_s or a name like {}-{}",
-            motor.designation,
-            listed(),
-            motor.designation,
-            motor.delays.seconds[0]
-        ),
-    }
-}
-
-pub fn prepare(rocket_file: &Path, options: &SimOptions<'_>) -> Result<Prepared> {
-    let origin = rocket_file.display().to_string();
-    let text =
-        std::fs::read_to_string(rocket_file).with_context(|| format!("{origin}: cannot read"))?;
-    let rocket_dir = rocket_file.parent().unwrap_or(Path::new("."));
-    let spec = read_rocket_file_in(&text, Some(rocket_dir)).map_err(|e| anyhow!("{origin}:{e}"))?;
-    if options.motor.is_some() && spec.single_motor().is_none() {
-        bail!(
-            "{origin}: --motor replaces the motor of a one-motor rocket; this file has stages, an engine or a cluster"
-        );
-    }
-    let mut motors = Vec::new();
-    let mut stages = Vec::new();
-    for stage in &spec.stages {
-        let (propulsion, motor) = match &stage.propulsion {
-            PropulsionSpec::Unpowered => (StagePropulsion::Unpowered, None),
-            PropulsionSpec::Liquid {
-                engine,
-                propellant_kg,
-                landing_reserve_kg,
-            } => (
-                StagePropulsion::Liquid {
-                    engine: engine.clone(),
-                    propellant_kg: *propellant_kg,
-                    landing_reserve_kg: *landing_reserve_kg,
-                },
-                None,
-            ),
-            PropulsionSpec::Motors { motor, count } => {
-                let mut loaded =
-                    pick_motor(motor, rocket_dir, options).with_context(|| origin.to_string())?;
-                let weighed = &mut loaded.parsed.value;
-                // Masses as weighed belong to the file's motor, not to a --motor stand-in.
-                let as_weighed = options.motor.is_none();
-                if let Some(propellant) = motor.propellant_mass_kg.filter(|_| as_weighed) {
-                    weighed.propellant_mass_kg = propellant;
-                }
-                if let Some(total) = motor.total_mass_kg.filter(|_| as_weighed) {
-                    weighed.total_mass_kg = total;
-                }
-                if weighed.total_mass_kg < weighed.propellant_mass_kg {
-                    bail!(
-                        "{origin}: [motor] the motor's total mass {} kg is below its propellant mass {} kg",
-                        weighed.total_mass_kg,
-                        weighed.propellant_mass_kg
-                    );
-                }
-                let (delay_s, delay_reason) =
-                    resolve_delay(motor, &stage.airframe.recovery, &loaded)
-                        .with_context(|| origin.to_string())?;
-                let kind = ModelKind::from_name(&motor.thrust_model, motor.degree)
-                    .map_err(|e| anyhow!(e))?;
-                let model = AnyThrust::new(&loaded.parsed.value, kind)
-                    .map_err(|e| anyhow!("{}: {e}", loaded.origin))?;
-                let propulsion = Propulsion {
-                    motor: loaded.parsed.value.clone(),
-                    model,
-                    delay_s,
-                };
-                (
-                    StagePropulsion::Motors {
-                        propulsion,
-                        count: *count,
-                    },
-                    Some(StageMotor {
-                        loaded,
-                        delay_s,
-                        delay_reason,
-                    }),
-                )
-            }
-        };
-        motors.push(motor);
-        stages.push(Stage {
-            name: stage.name.clone(),
-            airframe: stage.airframe.clone(),
-            propulsion,
-            ignition_delay_s: stage.ignition_delay_s,
-            separation_delay_s: stage.separation_delay_s,
-        });
-    }
-    let (environment, launch) = (spec.environment(), spec.launch());
-    let method = match options.integrator {
-        Some(name) => name.parse::<Method>().map_err(|e| anyhow!(e))?,
-        None => spec.method,
-    };
-    let settings = Settings {
-        method,
-        dt_s: options.dt_s.unwrap_or(spec.dt_s),
-        rtol: options.rtol.unwrap_or(spec.rtol),
-        ..spec.settings()
-    };
-    Ok(Prepared {
-        spec,
-        motors,
-        stages,
-        environment,
-        launch,
-        settings,
-    })
-}
 
 fn motor_label(motor: &Motor) -> String {
     format!("{} {}", motor.manufacturer, motor.designation)
-}
-
-/// Warnings a rocketeer should see.
-fn warnings(prepared: &Prepared, flight: &Flight) -> Vec<String> {
-    let mut warnings = prepared.spec.warnings.clone();
-    if let thrust_sim::Atmosphere::Sounding(sounding) = &prepared.environment.atmosphere
-        && let Some(top) = sounding.levels().last()
-        && flight.apogee_m + prepared.environment.site_altitude_m > top.height_asl_m
-    {
-        warnings.push(format!(
-            "the flight climbs above the sounding's highest level ({} m): extrapolated up by the US 1976 shape",
-            top.height_asl_m
-        ));
-    }
-    for stage in &prepared.stages {
-        let airframe = &stage.airframe;
-        for drag in std::iter::once(&airframe.drag).chain(&airframe.power_on_drag) {
-            if let (thrust_sim::Drag::MachTable(table), Some(mach)) = (drag, flight.max_mach)
-                && let Some(&(last, cd)) = table.last()
-                && mach > last
-            {
-                warnings.push(format!(
-                    "{}: Mach {mach:.2} is beyond the drag table's last point (Mach {last}): C_D held at {cd}",
-                    stage.name
-                ));
-            }
-        }
-    }
-    if let Some(speed) = flight.rail_exit_speed_mps.filter(|s| *s < 15.0) {
-        warnings.push(format!(
-            "rail exit speed {speed:.1} m/s is below 15 m/s: the rocket may weathercock or tip"
-        ));
-    }
-    let ejection_devices: Vec<&str> = prepared
-        .stages
-        .iter()
-        .flat_map(|stage| &stage.airframe.recovery)
-        .filter(|d| d.deploy == Deploy::Ejection)
-        .map(|d| d.name.as_str())
-        .collect();
-    let delay_s = prepared.first_motor().and_then(|m| m.delay_s);
-    if delay_s == Some(0.0) && !ejection_devices.is_empty() {
-        warnings
-            .push("a 0-second delay with a parachute: it opens at burnout, at full speed".into());
-    }
-    for event in flight
-        .events
-        .iter()
-        .filter(|e| e.kind == EventKind::Deployment)
-    {
-        let name = event.device.as_deref().unwrap_or("");
-        if !ejection_devices.contains(&name) {
-            continue;
-        }
-        let from_apogee = event.time_s - flight.apogee_time_s;
-        if event.speed_mps > 20.0 || from_apogee.abs() > 1.0 {
-            warnings.push(format!(
-                "{name} opens at {:.1} m/s, {:.2} s {} apogee (optimum delay {:.2} s)",
-                event.speed_mps,
-                from_apogee.abs(),
-                if from_apogee < 0.0 { "before" } else { "after" },
-                flight.optimal_delay_s
-            ));
-        }
-    }
-    warnings
 }
 
 fn events_json(events: &[thrust_sim::Event]) -> Vec<Value> {
@@ -394,7 +31,7 @@ fn events_json(events: &[thrust_sim::Event]) -> Vec<Value> {
         .collect()
 }
 
-fn stage_inputs_json(prepared: &Prepared) -> Vec<Value> {
+fn stage_inputs_json(prepared: &Scenario) -> Vec<Value> {
     prepared
         .spec
         .stages
@@ -438,7 +75,7 @@ fn stage_inputs_json(prepared: &Prepared) -> Vec<Value> {
         .collect()
 }
 
-fn json_of(prepared: &Prepared, flight: &Flight, warnings: &[String]) -> Value {
+fn json_of(prepared: &Scenario, flight: &Flight, warnings: &[String]) -> Value {
     let spec = &prepared.spec;
     let settings = &prepared.settings;
     let first = prepared.first_motor();
@@ -535,7 +172,7 @@ fn json_of(prepared: &Prepared, flight: &Flight, warnings: &[String]) -> Value {
 }
 
 /// "Alpha on Estes C6-5" or "Launcher (2 stages, liquid)".
-fn vehicle_label(prepared: &Prepared) -> String {
+fn vehicle_label(prepared: &Scenario) -> String {
     let name = prepared.spec.name.as_deref().unwrap_or("rocket");
     match (prepared.spec.single_motor(), prepared.first_motor()) {
         (Some(_), Some(motor)) => format!("{name} on {}", motor_label(&motor.loaded.parsed.value)),
@@ -549,7 +186,7 @@ fn vehicle_label(prepared: &Prepared) -> String {
     }
 }
 
-fn text_of(prepared: &Prepared, flight: &Flight, warnings: &[String], units: Units) -> String {
+fn text_of(prepared: &Scenario, flight: &Flight, warnings: &[String], units: Units) -> String {
     let (length, length_unit, speed_unit) = match units {
         Units::Si => (1.0, "m", "m/s"),
         Units::Imperial => (1.0 / 0.3048, "ft", "ft/s"),
@@ -697,7 +334,7 @@ fn csv_of(flight: &Flight, step_s: f64) -> String {
     text
 }
 
-fn plot_of(prepared: &Prepared, flight: &Flight) -> Result<String> {
+fn plot_of(prepared: &Scenario, flight: &Flight) -> Result<String> {
     // About 2,000 points per curve: 10 ms for a model rocket, coarser for a long flight.
     let duration_s = flight.samples.last().map_or(0.0, |s| s.t_s);
     let samples = flight.resample((duration_s / 2000.0).max(0.01));
@@ -856,7 +493,7 @@ fn comparison_text(c: &thrust_sim::Comparison) -> String {
     )
 }
 
-pub fn sim(rocket_file: &Path, options: &SimOptions<'_>, outputs: &SimOutputs<'_>) -> Result<bool> {
+pub fn sim(rocket_file: &Path, options: &Overrides<'_>, outputs: &SimOutputs<'_>) -> Result<bool> {
     let mut prepared = prepare(rocket_file, options)?;
     prepared.settings.record =
         outputs.csv.is_some() || outputs.plot.is_some() || outputs.compare.is_some();
@@ -866,7 +503,7 @@ pub fn sim(rocket_file: &Path, options: &SimOptions<'_>, outputs: &SimOutputs<'_
     let flight = prepared
         .fly()
         .map_err(|e| anyhow!("{}: {e}", rocket_file.display()))?;
-    let warnings = warnings(&prepared, &flight);
+    let warnings = flight_warnings(&prepared, &flight);
     let compared = match &outputs.compare {
         Some(compare) => {
             let origin = compare.log.display();

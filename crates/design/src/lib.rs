@@ -6,9 +6,14 @@
 
 mod dispersion;
 mod rocket;
+mod scenario;
 
 pub use dispersion::{Dispersion, Perturbation, SampleRng, Spread, Statistics};
 pub use rocket::{
     MotorSource, MotorSpec, PropulsionSpec, RocketFileError, RocketSpec, StageSpec,
     load_rocket_file, read_rocket_file, read_rocket_file_in,
+};
+pub use scenario::{
+    MIN_RAIL_EXIT_SPEED_MPS, Overrides, Scenario, ScenarioError, StageMotor, flight_warnings,
+    fly_single, prepare,
 };

@@ -244,3 +244,24 @@ pub fn resolve(argument: &str, user_dir: Option<&Path>) -> Result<FileMotors, Li
         errors: Vec::new(),
     })
 }
+
+/// Turns a motor argument (a path or a library name) into motors. The CLI resolves
+/// through [`Library`]; a caller that must not read arbitrary paths (a server) supplies its
+/// own.
+pub trait MotorResolver: Sync {
+    /// The motors `argument` names: every motor of a file, or the one library motor of a name.
+    fn resolve(&self, argument: &str) -> Result<FileMotors, LibraryError>;
+}
+
+/// The bundled motors and a user library folder.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Library<'a> {
+    /// The user library folder, if any.
+    pub user_dir: Option<&'a Path>,
+}
+
+impl MotorResolver for Library<'_> {
+    fn resolve(&self, argument: &str) -> Result<FileMotors, LibraryError> {
+        resolve(argument, self.user_dir)
+    }
+}

@@ -1,0 +1,512 @@
+//! A rocket file made ready to fly: its motors found (through a [`MotorResolver`]) with
+//! their as-weighed masses and ejection delays by the rocket-file rules, the integrator
+//! overrides applied, the flight model chosen; and the warnings a rocketeer should see
+//! about the flight it gave.
+
+use crate::{
+    MotorSource, MotorSpec, PropulsionSpec, RocketFileError, RocketSpec, read_rocket_file_in,
+};
+use std::path::Path;
+use thrust_interp::{AnyThrust, ModelKind};
+use thrust_library::{LoadedMotor, MotorResolver};
+use thrust_parser::{SelectedDelay, manufacturer_matches};
+use thrust_sim::{
+    Deploy, Environment, EventKind, Flight, Guidance, Launch, Method, Propulsion, RecoveryDevice,
+    Settings, SimError, Stage, StagePropulsion, Vehicle, fly, fly_planar,
+};
+
+/// Below this rail-exit speed a rocket may weathercock or tip, m/s.
+pub const MIN_RAIL_EXIT_SPEED_MPS: f64 = 15.0;
+
+/// Why a rocket file cannot be made ready to fly.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ScenarioError {
+    /// A problem in the rocket file, with its position.
+    #[error("{origin}:{error}")]
+    RocketFile {
+        /// The file.
+        origin: String,
+        /// The problem.
+        error: RocketFileError,
+    },
+    /// A motor, delay or override that cannot be used (the message says why and how).
+    #[error("{0}")]
+    Invalid(String),
+}
+
+fn invalid(message: String) -> ScenarioError {
+    ScenarioError::Invalid(message)
+}
+
+/// What a caller changes in a rocket file before flying it.
+pub struct Overrides<'a> {
+    /// Another motor for a one-motor rocket (`--motor`).
+    pub motor: Option<&'a str>,
+    /// Another integrator, by name.
+    pub integrator: Option<&'a str>,
+    /// Another step, s.
+    pub dt_s: Option<f64>,
+    /// Another relative tolerance.
+    pub rtol: Option<f64>,
+    /// Where motor arguments are looked up.
+    pub resolver: &'a dyn MotorResolver,
+}
+
+/// A stage's motor as found: the file it came from and where its delay came from.
+pub struct StageMotor {
+    /// The motor and the file it came from.
+    pub loaded: LoadedMotor,
+    /// Its ejection delay, s.
+    pub delay_s: Option<f64>,
+    /// Which rule gave the delay.
+    pub delay_reason: &'static str,
+}
+
+/// A rocket file read, its motors found, ready to fly.
+pub struct Scenario {
+    /// The rocket file, checked.
+    pub spec: RocketSpec,
+    /// The motor of each stage that has motors, by stage.
+    pub motors: Vec<Option<StageMotor>>,
+    /// The stages with their propulsion.
+    pub stages: Vec<Stage>,
+    /// Where it flies.
+    pub environment: Environment,
+    /// The rail.
+    pub launch: Launch,
+    /// The integrator and when to stop.
+    pub settings: Settings,
+}
+
+impl Scenario {
+    /// The first motor (a model rocket's only one).
+    pub fn first_motor(&self) -> Option<&StageMotor> {
+        self.motors.iter().flatten().next()
+    }
+
+    /// Flies it with the model the file asks for.
+    pub fn fly(&self) -> Result<Flight, SimError> {
+        match self.stages.as_slice() {
+            [
+                Stage {
+                    propulsion:
+                        StagePropulsion::Motors {
+                            propulsion,
+                            count: 1,
+                        },
+                    ..
+                },
+            ] => fly_single(
+                &self.spec.vehicle(),
+                propulsion,
+                &self.environment,
+                &self.launch,
+                &self.settings,
+                self.planar(),
+                self.spec.guidance,
+            ),
+            _ => fly_planar(
+                &self.stages,
+                self.spec.guidance,
+                &self.environment,
+                &self.launch,
+                &self.settings,
+            ),
+        }
+    }
+
+    /// True when the file asks for the 3-DOF model.
+    pub fn planar(&self) -> bool {
+        self.spec.flight_model == "3dof"
+    }
+}
+
+/// Flies a one-motor rocket: the 1-DOF model, or (`planar`, or a tilted rail) the 3-DOF one.
+pub fn fly_single(
+    vehicle: &Vehicle,
+    propulsion: &Propulsion,
+    environment: &Environment,
+    launch: &Launch,
+    settings: &Settings,
+    planar: bool,
+    guidance: Guidance,
+) -> Result<Flight, SimError> {
+    if !planar && launch.elevation_deg == 90.0 {
+        return fly(vehicle, propulsion, environment, launch, settings);
+    }
+    let stage = Stage {
+        name: "rocket".into(),
+        airframe: vehicle.clone(),
+        propulsion: StagePropulsion::Motors {
+            propulsion: propulsion.clone(),
+            count: 1,
+        },
+        ignition_delay_s: 0.0,
+        separation_delay_s: 0.0,
+    };
+    fly_planar(&[stage], guidance, environment, launch, settings)
+}
+
+/// The one motor a stage's `[motor]` table names.
+fn pick_motor(
+    spec: &MotorSpec,
+    rocket_dir: &Path,
+    options: &Overrides<'_>,
+) -> Result<LoadedMotor, ScenarioError> {
+    let argument = match (options.motor, &spec.source) {
+        (Some(motor), _) => motor.to_string(),
+        (None, MotorSource::File(file)) => rocket_dir.join(file).display().to_string(),
+        (None, MotorSource::Name(name)) => match &spec.manufacturer {
+            Some(maker) if !name.contains(' ') => format!("{maker} {name}"),
+            _ => name.clone(),
+        },
+    };
+    let file = options
+        .resolver
+        .resolve(&argument)
+        .map_err(|e| invalid(format!("[motor]: {e}")))?;
+    if let Some(error) = file.errors.first() {
+        return Err(invalid(error.to_string()));
+    }
+    let mut motors = file.motors;
+    if let Some(designation) = &spec.designation {
+        motors.retain(|m| {
+            let motor = &m.parsed.value;
+            motor.designation.eq_ignore_ascii_case(designation)
+                || motor.common_name.eq_ignore_ascii_case(designation)
+        });
+    }
+    if let Some(maker) = &spec.manufacturer {
+        motors.retain(|m| manufacturer_matches(maker, &m.parsed.value.manufacturer));
+    }
+    match motors.len() {
+        1 => Ok(motors.remove(0)),
+        0 => Err(invalid(format!(
+            "{argument}: no motor matches [motor] designation / manufacturer"
+        ))),
+        n => {
+            let names: Vec<String> = motors
+                .iter()
+                .map(|m| {
+                    format!(
+                        "{} {}",
+                        m.parsed.value.manufacturer, m.parsed.value.designation
+                    )
+                })
+                .collect();
+            Err(invalid(format!(
+                "{argument} holds {n} motors ({}); pick one with [motor] designation",
+                names.join(", ")
+            )))
+        }
+    }
+}
+
+/// The ejection delay by the rocket-file rules: `delay_s`; else the delay in the name; else
+/// the motor's only delay; else (only when a device opens at ejection) an error.
+fn resolve_delay(
+    spec: &MotorSpec,
+    recovery: &[RecoveryDevice],
+    loaded: &LoadedMotor,
+) -> Result<(Option<f64>, &'static str), ScenarioError> {
+    let motor = &loaded.parsed.value;
+    let at_ejection = recovery.iter().any(|d| d.deploy == Deploy::Ejection);
+    let listed = || motor.delays.listed("P");
+    if let Some(delay) = spec.delay_s {
+        return Ok((Some(delay), "[motor] delay_s"));
+    }
+    match loaded.delay {
+        Some(SelectedDelay::Seconds(s)) => return Ok((Some(s), "the motor name")),
+        Some(SelectedDelay::Plugged) if at_ejection => {
+            return Err(invalid(format!(
+                "{} is plugged (no ejection charge) but a recovery device deploys at ejection; use deploy = \"apogee\"",
+                motor.designation
+            )));
+        }
+        Some(SelectedDelay::Plugged) => return Ok((None, "plugged")),
+        None => {}
+    }
+    if !at_ejection {
+        return Ok((None, "no device deploys at ejection"));
+    }
+    match (motor.delays.seconds.as_slice(), motor.delays.plugged) {
+        ([only], _) => Ok((Some(*only), "the motor's only delay")),
+        ([], true) => Err(invalid(format!(
+            "{} is plugged (no ejection charge) but a recovery device deploys at ejection; use deploy = \"apogee\"",
+            motor.designation
+        ))),
+        ([], false) => Err(invalid(format!(
+            "{} lists no delays; give [motor] delay_s",
+            motor.designation
+        ))),
+        _ => Err(invalid(format!(
+            "{} comes with delays {}; choose one with [motor] delay_s or a name like {}-{}",
+            motor.designation,
+            listed(),
+            motor.designation,
+            motor.delays.seconds[0]
+        ))),
+    }
+}
+
+/// Reads the rocket file at `rocket_file` and makes it ready to fly with `options`.
+pub fn prepare(rocket_file: &Path, options: &Overrides<'_>) -> Result<Scenario, ScenarioError> {
+    let origin = rocket_file.display().to_string();
+    let text = std::fs::read_to_string(rocket_file)
+        .map_err(|e| invalid(format!("{origin}: cannot read: {e}")))?;
+    let rocket_dir = rocket_file.parent().unwrap_or(Path::new("."));
+    let spec = read_rocket_file_in(&text, Some(rocket_dir)).map_err(|error| {
+        ScenarioError::RocketFile {
+            origin: origin.clone(),
+            error,
+        }
+    })?;
+    if options.motor.is_some() && spec.single_motor().is_none() {
+        return Err(invalid(format!(
+            "{origin}: --motor replaces the motor of a one-motor rocket; this file has stages, an engine or a cluster"
+        )));
+    }
+    let mut motors = Vec::new();
+    let mut stages = Vec::new();
+    for stage in &spec.stages {
+        let (propulsion, motor) = match &stage.propulsion {
+            PropulsionSpec::Unpowered => (StagePropulsion::Unpowered, None),
+            PropulsionSpec::Liquid {
+                engine,
+                propellant_kg,
+                landing_reserve_kg,
+            } => (
+                StagePropulsion::Liquid {
+                    engine: engine.clone(),
+                    propellant_kg: *propellant_kg,
+                    landing_reserve_kg: *landing_reserve_kg,
+                },
+                None,
+            ),
+            PropulsionSpec::Motors { motor, count } => {
+                let mut loaded = pick_motor(motor, rocket_dir, options)
+                    .map_err(|e| invalid(format!("{origin}: {e}")))?;
+                let weighed = &mut loaded.parsed.value;
+                // Masses as weighed belong to the file's motor, not to a --motor stand-in.
+                let as_weighed = options.motor.is_none();
+                if let Some(propellant) = motor.propellant_mass_kg.filter(|_| as_weighed) {
+                    weighed.propellant_mass_kg = propellant;
+                }
+                if let Some(total) = motor.total_mass_kg.filter(|_| as_weighed) {
+                    weighed.total_mass_kg = total;
+                }
+                if weighed.total_mass_kg < weighed.propellant_mass_kg {
+                    return Err(invalid(format!(
+                        "{origin}: [motor] the motor's total mass {} kg is below its propellant mass {} kg",
+                        weighed.total_mass_kg, weighed.propellant_mass_kg
+                    )));
+                }
+                let (delay_s, delay_reason) =
+                    resolve_delay(motor, &stage.airframe.recovery, &loaded)
+                        .map_err(|e| invalid(format!("{origin}: {e}")))?;
+                let kind = ModelKind::from_name(&motor.thrust_model, motor.degree)
+                    .map_err(|e| invalid(e.to_string()))?;
+                let model = AnyThrust::new(&loaded.parsed.value, kind)
+                    .map_err(|e| invalid(format!("{}: {e}", loaded.origin)))?;
+                let propulsion = Propulsion {
+                    motor: loaded.parsed.value.clone(),
+                    model,
+                    delay_s,
+                };
+                (
+                    StagePropulsion::Motors {
+                        propulsion,
+                        count: *count,
+                    },
+                    Some(StageMotor {
+                        loaded,
+                        delay_s,
+                        delay_reason,
+                    }),
+                )
+            }
+        };
+        motors.push(motor);
+        stages.push(Stage {
+            name: stage.name.clone(),
+            airframe: stage.airframe.clone(),
+            propulsion,
+            ignition_delay_s: stage.ignition_delay_s,
+            separation_delay_s: stage.separation_delay_s,
+        });
+    }
+    let (environment, launch) = (spec.environment(), spec.launch());
+    let method = match options.integrator {
+        Some(name) => name.parse::<Method>().map_err(invalid)?,
+        None => spec.method,
+    };
+    let settings = Settings {
+        method,
+        dt_s: options.dt_s.unwrap_or(spec.dt_s),
+        rtol: options.rtol.unwrap_or(spec.rtol),
+        ..spec.settings()
+    };
+    Ok(Scenario {
+        spec,
+        motors,
+        stages,
+        environment,
+        launch,
+        settings,
+    })
+}
+
+/// The warnings a rocketeer should see about `flight`, flown from `prepared`.
+pub fn flight_warnings(prepared: &Scenario, flight: &Flight) -> Vec<String> {
+    let mut warnings = prepared.spec.warnings.clone();
+    if let thrust_sim::Atmosphere::Sounding(sounding) = &prepared.environment.atmosphere
+        && let Some(top) = sounding.levels().last()
+        && flight.apogee_m + prepared.environment.site_altitude_m > top.height_asl_m
+    {
+        warnings.push(format!(
+            "the flight climbs above the sounding's highest level ({} m): extrapolated up by the US 1976 shape",
+            top.height_asl_m
+        ));
+    }
+    for stage in &prepared.stages {
+        let airframe = &stage.airframe;
+        for drag in std::iter::once(&airframe.drag).chain(&airframe.power_on_drag) {
+            if let (thrust_sim::Drag::MachTable(table), Some(mach)) = (drag, flight.max_mach)
+                && let Some(&(last, cd)) = table.last()
+                && mach > last
+            {
+                warnings.push(format!(
+                    "{}: Mach {mach:.2} is beyond the drag table's last point (Mach {last}): C_D held at {cd}",
+                    stage.name
+                ));
+            }
+        }
+    }
+    if let Some(speed) = flight
+        .rail_exit_speed_mps
+        .filter(|s| *s < MIN_RAIL_EXIT_SPEED_MPS)
+    {
+        warnings.push(format!(
+            "rail exit speed {speed:.1} m/s is below 15 m/s: the rocket may weathercock or tip"
+        ));
+    }
+    let ejection_devices: Vec<&str> = prepared
+        .stages
+        .iter()
+        .flat_map(|stage| &stage.airframe.recovery)
+        .filter(|d| d.deploy == Deploy::Ejection)
+        .map(|d| d.name.as_str())
+        .collect();
+    let delay_s = prepared.first_motor().and_then(|m| m.delay_s);
+    if delay_s == Some(0.0) && !ejection_devices.is_empty() {
+        warnings
+            .push("a 0-second delay with a parachute: it opens at burnout, at full speed".into());
+    }
+    for event in flight
+        .events
+        .iter()
+        .filter(|e| e.kind == EventKind::Deployment)
+    {
+        let name = event.device.as_deref().unwrap_or("");
+        if !ejection_devices.contains(&name) {
+            continue;
+        }
+        let from_apogee = event.time_s - flight.apogee_time_s;
+        if event.speed_mps > 20.0 || from_apogee.abs() > 1.0 {
+            warnings.push(format!(
+                "{name} opens at {:.1} m/s, {:.2} s {} apogee (optimum delay {:.2} s)",
+                event.speed_mps,
+                from_apogee.abs(),
+                if from_apogee < 0.0 { "before" } else { "after" },
+                flight.optimal_delay_s
+            ));
+        }
+    }
+    warnings
+}
+
+#[cfg(test)]
+#[allow(clippy::panic)]
+mod tests {
+    use super::*;
+
+    fn loaded(delays: &str, delay: Option<SelectedDelay>) -> LoadedMotor {
+        let text = format!("C6 18 70 {delays} 0.0108 0.0231 Estes\n0.1 10.0\n1.0 5.0\n1.2 0.0\n");
+        let parsed = match thrust_parser::read_eng(&text) {
+            Ok(mut motors) => motors.remove(0),
+            Err(error) => panic!("{error}"),
+        };
+        LoadedMotor {
+            origin: "test.eng".into(),
+            parsed,
+            delay,
+        }
+    }
+
+    fn spec(delay_s: Option<f64>) -> MotorSpec {
+        MotorSpec {
+            source: MotorSource::Name("C6".into()),
+            designation: None,
+            manufacturer: None,
+            delay_s,
+            mount_diameter_mm: None,
+            mount_length_mm: None,
+            thrust_model: "linear".into(),
+            degree: 4,
+            propellant_mass_kg: None,
+            total_mass_kg: None,
+        }
+    }
+
+    fn device(deploy: Deploy) -> Vec<RecoveryDevice> {
+        vec![RecoveryDevice {
+            name: "chute".into(),
+            drag_area_m2: 0.05,
+            deploy,
+        }]
+    }
+
+    #[test]
+    fn the_delay_rules_in_order() {
+        let ejection = device(Deploy::Ejection);
+        let several = loaded("3-5-7", None);
+        // delay_s wins over everything.
+        assert_eq!(
+            resolve_delay(&spec(Some(4.0)), &ejection, &several),
+            Ok((Some(4.0), "[motor] delay_s"))
+        );
+        // Then the delay in the name.
+        let named = loaded("3-5-7", Some(SelectedDelay::Seconds(5.0)));
+        assert_eq!(
+            resolve_delay(&spec(None), &ejection, &named),
+            Ok((Some(5.0), "the motor name"))
+        );
+        // Then the motor's only delay.
+        assert_eq!(
+            resolve_delay(&spec(None), &ejection, &loaded("7", None)),
+            Ok((Some(7.0), "the motor's only delay"))
+        );
+        // Several and none chosen: an error listing them, asked only with a device at ejection.
+        let Err(ScenarioError::Invalid(message)) = resolve_delay(&spec(None), &ejection, &several)
+        else {
+            panic!("several delays need a choice");
+        };
+        assert!(
+            message.contains("3, 5, 7") && message.contains("C6-3"),
+            "{message}"
+        );
+        assert_eq!(
+            resolve_delay(&spec(None), &device(Deploy::Apogee), &several),
+            Ok((None, "no device deploys at ejection"))
+        );
+        // A plugged motor cannot open a device at ejection.
+        let plugged = loaded("P", None);
+        assert!(resolve_delay(&spec(None), &ejection, &plugged).is_err());
+        let named_plugged = loaded("3-P", Some(SelectedDelay::Plugged));
+        assert!(resolve_delay(&spec(None), &ejection, &named_plugged).is_err());
+        assert_eq!(
+            resolve_delay(&spec(None), &device(Deploy::Apogee), &named_plugged),
+            Ok((None, "plugged"))
+        );
+    }
+}
