@@ -37,8 +37,7 @@ pub use polyfit::{DEGREES, FitError, PolynomialFit};
 pub use spline::SplineThrust;
 pub use stats::{MotorStatistics, designation_warning};
 
-/// Standard gravity g0, m/s² (used for specific impulse).
-pub const STANDARD_GRAVITY_MPS2: f64 = 9.80665;
+pub use thrust_parser::STANDARD_GRAVITY_MPS2;
 
 /// Thrust as a function of time since ignition.
 ///

@@ -41,7 +41,7 @@ fn unit_factor(name: &str, time_column: bool) -> Option<(f64, &'static str)> {
     } else if has("lbf") || has("lb") || has("lbs") {
         return Some((4.4482216152605, "lbf"));
     } else if has("kgf") {
-        return Some((9.80665, "kgf"));
+        return Some((crate::STANDARD_GRAVITY_MPS2, "kgf"));
     } else if has("kn") {
         return Some((1000.0, "kN"));
     }

@@ -28,6 +28,10 @@ mod delays;
 mod eng;
 mod error;
 pub mod limits;
+
+/// Standard gravity g0, m/s² (kilogram-force, specific impulse, the Isp law): the one
+/// definition every crate uses.
+pub const STANDARD_GRAVITY_MPS2: f64 = 9.80665;
 mod lookup;
 mod motor;
 mod number;

@@ -47,7 +47,7 @@ fn flights(c: &mut Criterion) {
         wind_from_deg: 0.0,
     };
     let launch = Launch {
-        rail_length_m: 0.9,
+        guided_length_m: 0.9,
         elevation_deg: 90.0,
         heading_deg: 0.0,
     };
@@ -157,7 +157,7 @@ fn flights(c: &mut Criterion) {
         wind_from_deg: 0.0,
     };
     let pad = Launch {
-        rail_length_m: 0.0,
+        guided_length_m: 0.0,
         elevation_deg: 90.0,
         heading_deg: 90.0,
     };

@@ -208,7 +208,7 @@ enum Crossing {
 struct Frozen<'a, D, const N: usize> {
     model: &'a D,
     mode: Mode,
-    rail_length_m: f64,
+    guided_length_m: f64,
     site_altitude_m: f64,
 }
 
@@ -253,7 +253,7 @@ impl<const N: usize, D: Dynamics<N>> Stepped<N> for Frozen<'_, D, N> {
         };
         let k = || self.model.kinematics(&state);
         match crossing {
-            Crossing::RailExit => self.model.rail_distance_m(&state) - self.rail_length_m,
+            Crossing::RailExit => self.model.rail_distance_m(&state) - self.guided_length_m,
             Crossing::Apogee => k().vertical_velocity_mps,
             Crossing::SpeedPeak => self.model.speed_rate(&state, &known(f)),
             Crossing::QPeak => self.model.q_rate(&state, &known(f)),
@@ -406,7 +406,7 @@ pub fn run<const N: usize, D: Dynamics<N>>(
         let frozen = Frozen::<D, N> {
             model: &*model,
             mode,
-            rail_length_m: launch.rail_length_m,
+            guided_length_m: launch.guided_length_m,
             site_altitude_m: site,
         };
         let advanced = stepper.advance(t, &y.into(), target, &frozen, watched);
@@ -542,7 +542,7 @@ pub fn fly_from_pad<const N: usize, D: Dynamics<N>>(
     })?;
     let mode = Mode {
         deployed: 0,
-        on_rail: launch.rail_length_m > 0.0,
+        on_rail: launch.guided_length_m > 0.0,
         apogee: None,
     };
     let y0 = D::State::from([0.0; N]);

@@ -1,7 +1,7 @@
 //! Atmospheres and gravity (`../DESIGN` §4 constants).
 
-/// Standard gravity g0, m/s².
-pub const G0_MPS2: f64 = 9.80665;
+/// Standard gravity g0, m/s² (thrust-parser's `STANDARD_GRAVITY_MPS2`).
+pub const G0_MPS2: f64 = thrust_parser::STANDARD_GRAVITY_MPS2;
 
 /// A body the rocket flies from: radius and surface gravity (μ = g_s·R²).
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -61,8 +61,9 @@ pub(crate) fn along_heading((east, north): (f64, f64), heading_deg: f64) -> (f64
 /// The launch rail.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Launch {
-    /// Rail length, m.
-    pub rail_length_m: f64,
+    /// How far the rail guides the rocket, m: the rail's length, or the effective length
+    /// when the upper button leaves before the nozzle reaches the rail's end.
+    pub guided_length_m: f64,
     /// Rail angle above the horizon, degrees (90: vertical; the 1-DOF model needs 90).
     pub elevation_deg: f64,
     /// Azimuth of the launch plane, degrees (downrange direction).

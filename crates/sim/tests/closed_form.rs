@@ -57,7 +57,7 @@ fn vehicle(dry_kg: f64, cd: f64, area_m2: f64, recovery: Vec<RecoveryDevice>) ->
 
 const LAUNCH: Launch = Launch {
     elevation_deg: 90.0,
-    rail_length_m: 1.0,
+    guided_length_m: 1.0,
     heading_deg: 0.0,
 };
 

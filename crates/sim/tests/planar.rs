@@ -28,7 +28,7 @@ fn us1976() -> Environment {
 }
 
 const VERTICAL: Launch = Launch {
-    rail_length_m: 1.0,
+    guided_length_m: 1.0,
     elevation_deg: 90.0,
     heading_deg: 0.0,
 };

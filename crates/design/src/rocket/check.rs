@@ -1,0 +1,624 @@
+//! From the raw file to checked values: each key's value tested with its position, data
+//! files read, the hints a rocketeer needs.
+
+use super::raw::*;
+use super::*;
+
+pub(crate) fn position(text: &str, offset: usize) -> (u32, u32) {
+    let prefix = &text[..offset.min(text.len())];
+    let line = 1 + prefix.matches('\n').count();
+    let column = 1 + prefix.rsplit('\n').next().map_or(0, |l| l.chars().count());
+    (
+        u32::try_from(line).unwrap_or(u32::MAX),
+        u32::try_from(column).unwrap_or(u32::MAX),
+    )
+}
+
+pub(crate) struct Checker<'a> {
+    pub(crate) text: &'a str,
+    /// The rocket file's folder, for the data files it names.
+    pub(crate) folder: Option<&'a std::path::Path>,
+    /// Fix-ups made while reading data files.
+    pub(crate) warnings: std::cell::RefCell<Vec<String>>,
+}
+
+impl Checker<'_> {
+    /// The text of a data file named at `key`, relative to the rocket file.
+    pub(crate) fn data_file(
+        &self,
+        value: &Spanned<String>,
+        key: &str,
+    ) -> Result<String, RocketFileError> {
+        let name = value.get_ref();
+        let Some(folder) = self.folder else {
+            return self.error(
+                value.span(),
+                format!("{key} = \"{name}\": data files are read with the rocket file's folder (load_rocket_file)"),
+            );
+        };
+        let path = folder.join(name);
+        let too_big = std::fs::metadata(&path).is_ok_and(|m| m.len() > 64 << 20);
+        if too_big {
+            return self.error(
+                value.span(),
+                format!("{key} = \"{name}\": larger than 64 MiB"),
+            );
+        }
+        match std::fs::read(&path) {
+            Ok(bytes) => Ok(String::from_utf8_lossy(&bytes).into_owned()),
+            Err(error) => self.error(
+                value.span(),
+                format!(
+                    "{key} = \"{name}\": cannot read {}: {error}",
+                    path.display()
+                ),
+            ),
+        }
+    }
+
+    pub(crate) fn warn(&self, message: String) {
+        self.warnings.borrow_mut().push(message);
+    }
+
+    /// A drag table from the file named at `key`.
+    pub(crate) fn drag_file(
+        &self,
+        value: &Spanned<String>,
+        key: &str,
+        power_on: bool,
+    ) -> Result<Drag, RocketFileError> {
+        let text = self.data_file(value, key)?;
+        match thrust_sim::read_drag_table(&text, power_on) {
+            Ok(table) => {
+                for warning in table.warnings {
+                    self.warn(format!("{key} \"{}\": {warning}", value.get_ref()));
+                }
+                Ok(Drag::MachTable(table.points))
+            }
+            Err(message) => self.error(
+                value.span(),
+                format!("{key} \"{}\": {message}", value.get_ref()),
+            ),
+        }
+    }
+
+    pub(crate) fn error<T>(
+        &self,
+        span: std::ops::Range<usize>,
+        message: impl Into<String>,
+    ) -> Result<T, RocketFileError> {
+        let (line, column) = position(self.text, span.start);
+        Err(RocketFileError {
+            line,
+            column,
+            message: message.into(),
+        })
+    }
+
+    /// A number that must lie in `range` (with `what` for the message).
+    pub(crate) fn number(
+        &self,
+        value: &Spanned<f64>,
+        key: &str,
+        low: f64,
+        high: f64,
+        what: &str,
+    ) -> Result<f64, RocketFileError> {
+        let v = *value.get_ref();
+        if v.is_nan() || v < low || v > high {
+            return self.error(value.span(), format!("{key} = {v}: {what}"));
+        }
+        Ok(v)
+    }
+
+    pub(crate) fn positive(
+        &self,
+        value: &Spanned<f64>,
+        key: &str,
+        unit: &str,
+    ) -> Result<f64, RocketFileError> {
+        let v = *value.get_ref();
+        if v.is_nan() || v <= 0.0 || v.is_infinite() {
+            return self.error(value.span(), format!("{key} = {v}: must be above 0 {unit}"));
+        }
+        Ok(v)
+    }
+
+    pub(crate) fn choice<'v>(
+        &self,
+        value: &'v Spanned<String>,
+        key: &str,
+        allowed: &[&str],
+    ) -> Result<&'v str, RocketFileError> {
+        let v = value.get_ref().as_str();
+        if allowed.contains(&v) {
+            Ok(v)
+        } else {
+            self.error(
+                value.span(),
+                format!("{key} = \"{v}\": use one of {}", allowed.join(", ")),
+            )
+        }
+    }
+}
+
+pub(crate) fn optional(
+    value: &Option<Spanned<f64>>,
+    default: f64,
+    check: impl Fn(&Spanned<f64>) -> Result<f64, RocketFileError>,
+) -> Result<f64, RocketFileError> {
+    value.as_ref().map_or(Ok(default), check)
+}
+
+/// The table given in one of two places (under `[rocket]` or at the top), not both.
+pub(crate) fn one_of<'r, T>(
+    c: &Checker<'_>,
+    inner: &'r Option<Spanned<T>>,
+    outer: &'r Option<Spanned<T>>,
+    what: &str,
+) -> Result<Option<&'r Spanned<T>>, RocketFileError> {
+    match (inner, outer) {
+        (Some(table), Some(_)) => c.error(
+            table.span(),
+            format!("{what} is given twice: at the top and under [rocket]"),
+        ),
+        (Some(table), None) | (None, Some(table)) => Ok(Some(table)),
+        (None, None) => Ok(None),
+    }
+}
+
+pub(crate) fn check_stage(
+    c: &Checker<'_>,
+    raw: &Spanned<RawStage>,
+    name: String,
+    motor: Option<&Spanned<RawMotor>>,
+    engine: Option<&Spanned<RawEngine>>,
+    recovery: &[Spanned<RawRecovery>],
+    first: bool,
+) -> Result<StageSpec, RocketFileError> {
+    let stage = raw.get_ref();
+    let dry_mass_kg = c.positive(&stage.dry_mass_kg, "dry_mass_kg", "kg")?;
+    if dry_mass_kg > 1e7 {
+        return c.error(
+            stage.dry_mass_kg.span(),
+            format!("dry_mass_kg = {dry_mass_kg}: above 10,000 t; the unit is kg"),
+        );
+    }
+    let reference_area_m2 = match (&stage.diameter_m, &stage.reference_area_m2) {
+        (Some(diameter), None) => {
+            let d = c.positive(diameter, "diameter_m", "m")?;
+            if d > 100.0 {
+                return c.error(
+                    diameter.span(),
+                    format!("diameter_m = {d}: the unit is metres (24.8 mm is 0.0248)"),
+                );
+            }
+            std::f64::consts::PI * d * d / 4.0
+        }
+        (None, Some(area)) => c.number(
+            area,
+            "reference_area_m2",
+            1e-8,
+            1e4,
+            "a reference area lies between 1e-8 and 10,000 m²",
+        )?,
+        (Some(diameter), Some(_)) => {
+            return c.error(
+                diameter.span(),
+                "give diameter_m or reference_area_m2, not both",
+            );
+        }
+        (None, None) => {
+            return c.error(
+                raw.span(),
+                format!("{name}: needs diameter_m (or reference_area_m2)"),
+            );
+        }
+    };
+    let drag = match (&stage.cd, &stage.cd_mach, &stage.cd_mach_file) {
+        (Some(cd), None, None) => Drag::Constant(c.number(
+            cd,
+            "cd",
+            0.0,
+            100.0,
+            "a drag coefficient lies between 0 and 100",
+        )?),
+        (None, Some(table), None) => {
+            let points = table.get_ref().clone();
+            let sorted = points.windows(2).all(|w| w[1][0] > w[0][0]);
+            let valid = points
+                .iter()
+                .all(|p| p[0] >= 0.0 && p[1] >= 0.0 && p[0].is_finite() && p[1].is_finite());
+            if points.is_empty() || !sorted || !valid {
+                return c.error(
+                    table.span(),
+                    "cd_mach: give [[mach, cd], ...] with increasing Mach numbers and values >= 0",
+                );
+            }
+            Drag::MachTable(points.into_iter().map(|p| (p[0], p[1])).collect())
+        }
+        (None, None, Some(file)) => c.drag_file(file, "cd_mach_file", false)?,
+        (None, None, None) => {
+            return c.error(
+                stage.dry_mass_kg.span(),
+                format!("{name}: needs cd (a constant), cd_mach (a Mach table) or cd_mach_file"),
+            );
+        }
+        (Some(cd), _, _) => {
+            return c.error(cd.span(), "give one of cd, cd_mach and cd_mach_file");
+        }
+        (None, Some(table), Some(_)) => {
+            return c.error(table.span(), "give one of cd, cd_mach and cd_mach_file");
+        }
+    };
+    let power_on_drag = stage
+        .cd_mach_power_on_file
+        .as_ref()
+        .map(|file| c.drag_file(file, "cd_mach_power_on_file", true))
+        .transpose()?;
+    let propulsion = match (motor, engine) {
+        (Some(motor), None) => check_motor(c, motor)?,
+        (None, Some(engine)) => check_engine(c, engine)?,
+        (Some(motor), Some(_)) => {
+            return c.error(motor.span(), "a stage takes [motor] or [engine], not both");
+        }
+        (None, None) if first => {
+            return c.error(
+                raw.span(),
+                "[motor] needs file = \"path.eng\" or name = \"C6-5\" (or give a liquid [engine])",
+            );
+        }
+        (None, None) => PropulsionSpec::Unpowered,
+    };
+    let delay = |value: &Option<Spanned<f64>>, key: &str| {
+        optional(value, 0.0, |v| {
+            c.number(v, key, 0.0, 1e5, "a delay lies between 0 and 100,000 s")
+        })
+    };
+    if first && let Some(value) = &stage.ignition_delay_s {
+        return c.error(
+            value.span(),
+            "the first stage lights at 0 s: ignition_delay_s belongs to upper stages",
+        );
+    }
+    let devices = check_recovery(c, recovery)?;
+    if !matches!(propulsion, PropulsionSpec::Motors { .. })
+        && let Some((raw_device, _)) = recovery
+            .iter()
+            .zip(&devices)
+            .find(|(_, device)| device.deploy == Deploy::Ejection)
+    {
+        return c.error(
+            raw_device.span(),
+            format!("{name}: deploy = \"ejection\" (the default) needs a motor with an ejection charge; use \"apogee\" or \"altitude\""),
+        );
+    }
+    Ok(StageSpec {
+        name,
+        airframe: Vehicle {
+            dry_mass_kg,
+            reference_area_m2,
+            drag,
+            power_on_drag,
+            recovery: devices,
+        },
+        propulsion,
+        ignition_delay_s: delay(&stage.ignition_delay_s, "ignition_delay_s")?,
+        separation_delay_s: delay(&stage.separation_delay_s, "separation_delay_s")?,
+    })
+}
+
+pub(crate) fn check_recovery(
+    c: &Checker<'_>,
+    list: &[Spanned<RawRecovery>],
+) -> Result<Vec<RecoveryDevice>, RocketFileError> {
+    let mut recovery = Vec::new();
+    for (index, device) in list.iter().enumerate() {
+        let span = device.span();
+        let device = device.get_ref();
+        let drag_area_m2 = match (&device.cd, &device.diameter_m, &device.drag_area_m2) {
+            (Some(cd), Some(diameter), None) => {
+                let cd = c.number(cd, "cd", 0.0, 10.0, "a canopy drag coefficient lies between 0 and 10")?;
+                let d = c.positive(diameter, "diameter_m", "m")?;
+                cd * std::f64::consts::PI * d * d / 4.0
+            }
+            (None, None, Some(area)) => c.number(area, "drag_area_m2", 0.0, 1e4, "a drag area lies between 0 and 10,000 m²")?,
+            _ => return c.error(span, "a [[recovery]] device needs cd and diameter_m (a parachute) or drag_area_m2 (a streamer)"),
+        };
+        let deploy = match &device.deploy {
+            Some(value) => match c.choice(value, "deploy", &["ejection", "apogee", "altitude"])? {
+                "apogee" => Deploy::Apogee,
+                "altitude" => match &device.deploy_altitude_m {
+                    Some(height) => {
+                        Deploy::Altitude(c.positive(height, "deploy_altitude_m", "m")?)
+                    }
+                    None => {
+                        return c.error(
+                            value.span(),
+                            "deploy = \"altitude\" needs deploy_altitude_m",
+                        );
+                    }
+                },
+                _ => Deploy::Ejection,
+            },
+            None => Deploy::Ejection,
+        };
+        let name = device
+            .name
+            .clone()
+            .unwrap_or_else(|| format!("recovery {}", index + 1));
+        recovery.push(RecoveryDevice {
+            name,
+            drag_area_m2,
+            deploy,
+        });
+    }
+    Ok(recovery)
+}
+
+pub(crate) fn check_dispersion(
+    c: &Checker<'_>,
+    raw: &Option<RawDispersion>,
+) -> Result<crate::dispersion::Dispersion, RocketFileError> {
+    use crate::dispersion::{Dispersion, Spread};
+    let Some(raw) = raw else {
+        return Ok(Dispersion::default());
+    };
+    let spread = |value: &Option<Spanned<RawSpread>>, key: &str, high: f64| {
+        let Some(table) = value else {
+            return Ok(None);
+        };
+        let what = format!("a spread lies between 0 and {high}");
+        match (&table.get_ref().normal, &table.get_ref().uniform) {
+            (Some(sd), None) => Ok(Some(Spread::Normal {
+                sd: c.number(sd, &format!("{key}.normal"), 0.0, high, &what)?,
+            })),
+            (None, Some(width)) => Ok(Some(Spread::Uniform {
+                half_width: c.number(width, &format!("{key}.uniform"), 0.0, high, &what)?,
+            })),
+            _ => c.error(
+                table.span(),
+                format!("{key}: give {{ normal = SD }} or {{ uniform = HALF_WIDTH }}"),
+            ),
+        }
+    };
+    Ok(Dispersion {
+        dry_mass_kg: spread(&raw.dry_mass_kg, "dry_mass_kg", 1e6)?,
+        cd: spread(&raw.cd, "cd", 10.0)?,
+        total_impulse_percent: spread(&raw.total_impulse_percent, "total_impulse_percent", 50.0)?,
+        delay_s: spread(&raw.delay_s, "delay_s", 100.0)?,
+        rail_angle_deg: spread(&raw.rail_angle_deg, "rail_angle_deg", 45.0)?,
+        wind_mps: spread(&raw.wind_mps, "wind_mps", 100.0)?,
+        wind_from_deg: spread(&raw.wind_from_deg, "wind_from_deg", 360.0)?,
+    })
+}
+
+pub(crate) fn check_motor(
+    c: &Checker<'_>,
+    table: &Spanned<RawMotor>,
+) -> Result<PropulsionSpec, RocketFileError> {
+    let motor = table.get_ref();
+    let source = match (&motor.file, &motor.name) {
+        (Some(file), None) => MotorSource::File(file.get_ref().clone()),
+        (None, Some(name)) => MotorSource::Name(name.get_ref().clone()),
+        (Some(file), Some(_)) => {
+            return c.error(file.span(), "[motor] takes file or name, not both");
+        }
+        (None, None) => {
+            return c.error(
+                table.span(),
+                "[motor] needs file = \"path.eng\" or name = \"C6-5\"",
+            );
+        }
+    };
+    let delay_s = match &motor.delay_s {
+        Some(value) => Some(c.number(
+            value,
+            "delay_s",
+            0.0,
+            1000.0,
+            "a delay lies between 0 and 1000 s",
+        )?),
+        None => None,
+    };
+    let thrust_model = match &motor.thrust_model {
+        Some(value) => c
+            .choice(value, "thrust_model", &["linear", "spline", "quartic"])?
+            .to_string(),
+        None => "linear".into(),
+    };
+    let whole = |value: &Option<Spanned<i64>>,
+                 key: &str,
+                 range: std::ops::RangeInclusive<i64>,
+                 default: i64| match value {
+        Some(v) if range.contains(v.get_ref()) => Ok(*v.get_ref()),
+        Some(v) => c.error(
+            v.span(),
+            format!(
+                "{key} = {}: use {} to {}",
+                v.get_ref(),
+                range.start(),
+                range.end()
+            ),
+        ),
+        None => Ok(default),
+    };
+    let degree = usize::try_from(whole(&motor.degree, "degree", 1..=8, 4)?).unwrap_or(4);
+    let count = u32::try_from(whole(&motor.count, "count", 1..=64, 1)?).unwrap_or(1);
+    let mass = |value: &Option<Spanned<f64>>, key: &str| {
+        value
+            .as_ref()
+            .map(|v| {
+                c.number(
+                    v,
+                    key,
+                    0.0,
+                    1e5,
+                    "a motor mass lies between 0 and 100,000 kg",
+                )
+            })
+            .transpose()
+    };
+    let masses = (
+        mass(&motor.propellant_mass_kg, "propellant_mass_kg")?,
+        mass(&motor.total_mass_kg, "total_mass_kg")?,
+    );
+    if let (Some(propellant), Some(total), Some(value)) = (masses.0, masses.1, &motor.total_mass_kg)
+        && total < propellant
+    {
+        return c.error(
+            value.span(),
+            format!("total_mass_kg = {total}: below propellant_mass_kg = {propellant}"),
+        );
+    }
+    let mount = |value: &Option<Spanned<f64>>, key| {
+        value.as_ref().map(|v| c.positive(v, key, "mm")).transpose()
+    };
+    Ok(PropulsionSpec::Motors {
+        motor: MotorSpec {
+            source,
+            designation: motor.designation.clone(),
+            manufacturer: motor.manufacturer.clone(),
+            delay_s,
+            mount_diameter_mm: mount(&motor.mount_diameter_mm, "mount_diameter_mm")?,
+            mount_length_mm: mount(&motor.mount_length_mm, "mount_length_mm")?,
+            thrust_model,
+            degree,
+            propellant_mass_kg: masses.0,
+            total_mass_kg: masses.1,
+        },
+        count,
+    })
+}
+
+pub(crate) fn check_engine(
+    c: &Checker<'_>,
+    table: &Spanned<RawEngine>,
+) -> Result<PropulsionSpec, RocketFileError> {
+    let engine = table.get_ref();
+    let isp = |value: &Spanned<f64>, key: &str| {
+        c.number(
+            value,
+            key,
+            1.0,
+            10_000.0,
+            "a specific impulse lies between 1 and 10,000 s",
+        )
+    };
+    let (isp_sea_level_s, isp_vacuum_s) =
+        match (&engine.isp_s, &engine.isp_sea_level_s, &engine.isp_vacuum_s) {
+            (Some(one), None, None) => {
+                let value = isp(one, "isp_s")?;
+                (value, value)
+            }
+            (None, Some(sea_level), Some(vacuum)) => (
+                isp(sea_level, "isp_sea_level_s")?,
+                isp(vacuum, "isp_vacuum_s")?,
+            ),
+            _ => {
+                return c.error(
+                    table.span(),
+                    "[engine] needs isp_s, or isp_sea_level_s and isp_vacuum_s",
+                );
+            }
+        };
+    let mass_flow_kgps = match (&engine.mass_flow_kgps, &engine.thrust_n) {
+        (Some(flow), None) => c.positive(flow, "mass_flow_kgps", "kg/s")?,
+        (None, Some(thrust)) => c.positive(thrust, "thrust_n", "N")? / (G0_MPS2 * isp_sea_level_s),
+        _ => {
+            return c.error(
+                table.span(),
+                "[engine] needs mass_flow_kgps or thrust_n (sea-level thrust), one of them",
+            );
+        }
+    };
+    let throttle = match &engine.throttle {
+        Some(points) => {
+            let list = points.get_ref().clone();
+            let sorted = list.windows(2).all(|w| w[1][0] >= w[0][0]);
+            let valid = list.iter().all(|p| {
+                p[0].is_finite() && p[0] >= 0.0 && p[1].is_finite() && (0.0..=2.0).contains(&p[1])
+            });
+            if list.is_empty() || list.len() > 10_000 || !sorted || !valid {
+                return c.error(
+                    points.span(),
+                    "throttle: give [[time_s, fraction], ...] with times >= 0 in order and fractions from 0 to 2",
+                );
+            }
+            list.into_iter().map(|p| (p[0], p[1])).collect()
+        }
+        None => Vec::new(),
+    };
+    let propellant_kg = c.positive(&engine.propellant_kg, "propellant_kg", "kg")?;
+    let landing_reserve_kg = optional(&engine.landing_reserve_kg, 0.0, |v| {
+        c.number(
+            v,
+            "landing_reserve_kg",
+            0.0,
+            propellant_kg,
+            "the reserve lies between 0 and the propellant loaded",
+        )
+    })?;
+    Ok(PropulsionSpec::Liquid {
+        engine: LiquidEngine {
+            mass_flow_kgps,
+            isp_sea_level_s,
+            isp_vacuum_s,
+            throttle,
+        },
+        propellant_kg,
+        landing_reserve_kg,
+    })
+}
+
+pub(crate) fn check_guidance(
+    c: &Checker<'_>,
+    table: &Spanned<RawGuidance>,
+    elevation_deg: f64,
+) -> Result<Guidance, RocketFileError> {
+    let guidance = table.get_ref();
+    let mode = match &guidance.mode {
+        Some(value) => c.choice(value, "mode", &["pitch-programme", "gravity-turn"])?,
+        None => "pitch-programme",
+    };
+    if mode == "gravity-turn" {
+        return Ok(Guidance::GravityTurn);
+    }
+    let angle = |value: &Spanned<f64>, key: &str| {
+        c.number(
+            value,
+            key,
+            -90.0,
+            90.0,
+            "a pitch lies between -90 and 90 degrees",
+        )
+    };
+    let time = |value: &Spanned<f64>, key: &str| {
+        c.number(value, key, 0.0, 1e6, "a time lies between 0 and 10^6 s")
+    };
+    let (Some(start), Some(end), Some(final_pitch)) = (
+        &guidance.start_s,
+        &guidance.end_s,
+        &guidance.final_pitch_deg,
+    ) else {
+        return c.error(
+            table.span(),
+            "a pitch programme needs start_s, end_s and final_pitch_deg (initial_pitch_deg defaults to the rail's elevation)",
+        );
+    };
+    let (start_s, end_s) = (time(start, "start_s")?, time(end, "end_s")?);
+    if end_s <= start_s {
+        return c.error(
+            end.span(),
+            format!("end_s = {end_s}: must come after start_s = {start_s}"),
+        );
+    }
+    Ok(Guidance::PitchProgram {
+        initial_deg: optional(&guidance.initial_pitch_deg, elevation_deg, |v| {
+            angle(v, "initial_pitch_deg")
+        })?,
+        start_s,
+        final_deg: angle(final_pitch, "final_pitch_deg")?,
+        end_s,
+    })
+}

@@ -1,0 +1,645 @@
+//! The rocket file (TOML): every key of the documented table, unknown keys refused with
+//! their line, every value checked with its position.
+
+use thrust_sim::{
+    Atmosphere, Body, Deploy, Drag, Environment, G0_MPS2, GravityModel, Guidance, Launch,
+    LiquidEngine, Method, RecoveryDevice, Settings, Stop, Vehicle,
+};
+use toml::Spanned;
+
+/// A problem in a rocket file, with its position.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("{line}:{column}: {message}")]
+pub struct RocketFileError {
+    /// Line, from 1.
+    pub line: u32,
+    /// Column, from 1.
+    pub column: u32,
+    /// What is wrong and how to fix it.
+    pub message: String,
+}
+
+mod check;
+mod raw;
+
+use check::*;
+use raw::*;
+
+/// Where the motor comes from.
+#[derive(Debug, Clone, PartialEq)]
+pub enum MotorSource {
+    /// A path, relative to the rocket file.
+    File(String),
+    /// A library name (`C6-5`, `Estes C6`).
+    Name(String),
+}
+
+/// The motor table, checked.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MotorSpec {
+    /// File or name.
+    pub source: MotorSource,
+    /// Picks one motor of a multi-motor file, or narrows a name.
+    pub designation: Option<String>,
+    /// Narrows a name or a file to one maker.
+    pub manufacturer: Option<String>,
+    /// Ejection delay, s.
+    pub delay_s: Option<f64>,
+    /// What fits (motor guide), mm.
+    pub mount_diameter_mm: Option<f64>,
+    /// What fits (motor guide), mm.
+    pub mount_length_mm: Option<f64>,
+    /// `linear`, `spline` or `quartic`.
+    pub thrust_model: String,
+    /// Polynomial degree for `quartic`.
+    pub degree: usize,
+    /// Replaces the file's propellant mass (as weighed), kg.
+    pub propellant_mass_kg: Option<f64>,
+    /// Replaces the file's loaded motor mass (as weighed), kg.
+    pub total_mass_kg: Option<f64>,
+}
+
+/// What drives a stage, as the file gives it (motors are found by the caller).
+#[derive(Debug, Clone, PartialEq)]
+pub enum PropulsionSpec {
+    /// Nothing (a capsule).
+    Unpowered,
+    /// `count` identical solid motors.
+    Motors {
+        /// The motor table.
+        motor: MotorSpec,
+        /// How many, lit together.
+        count: u32,
+    },
+    /// A liquid engine and its tanks.
+    Liquid {
+        /// The engine.
+        engine: LiquidEngine,
+        /// Propellant loaded, kg.
+        propellant_kg: f64,
+        /// Kept back at cut-off, kg.
+        landing_reserve_kg: f64,
+    },
+}
+
+/// One stage of the file (`[rocket]` is a one-stage vehicle).
+#[derive(Debug, Clone, PartialEq)]
+pub struct StageSpec {
+    /// Its name (`[[stage]] name`, else `stage N`; `rocket` for `[rocket]`).
+    pub name: String,
+    /// Dry mass, reference area (π d²/4 from `diameter_m`, or `reference_area_m2`), drag
+    /// (`cd_mach_power_on_file` as the power-on drag) and recovery.
+    pub airframe: Vehicle,
+    /// Motors, engine or nothing.
+    pub propulsion: PropulsionSpec,
+    /// Ignition after the stage below separates, s.
+    pub ignition_delay_s: f64,
+    /// Separation after this stage's burnout, s.
+    pub separation_delay_s: f64,
+}
+
+/// A rocket file, checked: everything a flight needs except the motors themselves.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RocketSpec {
+    /// Label.
+    pub name: Option<String>,
+    /// The stages, first to fire first.
+    pub stages: Vec<StageSpec>,
+    /// Thrust direction off the rail (3-DOF).
+    pub guidance: Guidance,
+    /// Rail length, m.
+    pub rail_length_m: f64,
+    /// Guided travel when the upper rail button leaves before the nozzle reaches the rail's
+    /// end, m.
+    pub rail_effective_length_m: Option<f64>,
+    /// Rail angle above the horizon, degrees.
+    pub elevation_deg: f64,
+    /// Launch azimuth, degrees.
+    pub heading_deg: f64,
+    /// Site above sea level, m.
+    pub site_altitude_m: f64,
+    /// The body.
+    pub body: Body,
+    /// Its name (`earth`, `moon`, `mars`).
+    pub body_name: String,
+    /// Atmosphere model.
+    pub atmosphere: Atmosphere,
+    /// Its name.
+    pub atmosphere_name: String,
+    /// Gravity model.
+    pub gravity: GravityModel,
+    /// Wind speed, m/s.
+    pub wind_mps: f64,
+    /// Wind from, degrees.
+    pub wind_from_deg: f64,
+    /// `1dof` or `3dof`.
+    pub flight_model: String,
+    /// Integrator.
+    pub method: Method,
+    /// Step, s.
+    pub dt_s: f64,
+    /// DP45 tolerances.
+    pub rtol: f64,
+    /// DP45 tolerances.
+    pub atol: f64,
+    /// Apogee or landing.
+    pub stop: Stop,
+    /// Time guard, s.
+    pub max_time_s: f64,
+    /// Monte Carlo spreads (`[dispersion]`).
+    pub dispersion: crate::dispersion::Dispersion,
+    /// What was fixed in the data files the rocket file names.
+    pub warnings: Vec<String>,
+}
+
+/// Reads and checks a rocket file's text.
+///
+/// ```
+/// let text = "[rocket]\ndry_mass_kg = 0.034\ndiameter_m = 0.0248\ncd = 0.75\n\n[motor]\nname = \"C6-5\"\n";
+/// let spec = thrust_design::read_rocket_file(text)?;
+/// assert_eq!((spec.stages[0].airframe.dry_mass_kg, spec.rail_length_m), (0.034, 1.0));
+/// assert_eq!(spec.single_motor().map(|m| m.thrust_model.as_str()), Some("linear"));
+/// assert_eq!(spec.flight_model, "1dof");
+/// let error = thrust_design::read_rocket_file(&text.replace("0.034", "-1")).unwrap_err();
+/// assert_eq!((error.line, error.column), (2, 15));
+/// # Ok::<(), thrust_design::RocketFileError>(())
+/// ```
+pub fn read_rocket_file(text: &str) -> Result<RocketSpec, RocketFileError> {
+    read_rocket_file_in(text, None)
+}
+
+/// Reads a rocket file from disk with the data files it names (drag tables, a sounding),
+/// relative to its folder.
+pub fn load_rocket_file(path: &std::path::Path) -> Result<RocketSpec, RocketFileError> {
+    let text = std::fs::read_to_string(path).map_err(|error| RocketFileError {
+        line: 1,
+        column: 1,
+        message: format!("cannot read: {error}"),
+    })?;
+    read_rocket_file_in(
+        &text,
+        Some(path.parent().unwrap_or(std::path::Path::new("."))),
+    )
+}
+
+/// Reads and checks a rocket file's text; data files are read from `folder`.
+pub fn read_rocket_file_in(
+    text: &str,
+    folder: Option<&std::path::Path>,
+) -> Result<RocketSpec, RocketFileError> {
+    let checker = Checker {
+        text,
+        folder,
+        warnings: std::cell::RefCell::new(Vec::new()),
+    };
+    let raw: RawFile = toml::from_str(text).map_err(|error| {
+        let (line, column) = error
+            .span()
+            .map_or((1, 1), |span| position(text, span.start));
+        let message = error
+            .message()
+            .trim()
+            .replace("unknown field", "unknown key")
+            .replace("missing field", "missing key")
+            .replace("expected f64", "expected a number")
+            .replace("expected i64", "expected a whole number");
+        RocketFileError {
+            line,
+            column,
+            message,
+        }
+    })?;
+    let c = &checker;
+    // The first value error found, in file order, is reported.
+    let stages = match (&raw.rocket, raw.stage.is_empty()) {
+        (Some(rocket), true) => {
+            let motor = one_of(c, &rocket.get_ref().motor, &raw.motor, "[motor]")?;
+            let engine = one_of(c, &rocket.get_ref().engine, &raw.engine, "[engine]")?;
+            let recovery = if rocket.get_ref().recovery.is_empty() {
+                &raw.recovery
+            } else if raw.recovery.is_empty() {
+                &rocket.get_ref().recovery
+            } else {
+                return c.error(
+                    raw.recovery[0].span(),
+                    "[[recovery]] is given twice: at the top and under [rocket]",
+                );
+            };
+            vec![check_stage(
+                c,
+                rocket,
+                "rocket".into(),
+                motor,
+                engine,
+                recovery,
+                true,
+            )?]
+        }
+        (None, false) => {
+            for (table, what) in [
+                (raw.motor.as_ref().map(Spanned::span), "[motor]"),
+                (raw.engine.as_ref().map(Spanned::span), "[engine]"),
+                (raw.recovery.first().map(Spanned::span), "[[recovery]]"),
+            ] {
+                if let Some(span) = table {
+                    return c.error(
+                        span,
+                        format!("with [[stage]] tables, give {what} inside a stage ([stage.motor], [stage.engine], [[stage.recovery]])"),
+                    );
+                }
+            }
+            if raw.stage.len() > 16 {
+                return c.error(raw.stage[16].span(), "at most 16 stages");
+            }
+            let mut stages = Vec::new();
+            for (index, stage) in raw.stage.iter().enumerate() {
+                let inner = stage.get_ref();
+                let name = inner
+                    .name
+                    .clone()
+                    .unwrap_or_else(|| format!("stage {}", index + 1));
+                stages.push(check_stage(
+                    c,
+                    stage,
+                    name,
+                    inner.motor.as_ref(),
+                    inner.engine.as_ref(),
+                    &inner.recovery,
+                    index == 0,
+                )?);
+            }
+            stages
+        }
+        (Some(rocket), false) => {
+            return c.error(
+                rocket.span(),
+                "give [rocket] (one stage) or [[stage]] tables, not both",
+            );
+        }
+        (None, true) => {
+            return c.error(
+                0..0,
+                "missing key `rocket`: describe the vehicle in [rocket] (one stage) or in [[stage]] tables",
+            );
+        }
+    };
+    let launch = &raw.launch;
+    let rail_length_m = optional(&launch.rail_length_m, 1.0, |v| {
+        c.number(
+            v,
+            "rail_length_m",
+            0.0,
+            1e4,
+            "a rail length lies between 0 and 10 km",
+        )
+    })?;
+    let rail_effective_length_m = launch
+        .rail_effective_length_m
+        .as_ref()
+        .map(|v| {
+            c.number(
+                v,
+                "rail_effective_length_m",
+                0.0,
+                rail_length_m,
+                "the effective length lies between 0 and rail_length_m",
+            )
+        })
+        .transpose()?;
+    let elevation_deg = optional(&launch.elevation_deg, 90.0, |v| {
+        c.number(
+            v,
+            "elevation_deg",
+            0.0,
+            90.0,
+            "the rail angle above the horizon lies between 0 and 90",
+        )
+    })?;
+    let heading_deg = optional(&launch.heading_deg, 0.0, |v| {
+        c.number(v, "heading_deg", -360.0, 360.0, "use -360 to 360 degrees")
+    })?;
+    let site_altitude_m = optional(&launch.site_altitude_m, 0.0, |v| {
+        c.number(
+            v,
+            "site_altitude_m",
+            -1000.0,
+            1e5,
+            "a site lies between -1,000 and 100,000 m",
+        )
+    })?;
+    let environment = &raw.environment;
+    let body_name = match &environment.body {
+        Some(value) => c
+            .choice(value, "body", &["earth", "moon", "mars"])?
+            .to_string(),
+        None => "earth".into(),
+    };
+    let body = match body_name.as_str() {
+        "moon" => Body::MOON,
+        "mars" => Body::MARS,
+        _ => Body::EARTH,
+    };
+    let atmosphere_name = match (&environment.atmosphere, &environment.sounding) {
+        (Some(value), Some(_)) => {
+            return c.error(
+                value.span(),
+                "give atmosphere or sounding, not both (a sounding is the atmosphere)",
+            );
+        }
+        (None, Some(_)) => "sounding".to_string(),
+        (Some(value), None) => c
+            .choice(
+                value,
+                "atmosphere",
+                &["us1976", "isothermal", "constant", "mars", "vacuum"],
+            )?
+            .to_string(),
+        (None, None) => match body_name.as_str() {
+            "moon" => "vacuum".into(),
+            "mars" => "mars".into(),
+            _ => "us1976".into(),
+        },
+    };
+    let temperature_offset_k = optional(&environment.temperature_offset_k, 0.0, |v| {
+        c.number(
+            v,
+            "temperature_offset_k",
+            -100.0,
+            100.0,
+            "use -100 to 100 K",
+        )
+    })?;
+    let scale_height_m = optional(&environment.scale_height_m, 8500.0, |v| {
+        c.positive(v, "scale_height_m", "m")
+    })?;
+    let sounding = match &environment.sounding {
+        Some(file) => {
+            let text = c.data_file(file, "sounding")?;
+            let sounding = match thrust_sim::read_sounding(&text) {
+                Ok(sounding) => sounding,
+                Err(message) => {
+                    return c.error(
+                        file.span(),
+                        format!("sounding \"{}\": {message}", file.get_ref()),
+                    );
+                }
+            };
+            if let Some(value) = environment
+                .wind_mps
+                .as_ref()
+                .or(environment.wind_from_deg.as_ref())
+            {
+                return c.error(
+                    value.span(),
+                    "the sounding gives the wind: leave out wind_mps and wind_from_deg",
+                );
+            }
+            if let Some(lowest) = sounding.levels().first()
+                && site_altitude_m < lowest.height_asl_m
+            {
+                c.warn(format!(
+                    "sounding \"{}\": the pad ({site_altitude_m} m) is below its lowest level ({} m): extrapolated down by the US 1976 shape",
+                    file.get_ref(),
+                    lowest.height_asl_m
+                ));
+            }
+            Some(std::sync::Arc::new(sounding))
+        }
+        None => None,
+    };
+    let atmosphere = match atmosphere_name.as_str() {
+        "sounding" => match sounding {
+            Some(sounding) => Atmosphere::Sounding(sounding),
+            None => Atmosphere::Vacuum,
+        },
+        "isothermal" => Atmosphere::Isothermal { scale_height_m },
+        "constant" => Atmosphere::Constant,
+        "mars" => Atmosphere::Mars,
+        "vacuum" => Atmosphere::Vacuum,
+        _ => Atmosphere::Us1976 {
+            temperature_offset_k,
+        },
+    };
+    let gravity = match &environment.gravity {
+        Some(value) => match c.choice(value, "gravity", &["constant", "inverse-square"])? {
+            "inverse-square" => GravityModel::InverseSquare,
+            _ => GravityModel::Constant,
+        },
+        None => GravityModel::Constant,
+    };
+    let wind_mps = optional(&environment.wind_mps, 0.0, |v| {
+        c.number(
+            v,
+            "wind_mps",
+            0.0,
+            200.0,
+            "a wind speed lies between 0 and 200 m/s",
+        )
+    })?;
+    let wind_from_deg = optional(&environment.wind_from_deg, 0.0, |v| {
+        c.number(v, "wind_from_deg", -360.0, 360.0, "use -360 to 360 degrees")
+    })?;
+    let simulation = &raw.simulation;
+    let guidance = match &raw.guidance {
+        Some(table) => check_guidance(c, table, elevation_deg)?,
+        None => Guidance::GravityTurn,
+    };
+    let single_motor = stages.len() == 1
+        && matches!(
+            stages[0].propulsion,
+            PropulsionSpec::Motors { count: 1, .. }
+        );
+    let needs_plane = if !single_motor {
+        Some("a vehicle with stages, an engine or a cluster")
+    } else if elevation_deg != 90.0 {
+        Some("a tilted rail")
+    } else if raw.guidance.is_some() {
+        Some("[guidance]")
+    } else {
+        None
+    };
+    let flight_model = match &simulation.model {
+        Some(value) => {
+            let model = c.choice(value, "model", &["1dof", "3dof"])?;
+            if let (Some(reason), "1dof") = (needs_plane, model) {
+                return c.error(
+                    value.span(),
+                    format!("{reason} needs the planar model: use model = \"3dof\""),
+                );
+            }
+            model.to_string()
+        }
+        None if needs_plane.is_some() => "3dof".into(),
+        None => "1dof".into(),
+    };
+    let method = match &simulation.integrator {
+        Some(value) => c
+            .choice(value, "integrator", &Method::NAMES)?
+            .parse::<Method>()
+            .unwrap_or(Method::Dp45),
+        None => Method::Dp45,
+    };
+    let tolerance = |v: &Spanned<f64>, key| {
+        c.number(v, key, 1e-15, 1.0, "a tolerance lies between 1e-15 and 1")
+    };
+    let stop = match &simulation.stop {
+        Some(value) => match c.choice(value, "stop", &["apogee", "landing"])? {
+            "apogee" => Stop::Apogee,
+            _ => Stop::Landing,
+        },
+        None => Stop::Landing,
+    };
+    Ok(RocketSpec {
+        name: raw.name,
+        stages,
+        guidance,
+        rail_length_m,
+        rail_effective_length_m,
+        elevation_deg,
+        heading_deg,
+        site_altitude_m,
+        body,
+        body_name,
+        atmosphere,
+        atmosphere_name,
+        gravity,
+        wind_mps,
+        wind_from_deg,
+        flight_model,
+        method,
+        dt_s: optional(&simulation.dt_s, 0.001, |v| {
+            c.number(v, "dt_s", 1e-9, 10.0, "a step lies between 1e-9 and 10 s")
+        })?,
+        rtol: optional(&simulation.rtol, 1e-8, |v| tolerance(v, "rtol"))?,
+        atol: optional(&simulation.atol, 1e-8, |v| tolerance(v, "atol"))?,
+        stop,
+        max_time_s: optional(&simulation.max_time_s, 3600.0, |v| {
+            c.number(
+                v,
+                "max_time_s",
+                1e-3,
+                1e7,
+                "a time guard lies between 0.001 s and 10^7 s",
+            )
+        })?,
+        dispersion: check_dispersion(c, &raw.dispersion)?,
+        warnings: checker.warnings.take(),
+    })
+}
+
+impl RocketSpec {
+    /// The motor table of a one-stage rocket with one motor (what the 1-DOF model, the
+    /// motor guide and the Monte Carlo fly); `None` for stages, engines and clusters.
+    pub fn single_motor(&self) -> Option<&MotorSpec> {
+        match self.stages.as_slice() {
+            [
+                StageSpec {
+                    propulsion: PropulsionSpec::Motors { motor, count: 1 },
+                    ..
+                },
+            ] => Some(motor),
+            _ => None,
+        }
+    }
+
+    /// The first stage's airframe and recovery.
+    pub fn vehicle(&self) -> Vehicle {
+        self.stages
+            .first()
+            .map_or_else(Vehicle::default, |stage| stage.airframe.clone())
+    }
+
+    /// Body, atmosphere, gravity, site and wind of this file.
+    pub fn environment(&self) -> Environment {
+        Environment {
+            body: self.body,
+            gravity: self.gravity,
+            atmosphere: self.atmosphere.clone(),
+            site_altitude_m: self.site_altitude_m,
+            wind_mps: self.wind_mps,
+            wind_from_deg: self.wind_from_deg,
+        }
+    }
+
+    /// The launch rail of this file.
+    pub fn launch(&self) -> Launch {
+        Launch {
+            guided_length_m: self.rail_effective_length_m.unwrap_or(self.rail_length_m),
+            elevation_deg: self.elevation_deg,
+            heading_deg: self.heading_deg,
+        }
+    }
+
+    /// The integration settings of this file (no recording).
+    pub fn settings(&self) -> Settings {
+        Settings {
+            method: self.method,
+            dt_s: self.dt_s,
+            rtol: self.rtol,
+            atol: self.atol,
+            stop: self.stop,
+            max_time_s: self.max_time_s,
+            record: false,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const GOOD: &str = "name = \"Alpha\"\n[rocket]\ndry_mass_kg = 0.034\ndiameter_m = 0.0248\ncd = 0.75\n[motor]\nname = \"C6-5\"\n";
+
+    #[test]
+    fn unknown_keys_name_the_key_and_line() {
+        let error = read_rocket_file(&format!("{GOOD}colour = \"red\"\n")).unwrap_err();
+        assert_eq!(error.line, 8);
+        assert!(
+            error.message.contains("unknown key `colour`"),
+            "{}",
+            error.message
+        );
+    }
+
+    #[test]
+    fn values_are_checked_where_they_stand() {
+        let error = read_rocket_file(&GOOD.replace("0.0248", "0")).unwrap_err();
+        assert_eq!((error.line, error.column), (4, 14));
+        assert!(error.message.contains("diameter_m = 0: must be above 0 m"));
+        let error = read_rocket_file(&format!("{GOOD}[[recovery]]\ncd = 0.8\n")).unwrap_err();
+        assert!(
+            error.message.contains("needs cd and diameter_m"),
+            "{}",
+            error.message
+        );
+        let missing = read_rocket_file("[rocket]\ndry_mass_kg = 1\ndiameter_m = 0.1\ncd = 0.5\n")
+            .unwrap_err();
+        assert!(
+            missing.message.contains("[motor] needs file"),
+            "{}",
+            missing.message
+        );
+        assert_eq!((missing.line, missing.column), (1, 1));
+    }
+
+    #[test]
+    fn defaults_follow_the_table() {
+        let spec = read_rocket_file(GOOD).unwrap();
+        assert_eq!(spec.rail_length_m, 1.0);
+        assert_eq!(spec.elevation_deg, 90.0);
+        assert_eq!(
+            spec.atmosphere,
+            Atmosphere::Us1976 {
+                temperature_offset_k: 0.0
+            }
+        );
+        assert_eq!(spec.method, Method::Dp45);
+        assert_eq!(
+            (spec.dt_s, spec.rtol, spec.atol, spec.max_time_s),
+            (0.001, 1e-8, 1e-8, 3600.0)
+        );
+        assert_eq!(spec.stop, Stop::Landing);
+        let moon = read_rocket_file(&format!("{GOOD}[environment]\nbody = \"moon\"\n")).unwrap();
+        assert_eq!(moon.atmosphere, Atmosphere::Vacuum);
+    }
+}
