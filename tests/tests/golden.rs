@@ -163,6 +163,41 @@ fn runs() -> Vec<(String, Vec<String>)> {
             "json",
         ]),
     ));
+    // Text as a person reads it (tables, summaries): compared line by line.
+    for (name, list) in [
+        (
+            "compare-a8-b6-c6.txt",
+            vec!["compare", "A8-3", "B6-4", "C6-5"],
+        ),
+        (
+            "compare-a8-b6-c6.md",
+            vec!["compare", "A8-3", "B6-4", "C6-5", "--format", "markdown"],
+        ),
+        (
+            "guide-alpha_a8.txt",
+            vec!["guide", "examples/alpha_a8.toml"],
+        ),
+        ("sim-alpha_c6.txt", vec!["sim", "examples/alpha_c6.toml"]),
+        (
+            "sim-suborbital-crew.txt",
+            vec!["sim", "examples/suborbital-crew.toml"],
+        ),
+        ("info-c6.txt", vec!["info", "C6-5"]),
+        ("motors-18mm.txt", vec!["motors", "--diameter", "18"]),
+        (
+            "mc-alpha_a8_dispersion.txt",
+            vec![
+                "mc",
+                "examples/alpha_a8_dispersion.toml",
+                "--samples",
+                "300",
+                "--seed",
+                "7",
+            ],
+        ),
+    ] {
+        runs.push((name.into(), args(&list)));
+    }
     runs.push((
         "motors-all.csv".into(),
         args(&["motors", "--format", "csv"]),
