@@ -2,7 +2,6 @@
 //! input was bad (already reported on stderr), `Err` when it could not run at all.
 
 use crate::output::{Outcome, write_atomically};
-use crate::summary::{Summary, Units, positioned};
 use crate::{CurveFlags, Target, TextOrJson, emit};
 use anyhow::{Context, Result, anyhow, bail};
 use serde_json::{Value, json};
@@ -13,6 +12,7 @@ use thrust_library::{
 use thrust_parser::{
     CurveMetadata, Motor, SourceFormat, read_csv_curve, write_csv_curve, write_eng, write_rse,
 };
+use thrust_report::{Summary, Units, positioned};
 
 fn is_csv(argument: &str) -> bool {
     SourceFormat::from_path(argument) == Some(SourceFormat::Csv)

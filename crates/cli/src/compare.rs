@@ -2,16 +2,13 @@
 
 use crate::emit;
 use crate::output::write_atomically;
-use crate::summary::Summary;
 use anyhow::{Result, anyhow, bail};
-use serde_json::Value;
 use std::path::Path;
-use thrust_interp::{AnyThrust, ImpulseClass, ModelKind, ThrustModel};
+use thrust_interp::{ImpulseClass, ModelKind};
 use thrust_library::{LoadedMotor, library_motors};
 use thrust_parser::manufacturer_matches;
 use thrust_report::{
-    MotorRow, Series, SeriesStyle, Span, html_page, plot_curves, table_csv, table_markdown,
-    table_text,
+    Summary, comparison_json, comparison_plot, comparison_table, comparison_values, html_page,
 };
 
 /// Output formats of `compare` and `motors`.
@@ -29,122 +26,28 @@ pub enum ReportFormat {
     Html,
 }
 
-fn rows(summaries: &[Summary<'_>]) -> Vec<MotorRow> {
-    let first = summaries
-        .first()
-        .map(|s| (s.stats.total_impulse_ns, s.stats.average_thrust_n));
-    summaries
-        .iter()
-        .map(|s| {
-            let motor = &s.loaded.parsed.value;
-            let ratio = |value: f64, reference: f64| {
-                if reference > 0.0 {
-                    value / reference
-                } else {
-                    f64::NAN
-                }
-            };
-            let (impulse0, thrust0) = first.unwrap_or((1.0, 1.0));
-            MotorRow {
-                label: format!("{} {}", motor.manufacturer, motor.designation),
-                designation: motor.designation.clone(),
-                manufacturer: motor.manufacturer.clone(),
-                diameter_mm: motor.diameter_m * 1000.0,
-                length_mm: motor.length_m * 1000.0,
-                total_impulse_ns: s.stats.total_impulse_ns,
-                impulse_class: s.stats.impulse_class.to_string(),
-                class_percent: s.stats.class_percent,
-                average_thrust_n: s.stats.average_thrust_n,
-                peak_thrust_n: s.stats.peak_thrust_n,
-                burn_time_s: s.stats.burn_time_s,
-                isp_s: s.stats.isp_s,
-                propellant_mass_kg: motor.propellant_mass_kg,
-                total_mass_kg: motor.total_mass_kg,
-                delays: s.loaded.parsed.value.delays.listed("P"),
-                total_impulse_ratio: ratio(s.stats.total_impulse_ns, impulse0),
-                average_thrust_ratio: ratio(s.stats.average_thrust_n, thrust0),
-            }
-        })
-        .collect()
-}
-
-fn plot(summaries: &[Summary<'_>], kind: ModelKind) -> Result<String> {
-    let mut series = Vec::new();
-    let mut spans = Vec::new();
-    for s in summaries {
-        let motor = &s.loaded.parsed.value;
-        let model = AnyThrust::new(motor, kind).map_err(|e| anyhow!("{}: {e}", s.loaded.origin))?;
-        let end = model.burn_end_s();
-        let points = (0..=1000).map(|i| {
-            let t = end * f64::from(i) / 1000.0;
-            (t, model.thrust_n(t))
-        });
-        let label = format!("{} {}", motor.manufacturer, motor.designation);
-        series.push(Series {
-            label: label.clone(),
-            points: points.collect(),
-            style: SeriesStyle::Line,
-        });
-        spans.push(Span {
-            label: format!("{label} burn (5% of peak)"),
-            from: s.stats.burn_start_s,
-            to: s.stats.burn_stop_s,
-        });
-    }
-    let title = format!("Thrust curves ({} model)", kind.name());
-    // Burn windows only for a handful of motors: beyond that they would hide the curves.
-    let spans = if summaries.len() <= 4 {
-        spans
-    } else {
-        Vec::new()
-    };
-    Ok(plot_curves(
-        &title,
-        "time (s)",
-        "thrust (N)",
-        &series,
-        &spans,
-    )?)
-}
-
-fn json_rows(summaries: &[Summary<'_>], rows: &[MotorRow]) -> Value {
-    Value::Array(
-        summaries
-            .iter()
-            .zip(rows)
-            .map(|(s, row)| {
-                let mut object = s.to_json();
-                if let Some(map) = object.as_object_mut() {
-                    map.insert(
-                        "relative".into(),
-                        serde_json::json!({
-                            "total_impulse_ratio": row.total_impulse_ratio,
-                            "average_thrust_ratio": row.average_thrust_ratio,
-                        }),
-                    );
-                }
-                object
-            })
-            .collect(),
-    )
-}
-
 fn render(
     summaries: &[Summary<'_>],
     format: ReportFormat,
     kind: ModelKind,
     title: &str,
 ) -> Result<String> {
-    let rows = rows(summaries);
     Ok(match format {
-        ReportFormat::Text => table_text(&rows),
-        ReportFormat::Markdown => table_markdown(&rows),
-        ReportFormat::Csv => table_csv(&rows)?,
+        ReportFormat::Text => comparison_table(summaries).text(),
+        ReportFormat::Markdown => comparison_table(summaries).markdown(),
+        ReportFormat::Csv => comparison_values(summaries).csv()?,
         ReportFormat::Json => format!(
             "{}\n",
-            serde_json::to_string_pretty(&json_rows(summaries, &rows))?
+            serde_json::to_string_pretty(&comparison_json(summaries))?
         ),
-        ReportFormat::Html => html_page(title, &rows, &plot(summaries, kind)?),
+        ReportFormat::Html => html_page(
+            title,
+            &format!(
+                "{}{}",
+                comparison_table(summaries).html(),
+                comparison_plot(summaries, kind)?
+            ),
+        ),
     })
 }
 
@@ -183,7 +86,11 @@ pub fn compare(motors: &[LoadedMotor], out: &CompareOutput<'_>) -> Result<()> {
         None => emit(&text),
     }
     if let Some(path) = out.plot {
-        write_atomically(path, plot(&summaries, out.kind)?.as_bytes(), out.force)?;
+        write_atomically(
+            path,
+            comparison_plot(&summaries, out.kind)?.as_bytes(),
+            out.force,
+        )?;
         eprintln!("{}: plot written", path.display());
     }
     Ok(())

@@ -11,13 +11,12 @@ mod guide;
 mod mc;
 mod output;
 mod sim;
-mod summary;
 
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use std::io::Write;
 use std::path::PathBuf;
 use std::process::ExitCode;
-use summary::Units;
+use thrust_report::Units;
 
 #[derive(Parser)]
 #[command(

@@ -1,13 +1,13 @@
 //! `thrust sim` and `thrust chute`.
 
 use crate::output::write_atomically;
-use crate::summary::Units;
 use crate::{TextOrJson, emit};
 use anyhow::{Context, Result, anyhow, bail};
 use serde_json::{Value, json};
 use std::path::Path;
 use thrust_design::{Overrides, PropulsionSpec, Scenario, flight_warnings, prepare};
 use thrust_parser::Motor;
+use thrust_report::Units;
 use thrust_report::{Panel, Series, SeriesStyle, plot_panels};
 use thrust_sim::{
     Atmosphere, EventKind, Flight, G0_MPS2, GravityModel, Guidance, Stop, descent_speed_mps,

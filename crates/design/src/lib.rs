@@ -5,10 +5,15 @@
 #![deny(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
 mod dispersion;
+mod guide;
 mod rocket;
 mod scenario;
 
 pub use dispersion::{Dispersion, Perturbation, SampleRng, Spread, Statistics};
+pub use guide::{
+    Candidates, Guide, GuideEntry, Judged, MAX_DELAY_ERROR_S, MIN_THRUST_TO_WEIGHT, Verdict,
+    assess, fits_mount, guide, guide_candidates, judge,
+};
 pub use rocket::{
     MotorSource, MotorSpec, PropulsionSpec, RocketFileError, RocketSpec, StageSpec,
     load_rocket_file, read_rocket_file, read_rocket_file_in,

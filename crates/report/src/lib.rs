@@ -16,12 +16,19 @@
 
 use plotters::prelude::*;
 
+mod guide;
 mod json;
+mod motors;
 mod table;
 
+pub use guide::{guide_html, guide_table, guide_text, guide_values};
 pub use json::motor_json;
+pub use motors::{
+    Summary, Units, comparison_json, comparison_plot, comparison_table, comparison_values,
+    positioned,
+};
 
-pub use table::{MotorRow, html_page, table_csv, table_markdown, table_text};
+pub use table::{Align, Table, html_escape, html_page};
 
 /// Why a report could not be made.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -29,6 +36,12 @@ pub enum ReportError {
     /// The plotting library failed.
     #[error("cannot draw the plot: {0}")]
     Plot(String),
+    /// A table that cannot be written.
+    #[error("cannot write the table: {0}")]
+    Table(String),
+    /// A motor that cannot be modelled.
+    #[error("{0}")]
+    Model(String),
 }
 
 /// How a series is drawn.

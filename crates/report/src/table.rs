@@ -1,245 +1,199 @@
-//! Motor comparison tables: text, Markdown, CSV and a self-contained HTML page.
+//! One table type and its four renderings: aligned text, Markdown, CSV and HTML (with a
+//! self-contained page around it). The motor comparison, the library listing and the motor
+//! guide all build one.
 
 use std::fmt::Write as _;
 
-/// One motor's row of a comparison (SI units).
-#[derive(Debug, Clone, PartialEq)]
-pub struct MotorRow {
-    /// `Manufacturer Designation`.
-    pub label: String,
-    /// Designation.
-    pub designation: String,
-    /// Manufacturer.
-    pub manufacturer: String,
-    /// Casing diameter, mm.
-    pub diameter_mm: f64,
-    /// Casing length, mm.
-    pub length_mm: f64,
-    /// Total impulse, N·s.
-    pub total_impulse_ns: f64,
-    /// Impulse class letter.
-    pub impulse_class: String,
-    /// Percent into the class.
-    pub class_percent: f64,
-    /// Average thrust, N.
-    pub average_thrust_n: f64,
-    /// Peak thrust, N.
-    pub peak_thrust_n: f64,
-    /// Burn time (5 % window), s.
-    pub burn_time_s: f64,
-    /// Specific impulse, s.
-    pub isp_s: Option<f64>,
-    /// Propellant mass, kg.
-    pub propellant_mass_kg: f64,
-    /// Loaded mass, kg.
-    pub total_mass_kg: f64,
-    /// Delays as text (`3, 5` or `P`).
-    pub delays: String,
-    /// Total impulse over the first motor's.
-    pub total_impulse_ratio: f64,
-    /// Average thrust over the first motor's.
-    pub average_thrust_ratio: f64,
+/// How a column's cells line up in text and HTML.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Align {
+    /// Words.
+    Left,
+    /// Numbers.
+    Right,
 }
 
-const HEADERS: [&str; 15] = [
-    "motor",
-    "diameter (mm)",
-    "length (mm)",
-    "impulse (N·s)",
-    "class",
-    "avg thrust (N)",
-    "peak thrust (N)",
-    "burn time (s)",
-    "Isp (s)",
-    "propellant (g)",
-    "total (g)",
-    "delays (s)",
-    "impulse ratio",
-    "thrust ratio",
-    "manufacturer",
-];
-
-fn cells(row: &MotorRow) -> [String; 15] {
-    [
-        row.designation.clone(),
-        format!("{:.1}", row.diameter_mm),
-        format!("{:.1}", row.length_mm),
-        format!("{:.2}", row.total_impulse_ns),
-        format!("{} {:.0}%", row.impulse_class, row.class_percent),
-        format!("{:.2}", row.average_thrust_n),
-        format!("{:.2}", row.peak_thrust_n),
-        format!("{:.3}", row.burn_time_s),
-        row.isp_s.map_or("—".into(), |i| format!("{i:.1}")),
-        format!("{:.1}", row.propellant_mass_kg * 1000.0),
-        format!("{:.1}", row.total_mass_kg * 1000.0),
-        if row.delays.is_empty() {
-            "—".into()
-        } else {
-            row.delays.clone()
-        },
-        format!("{:.3}", row.total_impulse_ratio),
-        format!("{:.3}", row.average_thrust_ratio),
-        row.manufacturer.clone(),
-    ]
-}
-
-/// An aligned text table.
+/// Rows of cells under headers.
 ///
 /// ```
-/// # use thrust_report::MotorRow;
-/// # let row = MotorRow { label: "Estes C6".into(), designation: "C6".into(), manufacturer: "Estes".into(), diameter_mm: 18.0, length_mm: 70.0, total_impulse_ns: 8.8, impulse_class: "C".into(), class_percent: 76.0, average_thrust_n: 4.8, peak_thrust_n: 14.1, burn_time_s: 1.83, isp_s: Some(83.3), propellant_mass_kg: 0.0108, total_mass_kg: 0.0231, delays: "0, 3, 5, 7".into(), total_impulse_ratio: 1.0, average_thrust_ratio: 1.0 };
-/// let text = thrust_report::table_text(&[row]);
-/// assert!(text.lines().nth(1).unwrap().starts_with("C6 "));
-/// ```
-pub fn table_text(rows: &[MotorRow]) -> String {
-    let all: Vec<[String; 15]> = rows.iter().map(cells).collect();
-    let widths: Vec<usize> = (0..15)
-        .map(|c| {
-            all.iter()
-                .map(|r| r[c].chars().count())
-                .chain([HEADERS[c].chars().count()])
-                .max()
-                .unwrap_or(0)
-        })
-        .collect();
-    let mut text = String::new();
-    let line = |values: &[String], text: &mut String| {
-        let padded: Vec<String> = values
-            .iter()
-            .zip(&widths)
-            .map(|(v, w)| format!("{v:<w$}"))
-            .collect();
-        text.push_str(padded.join("  ").trim_end());
-        text.push('\n');
-    };
-    line(&HEADERS.map(String::from), &mut text);
-    for row in &all {
-        line(row, &mut text);
-    }
-    text
-}
-
-/// A Markdown table.
-///
-/// ```
-/// # use thrust_report::MotorRow;
-/// # let row = MotorRow { label: "Estes C6".into(), designation: "C6".into(), manufacturer: "Estes".into(), diameter_mm: 18.0, length_mm: 70.0, total_impulse_ns: 8.8, impulse_class: "C".into(), class_percent: 76.0, average_thrust_n: 4.8, peak_thrust_n: 14.1, burn_time_s: 1.83, isp_s: None, propellant_mass_kg: 0.0108, total_mass_kg: 0.0231, delays: "".into(), total_impulse_ratio: 1.0, average_thrust_ratio: 1.0 };
-/// let markdown = thrust_report::table_markdown(&[row]);
-/// assert_eq!(markdown.lines().count(), 3);
-/// ```
-pub fn table_markdown(rows: &[MotorRow]) -> String {
-    let escape = |s: &str| s.replace('|', "\\|");
-    let mut text = format!("| {} |\n|{}\n", HEADERS.join(" | "), "---|".repeat(15));
-    for row in rows {
-        let values: Vec<String> = cells(row).iter().map(|c| escape(c)).collect();
-        let _ = writeln!(text, "| {} |", values.join(" | "));
-    }
-    text
-}
-
-/// A CSV table with SI column names, one row per motor.
-///
-/// ```
-/// # use thrust_report::MotorRow;
-/// # let row = MotorRow { label: "Estes C6".into(), designation: "C6".into(), manufacturer: "Estes".into(), diameter_mm: 18.0, length_mm: 70.0, total_impulse_ns: 8.8, impulse_class: "C".into(), class_percent: 76.0, average_thrust_n: 4.8, peak_thrust_n: 14.1, burn_time_s: 1.83, isp_s: None, propellant_mass_kg: 0.0108, total_mass_kg: 0.0231, delays: "0-3".into(), total_impulse_ratio: 1.0, average_thrust_ratio: 1.0 };
-/// let csv = thrust_report::table_csv(&[row])?;
-/// assert!(csv.starts_with("designation,manufacturer,diameter_mm"));
+/// use thrust_report::{Align, Table};
+/// let mut table = Table::new(&["motor", "impulse (N·s)"]).aligned(&[Align::Left, Align::Right]);
+/// table.push(vec!["C6".into(), "8.82".into()]);
+/// table.push(vec!["A8".into(), "2.3".into()]);
+/// assert_eq!(table.text(), "motor  impulse (N·s)\nC6              8.82\nA8               2.3\n");
+/// assert_eq!(table.markdown().lines().nth(2), Some("| C6 | 8.82 |"));
+/// assert_eq!(table.csv()?, "motor,impulse (N·s)\nC6,8.82\nA8,2.3\n");
+/// assert!(table.html().contains("<td class=\"n\">8.82</td>"));
 /// # Ok::<(), thrust_report::ReportError>(())
 /// ```
-pub fn table_csv(rows: &[MotorRow]) -> Result<String, crate::ReportError> {
-    let mut writer = csv::Writer::from_writer(Vec::new());
-    let error = |e: csv::Error| crate::ReportError::Plot(e.to_string());
-    writer
-        .write_record([
-            "designation",
-            "manufacturer",
-            "diameter_mm",
-            "length_mm",
-            "total_impulse_ns",
-            "impulse_class",
-            "class_percent",
-            "average_thrust_n",
-            "peak_thrust_n",
-            "burn_time_s",
-            "isp_s",
-            "propellant_mass_kg",
-            "total_mass_kg",
-            "delays_s",
-            "total_impulse_ratio",
-            "average_thrust_ratio",
-        ])
-        .map_err(error)?;
-    for row in rows {
-        writer
-            .write_record([
-                row.designation.clone(),
-                row.manufacturer.clone(),
-                row.diameter_mm.to_string(),
-                row.length_mm.to_string(),
-                row.total_impulse_ns.to_string(),
-                row.impulse_class.clone(),
-                row.class_percent.to_string(),
-                row.average_thrust_n.to_string(),
-                row.peak_thrust_n.to_string(),
-                row.burn_time_s.to_string(),
-                row.isp_s.map(|i| i.to_string()).unwrap_or_default(),
-                row.propellant_mass_kg.to_string(),
-                row.total_mass_kg.to_string(),
-                row.delays.clone(),
-                row.total_impulse_ratio.to_string(),
-                row.average_thrust_ratio.to_string(),
-            ])
-            .map_err(error)?;
-    }
-    let bytes = writer
-        .into_inner()
-        .map_err(|e| crate::ReportError::Plot(e.to_string()))?;
-    Ok(String::from_utf8_lossy(&bytes).into_owned())
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Table {
+    /// Column headers.
+    pub headers: Vec<String>,
+    /// Each column's alignment.
+    pub align: Vec<Align>,
+    /// The cells, row by row.
+    pub rows: Vec<Vec<String>>,
+    /// An HTML class for each row (empty: none).
+    pub row_classes: Vec<String>,
 }
 
-fn html_escape(text: &str) -> String {
+impl Table {
+    /// An empty table with these headers, every column left-aligned.
+    pub fn new(headers: &[&str]) -> Table {
+        Table {
+            headers: headers.iter().map(|h| h.to_string()).collect(),
+            align: vec![Align::Left; headers.len()],
+            rows: Vec::new(),
+            row_classes: Vec::new(),
+        }
+    }
+
+    /// The same table with these alignments.
+    pub fn aligned(mut self, align: &[Align]) -> Table {
+        self.align = align.to_vec();
+        self
+    }
+
+    /// Adds a row.
+    pub fn push(&mut self, cells: Vec<String>) {
+        self.push_with_class(cells, String::new());
+    }
+
+    /// Adds a row with an HTML class (`good`, `marginal`...).
+    pub fn push_with_class(&mut self, cells: Vec<String>, class: String) {
+        self.rows.push(cells);
+        self.row_classes.push(class);
+    }
+
+    fn align_of(&self, column: usize) -> Align {
+        self.align.get(column).copied().unwrap_or(Align::Left)
+    }
+
+    /// Columns padded to their widest cell, two spaces apart, lines trimmed.
+    pub fn text(&self) -> String {
+        let widths: Vec<usize> = (0..self.headers.len())
+            .map(|c| {
+                self.rows
+                    .iter()
+                    .filter_map(|r| r.get(c))
+                    .chain([&self.headers[c]])
+                    .map(|cell| cell.chars().count())
+                    .max()
+                    .unwrap_or(0)
+            })
+            .collect();
+        let mut text = String::new();
+        for row in std::iter::once(&self.headers).chain(&self.rows) {
+            let padded: Vec<String> = row
+                .iter()
+                .zip(&widths)
+                .enumerate()
+                .map(|(c, (cell, &width))| match self.align_of(c) {
+                    Align::Left => format!("{cell:<width$}"),
+                    Align::Right => format!("{cell:>width$}"),
+                })
+                .collect();
+            text.push_str(padded.join("  ").trim_end());
+            text.push('\n');
+        }
+        text
+    }
+
+    /// A Markdown table (`|` in cells escaped).
+    pub fn markdown(&self) -> String {
+        let escape = |s: &String| s.replace('|', "\\|");
+        let line = |row: &Vec<String>| {
+            let cells: Vec<String> = row.iter().map(escape).collect();
+            format!("| {} |\n", cells.join(" | "))
+        };
+        let mut text = line(&self.headers);
+        let _ = writeln!(text, "|{}", "---|".repeat(self.headers.len()));
+        for row in &self.rows {
+            text.push_str(&line(row));
+        }
+        text
+    }
+
+    /// CSV with the headers as the first record.
+    pub fn csv(&self) -> Result<String, crate::ReportError> {
+        let error = |e: csv::Error| crate::ReportError::Table(e.to_string());
+        let mut writer = csv::Writer::from_writer(Vec::new());
+        writer.write_record(&self.headers).map_err(error)?;
+        for row in &self.rows {
+            writer.write_record(row).map_err(error)?;
+        }
+        let bytes = writer
+            .into_inner()
+            .map_err(|e| crate::ReportError::Table(e.to_string()))?;
+        Ok(String::from_utf8_lossy(&bytes).into_owned())
+    }
+
+    /// An HTML `<table>` (right-aligned cells with class `n`, rows with their class).
+    pub fn html(&self) -> String {
+        let mut html = String::from("<table>\n<thead><tr>");
+        for header in &self.headers {
+            let _ = write!(html, "<th>{}</th>", html_escape(header));
+        }
+        html.push_str("</tr></thead>\n<tbody>\n");
+        for (i, row) in self.rows.iter().enumerate() {
+            match self.row_classes.get(i).filter(|c| !c.is_empty()) {
+                Some(class) => {
+                    let _ = write!(html, "<tr class=\"{}\">", html_escape(class));
+                }
+                None => html.push_str("<tr>"),
+            }
+            for (c, cell) in row.iter().enumerate() {
+                let class = match self.align_of(c) {
+                    Align::Right => " class=\"n\"",
+                    Align::Left => "",
+                };
+                let _ = write!(html, "<td{class}>{}</td>", html_escape(cell));
+            }
+            html.push_str("</tr>\n");
+        }
+        html.push_str("</tbody>\n</table>\n");
+        html
+    }
+}
+
+/// `&`, `<`, `>` and `"` escaped for HTML text and attributes.
+pub fn html_escape(text: &str) -> String {
     text.replace('&', "&amp;")
         .replace('<', "&lt;")
         .replace('>', "&gt;")
         .replace('"', "&quot;")
 }
 
-/// A self-contained HTML page: the table and the inline SVG plot, no external assets.
+/// A self-contained HTML page (no scripts, nothing fetched): the title, then `body` (tables
+/// from [`Table::html`], an inline SVG — its XML declaration dropped — and paragraphs).
 ///
 /// ```
-/// let page = thrust_report::html_page("Motors", &[], "<svg xmlns=\"http://www.w3.org/2000/svg\"></svg>");
-/// assert!(page.starts_with("<!DOCTYPE html>") && page.contains("<svg"));
+/// let page = thrust_report::html_page("Motors", "<?xml version=\"1.0\"?><svg xmlns=\"http://www.w3.org/2000/svg\"></svg>");
+/// assert!(page.starts_with("<!DOCTYPE html>") && page.contains("<svg") && !page.contains("<?xml"));
 /// ```
-pub fn html_page(title: &str, rows: &[MotorRow], svg: &str) -> String {
+pub fn html_page(title: &str, body: &str) -> String {
     let mut page = format!(
         "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\"/>\n<title>{0}</title>\n<style>\n\
          body {{ font-family: sans-serif; margin: 2em; }}\n\
          table {{ border-collapse: collapse; margin-bottom: 2em; }}\n\
-         th, td {{ border: 1px solid #ccc; padding: 4px 8px; text-align: right; white-space: nowrap; }}\n\
+         th, td {{ border: 1px solid #ccc; padding: 4px 8px; text-align: left; white-space: nowrap; }}\n\
          th {{ background: #f0f0f0; }}\n\
-         td:first-child, th:first-child {{ text-align: left; }}\n\
-         </style>\n</head>\n<body>\n<h1>{0}</h1>\n<table>\n<thead><tr>",
+         td.n {{ text-align: right; }}\n\
+         tr.good {{ background: #eef8ee; }}\n\
+         tr.marginal {{ background: #fff8e6; }}\n\
+         tr.unsuitable {{ background: #fbecec; }}\n\
+         </style>\n</head>\n<body>\n<h1>{0}</h1>\n",
         html_escape(title)
     );
-    for header in HEADERS {
-        let _ = write!(page, "<th>{}</th>", html_escape(header));
+    let mut rest = body;
+    while let Some(start) = rest.find("<?xml") {
+        page.push_str(&rest[..start]);
+        rest = rest[start..]
+            .split_once("?>")
+            .map_or("", |(_, after)| after);
     }
-    page.push_str("</tr></thead>\n<tbody>\n");
-    for row in rows {
-        page.push_str("<tr>");
-        for cell in cells(row) {
-            let _ = write!(page, "<td>{}</td>", html_escape(&cell));
-        }
-        page.push_str("</tr>\n");
-    }
-    page.push_str("</tbody>\n</table>\n");
-    // The SVG's own XML declaration would be invalid inside HTML.
-    let inline = svg
-        .trim_start()
-        .strip_prefix("<?xml")
-        .and_then(|rest| rest.split_once("?>"))
-        .map_or(svg, |(_, body)| body);
-    page.push_str(inline.trim());
+    page.push_str(rest.trim());
     page.push_str("\n</body>\n</html>\n");
     page
 }

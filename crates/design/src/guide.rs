@@ -1,0 +1,446 @@
+//! The motor guide: a one-motor rocket flown on every motor that fits its mount, each
+//! judged by the rules below and ranked by apogee.
+
+use crate::{MIN_RAIL_EXIT_SPEED_MPS, Scenario, ScenarioError, fly_single};
+use rayon::prelude::*;
+use serde::Serialize;
+use thrust_interp::{AnyThrust, ImpulseClass, ModelKind, MotorStatistics};
+use thrust_library::LoadedMotor;
+use thrust_sim::{Deploy, G0_MPS2, Propulsion, SimError, Stop};
+
+/// Below this average thrust-to-weight ratio the rocket is sluggish off the pad.
+pub const MIN_THRUST_TO_WEIGHT: f64 = 5.0;
+/// A delay further than this from the optimum opens the parachute too far from apogee, s.
+pub const MAX_DELAY_ERROR_S: f64 = 1.0;
+
+/// What the guide makes of a motor.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Verdict {
+    /// No objection.
+    Good,
+    /// Flies, with the objections listed.
+    Marginal,
+    /// Should not be flown (no usable delay, no lift-off, no model).
+    Unsuitable,
+}
+
+impl Verdict {
+    /// `good`, `marginal`, `unsuitable`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Verdict::Good => "good",
+            Verdict::Marginal => "marginal",
+            Verdict::Unsuitable => "unsuitable",
+        }
+    }
+}
+
+/// One motor's result (the JSON object of `thrust guide`).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct GuideEntry {
+    /// `Manufacturer Designation`.
+    pub motor: String,
+    /// The file it came from.
+    pub source: String,
+    /// Impulse class letter.
+    pub impulse_class: String,
+    /// Total impulse, N·s.
+    pub total_impulse_ns: f64,
+    /// Apogee with the best delay, m.
+    pub apogee_m: Option<f64>,
+    /// Highest speed, m/s.
+    pub max_speed_mps: Option<f64>,
+    /// Highest acceleration, m/s².
+    pub max_acceleration_mps2: Option<f64>,
+    /// Speed leaving the rail, m/s.
+    pub rail_exit_speed_mps: Option<f64>,
+    /// Average thrust over the lift-off weight.
+    pub thrust_to_weight: f64,
+    /// Burnout to apogee, s.
+    pub optimal_delay_s: Option<f64>,
+    /// The listed delay nearest the optimum, s.
+    pub best_delay_s: Option<f64>,
+    /// Best minus optimum, s.
+    pub delay_error_s: Option<f64>,
+    /// The judgement.
+    pub verdict: Verdict,
+    /// Why, when not good.
+    pub reasons: Vec<String>,
+}
+
+/// True when `motor` fits a mount of `mount_diameter_mm` (within 0.5 mm) and, when given,
+/// `mount_length_mm`, and lies in the impulse `classes`.
+///
+/// ```
+/// use thrust_parser::read_eng;
+/// let c6 = read_eng("C6 18 70 0-3-5 0.0108 0.0231 Estes\n0.1 10\n1.8 4\n1.86 0\n")?.remove(0).value;
+/// assert!(thrust_design::fits_mount(&c6, 18.0, Some(70.0), None));
+/// assert!(!thrust_design::fits_mount(&c6, 24.0, None, None));
+/// assert!(!thrust_design::fits_mount(&c6, 18.0, Some(60.0), None));
+/// # Ok::<(), thrust_parser::Error>(())
+/// ```
+pub fn fits_mount(
+    motor: &thrust_parser::Motor,
+    mount_diameter_mm: f64,
+    mount_length_mm: Option<f64>,
+    classes: Option<(ImpulseClass, ImpulseClass)>,
+) -> bool {
+    (motor.diameter_m * 1000.0 - mount_diameter_mm).abs() <= 0.5
+        && mount_length_mm.is_none_or(|length| motor.length_m * 1000.0 <= length + 0.5)
+        && classes.is_none_or(|(low, high)| {
+            let class = MotorStatistics::of(motor).impulse_class;
+            class >= low && class <= high
+        })
+}
+
+/// The ranking of a guide run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Guide {
+    /// `NAME: N motors of D mm[, up to L mm long]`.
+    pub title: String,
+    /// Every motor flown, by apogee (highest first), then name.
+    pub entries: Vec<GuideEntry>,
+}
+
+/// A one-motor rocket's mount and the motors of `library` that fit it (and lie in
+/// `classes`), for [`guide`].
+pub struct Candidates<'a> {
+    /// The mount's diameter, mm.
+    pub mount_diameter_mm: f64,
+    /// The mount's length, mm, when given.
+    pub mount_length_mm: Option<f64>,
+    /// The thrust model the rocket file asks for.
+    pub kind: ModelKind,
+    /// The motors that fit.
+    pub motors: Vec<&'a LoadedMotor>,
+}
+
+/// The motors of `library` that fit `scenario`'s mount: `[motor] mount_diameter_mm`, else
+/// the configured motor's diameter, and `mount_length_mm` when given.
+pub fn guide_candidates<'a>(
+    scenario: &Scenario,
+    library: &'a [LoadedMotor],
+    classes: Option<(ImpulseClass, ImpulseClass)>,
+) -> Result<Candidates<'a>, ScenarioError> {
+    let (Some(spec_motor), Some(configured)) =
+        (scenario.spec.single_motor(), scenario.first_motor())
+    else {
+        return Err(ScenarioError::Invalid(
+            "thrust guide flies one-motor rockets ([rocket] and [motor]); this file has stages, an engine or a cluster".into(),
+        ));
+    };
+    let mount_diameter_mm = spec_motor
+        .mount_diameter_mm
+        .unwrap_or(configured.loaded.parsed.value.diameter_m * 1000.0);
+    let kind = ModelKind::from_name(&spec_motor.thrust_model, spec_motor.degree)
+        .map_err(|e| ScenarioError::Invalid(e.to_string()))?;
+    let motors = library
+        .iter()
+        .filter(|m| {
+            fits_mount(
+                &m.parsed.value,
+                mount_diameter_mm,
+                spec_motor.mount_length_mm,
+                classes,
+            )
+        })
+        .collect();
+    Ok(Candidates {
+        mount_diameter_mm,
+        mount_length_mm: spec_motor.mount_length_mm,
+        kind,
+        motors,
+    })
+}
+
+/// Flies `scenario` on every candidate in parallel, calling `flown` after each, and ranks
+/// them by apogee.
+pub fn guide(scenario: &Scenario, candidates: &Candidates<'_>, flown: &(dyn Fn() + Sync)) -> Guide {
+    let mut entries: Vec<GuideEntry> = candidates
+        .motors
+        .par_iter()
+        .map(|loaded| {
+            let entry = assess(scenario, loaded, candidates.kind);
+            flown();
+            entry
+        })
+        .collect();
+    entries.sort_by(|a, b| {
+        b.apogee_m
+            .unwrap_or(f64::NEG_INFINITY)
+            .total_cmp(&a.apogee_m.unwrap_or(f64::NEG_INFINITY))
+            .then_with(|| a.motor.cmp(&b.motor))
+    });
+    let title = format!(
+        "{}: {} motors of {:.0} mm{}",
+        scenario.spec.name.as_deref().unwrap_or("rocket"),
+        entries.len(),
+        candidates.mount_diameter_mm,
+        candidates
+            .mount_length_mm
+            .map_or(String::new(), |l| format!(", up to {l:.0} mm long"))
+    );
+    Guide { title, entries }
+}
+
+/// The motor flown in the rocket, with its own delays: once without ejection for the
+/// optimum delay, then (when a device opens at ejection) with the listed delay nearest it,
+/// exactly as `thrust sim --motor NAME-DELAY` flies it; then judged by [`judge`].
+pub fn assess(scenario: &Scenario, loaded: &LoadedMotor, kind: ModelKind) -> GuideEntry {
+    let motor = &loaded.parsed.value;
+    let stats = MotorStatistics::of(motor);
+    let vehicle = scenario.spec.vehicle();
+    let liftoff_mass_kg = vehicle.dry_mass_kg + motor.total_mass_kg;
+    let thrust_to_weight = stats.average_thrust_n / (liftoff_mass_kg * G0_MPS2);
+    let mut entry = GuideEntry {
+        motor: format!("{} {}", motor.manufacturer, motor.designation),
+        source: loaded.origin.clone(),
+        impulse_class: stats.impulse_class.to_string(),
+        total_impulse_ns: stats.total_impulse_ns,
+        apogee_m: None,
+        max_speed_mps: None,
+        max_acceleration_mps2: None,
+        rail_exit_speed_mps: None,
+        thrust_to_weight,
+        optimal_delay_s: None,
+        best_delay_s: None,
+        delay_error_s: None,
+        verdict: Verdict::Unsuitable,
+        reasons: Vec::new(),
+    };
+    let model = match AnyThrust::new(motor, kind) {
+        Ok(model) => model,
+        Err(error) => {
+            entry.reasons.push(format!("no thrust model: {error}"));
+            return entry;
+        }
+    };
+    let settings = thrust_sim::Settings {
+        stop: Stop::Apogee,
+        record: false,
+        ..scenario.settings
+    };
+    let fly_with = |delay_s: Option<f64>| {
+        let propulsion = Propulsion {
+            motor: motor.clone(),
+            model: model.clone(),
+            delay_s,
+        };
+        fly_single(
+            &vehicle,
+            &propulsion,
+            &scenario.environment,
+            &scenario.launch,
+            &settings,
+            scenario.planar(),
+            scenario.spec.guidance,
+        )
+    };
+    let first = match fly_with(None) {
+        Ok(flight) => flight,
+        Err(SimError::NeverLeavesPad { .. }) => {
+            entry
+                .reasons
+                .push("never leaves the pad: peak thrust below the weight".into());
+            return entry;
+        }
+        Err(error) => {
+            entry.reasons.push(error.to_string());
+            return entry;
+        }
+    };
+    let optimal = first.optimal_delay_s;
+    let best = motor
+        .delays
+        .seconds
+        .iter()
+        .copied()
+        .min_by(|a, b| (a - optimal).abs().total_cmp(&(b - optimal).abs()));
+    let at_ejection = vehicle
+        .recovery
+        .iter()
+        .any(|d| d.deploy == Deploy::Ejection);
+    let flight = match best {
+        Some(delay) if at_ejection => fly_with(Some(delay)).unwrap_or(first),
+        _ => first,
+    };
+    entry.apogee_m = Some(flight.apogee_m);
+    entry.max_speed_mps = Some(flight.max_speed_mps);
+    entry.max_acceleration_mps2 = Some(flight.max_acceleration_mps2);
+    entry.rail_exit_speed_mps = flight.rail_exit_speed_mps;
+    entry.optimal_delay_s = Some(optimal);
+    entry.best_delay_s = best;
+    entry.delay_error_s = best.map(|d| d - optimal);
+    let (verdict, reasons) = judge(&Judged {
+        rail_exit_speed_mps: flight.rail_exit_speed_mps,
+        thrust_to_weight,
+        optimal_delay_s: optimal,
+        best_delay_s: best,
+        opens_at_ejection: at_ejection,
+        plugged: motor.delays.plugged,
+    });
+    entry.verdict = verdict;
+    entry.reasons = reasons;
+    entry
+}
+
+/// What the guide's rules look at.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Judged {
+    /// Speed leaving the rail; `None` if it never did, m/s.
+    pub rail_exit_speed_mps: Option<f64>,
+    /// Average thrust over the lift-off weight.
+    pub thrust_to_weight: f64,
+    /// Burnout to apogee, s.
+    pub optimal_delay_s: f64,
+    /// The listed delay nearest the optimum, s.
+    pub best_delay_s: Option<f64>,
+    /// A recovery device opens at ejection.
+    pub opens_at_ejection: bool,
+    /// The motor comes plugged.
+    pub plugged: bool,
+}
+
+/// The guide's rules: rail exit below [`MIN_RAIL_EXIT_SPEED_MPS`], thrust-to-weight below
+/// [`MIN_THRUST_TO_WEIGHT`] and a best delay more than [`MAX_DELAY_ERROR_S`] from the optimum
+/// make a motor marginal; no usable delay with a device at ejection makes it unsuitable.
+///
+/// ```
+/// use thrust_design::{Judged, Verdict, judge};
+/// let fine = Judged { rail_exit_speed_mps: Some(18.0), thrust_to_weight: 8.0, optimal_delay_s: 5.4,
+///     best_delay_s: Some(5.0), opens_at_ejection: true, plugged: false };
+/// assert_eq!(judge(&fine), (Verdict::Good, vec![]));
+/// let (verdict, reasons) = judge(&Judged { best_delay_s: Some(7.0), ..fine });
+/// assert_eq!(verdict, Verdict::Marginal);
+/// assert_eq!(reasons, ["best delay 7 s opens 1.6 s after apogee"]);
+/// ```
+pub fn judge(judged: &Judged) -> (Verdict, Vec<String>) {
+    let mut reasons = Vec::new();
+    let mut unsuitable = false;
+    match judged.rail_exit_speed_mps {
+        Some(speed) if speed < MIN_RAIL_EXIT_SPEED_MPS => reasons.push(format!(
+            "rail exit {speed:.1} m/s below {MIN_RAIL_EXIT_SPEED_MPS} m/s"
+        )),
+        None => reasons.push("does not clear the rail".into()),
+        _ => {}
+    }
+    let thrust_to_weight = judged.thrust_to_weight;
+    if thrust_to_weight < MIN_THRUST_TO_WEIGHT {
+        reasons.push(format!(
+            "thrust-to-weight {thrust_to_weight:.1} below {MIN_THRUST_TO_WEIGHT}"
+        ));
+    }
+    let optimal = judged.optimal_delay_s;
+    match (judged.best_delay_s, judged.opens_at_ejection) {
+        (None, true) => {
+            unsuitable = true;
+            reasons.push(if judged.plugged {
+                "no usable delay: plugged, and a parachute opens at ejection".into()
+            } else {
+                "no usable delay: none listed".into()
+            });
+        }
+        (Some(delay), true) if (delay - optimal).abs() > MAX_DELAY_ERROR_S => {
+            reasons.push(format!(
+                "best delay {delay} s opens {:.1} s {} apogee",
+                (delay - optimal).abs(),
+                if delay < optimal { "before" } else { "after" }
+            ));
+        }
+        _ => {}
+    }
+    let verdict = if unsuitable {
+        Verdict::Unsuitable
+    } else if reasons.is_empty() {
+        Verdict::Good
+    } else {
+        Verdict::Marginal
+    };
+    (verdict, reasons)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const FINE: Judged = Judged {
+        rail_exit_speed_mps: Some(18.0),
+        thrust_to_weight: 8.0,
+        optimal_delay_s: 5.4,
+        best_delay_s: Some(5.0),
+        opens_at_ejection: true,
+        plugged: false,
+    };
+
+    #[test]
+    fn each_rule_at_its_limit() {
+        assert_eq!(judge(&FINE).0, Verdict::Good);
+        // 15 m/s is enough; just below is not.
+        let at_limit = Judged {
+            rail_exit_speed_mps: Some(15.0),
+            ..FINE
+        };
+        assert_eq!(judge(&at_limit).0, Verdict::Good);
+        let slow = Judged {
+            rail_exit_speed_mps: Some(14.96),
+            ..FINE
+        };
+        assert_eq!(
+            judge(&slow),
+            (
+                Verdict::Marginal,
+                vec!["rail exit 15.0 m/s below 15 m/s".to_string()]
+            )
+        );
+        let stuck = Judged {
+            rail_exit_speed_mps: None,
+            ..FINE
+        };
+        assert_eq!(judge(&stuck).1, ["does not clear the rail"]);
+        let sluggish = Judged {
+            thrust_to_weight: 4.99,
+            ..FINE
+        };
+        assert_eq!(judge(&sluggish).1, ["thrust-to-weight 5.0 below 5"]);
+        // A delay 1 s early is fine; 1.1 s early is not.
+        let early = Judged {
+            best_delay_s: Some(4.4),
+            ..FINE
+        };
+        assert_eq!(judge(&early).0, Verdict::Good);
+        let too_early = Judged {
+            best_delay_s: Some(4.3),
+            ..FINE
+        };
+        assert_eq!(
+            judge(&too_early).1,
+            ["best delay 4.3 s opens 1.1 s before apogee"]
+        );
+    }
+
+    #[test]
+    fn no_usable_delay_is_unsuitable_only_with_a_device_at_ejection() {
+        let none = Judged {
+            best_delay_s: None,
+            ..FINE
+        };
+        assert_eq!(
+            judge(&none),
+            (
+                Verdict::Unsuitable,
+                vec!["no usable delay: none listed".to_string()]
+            )
+        );
+        let plugged = Judged {
+            plugged: true,
+            ..none
+        };
+        assert!(judge(&plugged).1[0].contains("plugged"));
+        let apogee_deploy = Judged {
+            opens_at_ejection: false,
+            ..none
+        };
+        assert_eq!(judge(&apogee_deploy).0, Verdict::Good);
+    }
+}
