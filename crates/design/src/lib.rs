@@ -6,6 +6,7 @@
 
 mod dispersion;
 mod guide;
+mod monte_carlo;
 mod rocket;
 mod scenario;
 
@@ -14,6 +15,7 @@ pub use guide::{
     Candidates, Guide, GuideEntry, Judged, MAX_DELAY_ERROR_S, MIN_THRUST_TO_WEIGHT, Verdict,
     assess, fits_mount, guide, guide_candidates, judge,
 };
+pub use monte_carlo::{BATCH, MonteCarlo, Outcome, Run, offset_drag};
 pub use rocket::{
     MotorSource, MotorSpec, PropulsionSpec, RocketFileError, RocketSpec, StageSpec,
     load_rocket_file, read_rocket_file, read_rocket_file_in,

@@ -1,0 +1,252 @@
+//! Monte Carlo dispersion of a one-motor rocket: sample i draws its offsets from its own
+//! generator seeded by (seed, i), so a seed gives the same samples on any number of threads.
+
+use crate::{Dispersion, Perturbation, Scenario, ScenarioError, Statistics, fly_single};
+use rayon::prelude::*;
+use thrust_interp::{AnyThrust, ModelKind};
+use thrust_sim::{
+    Drag, Environment, Flight, Launch, Propulsion, SimError, Stage, StagePropulsion, Vehicle,
+};
+
+/// Samples flown between two checks of a confidence target.
+pub const BATCH: usize = 1000;
+
+/// What one sample gives.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Outcome {
+    /// Apogee, m.
+    pub apogee_m: f64,
+    /// Highest speed, m/s.
+    pub max_speed_mps: f64,
+    /// Distance from the pad at landing; `None` without a landing, m.
+    pub landing_distance_m: Option<f64>,
+    /// Speed at landing, m/s.
+    pub landing_speed_mps: Option<f64>,
+    /// Along the nominal heading, m.
+    pub downrange_m: f64,
+    /// Across it, to the right, m.
+    pub crossrange_m: f64,
+}
+
+impl Outcome {
+    fn of(flight: &Flight) -> Outcome {
+        let landed = flight.landing_time_s.is_some();
+        Outcome {
+            apogee_m: flight.apogee_m,
+            max_speed_mps: flight.max_speed_mps,
+            landing_distance_m: landed.then_some(flight.landing_distance_m),
+            landing_speed_mps: flight.landing_speed_mps,
+            downrange_m: flight.downrange_m,
+            crossrange_m: flight.crossrange_m,
+        }
+    }
+}
+
+/// C_D with `offset` added (every point of a Mach table), clamped at 0.
+///
+/// ```
+/// use thrust_sim::Drag;
+/// assert_eq!(thrust_design::offset_drag(&Drag::Constant(0.5), -0.7), Drag::Constant(0.0));
+/// let table = Drag::MachTable(vec![(0.1, 0.4), (1.0, 0.6)]);
+/// assert_eq!(thrust_design::offset_drag(&table, 0.1), Drag::MachTable(vec![(0.1, 0.5), (1.0, 0.7)]));
+/// ```
+pub fn offset_drag(drag: &Drag, offset: f64) -> Drag {
+    match drag {
+        Drag::Constant(cd) => Drag::Constant((cd + offset).max(0.0)),
+        Drag::MachTable(table) => Drag::MachTable(
+            table
+                .iter()
+                .map(|&(m, cd)| (m, (cd + offset).max(0.0)))
+                .collect(),
+        ),
+    }
+}
+
+/// The nominal rocket, and everything a sample varies.
+pub struct MonteCarlo<'a> {
+    /// The rocket as the file gives it.
+    pub scenario: &'a Scenario,
+    /// Its airframe.
+    pub vehicle: Vehicle,
+    /// Its motor.
+    pub propulsion: &'a Propulsion,
+    /// The thrust model a scaled curve is rebuilt with.
+    pub kind: ModelKind,
+}
+
+/// A Monte Carlo run: each sample's offsets and what it gave.
+pub struct Run {
+    /// The offsets of each sample, in order.
+    pub draws: Vec<Perturbation>,
+    /// Each sample's outcome, or why it could not be flown.
+    pub outcomes: Vec<Result<Outcome, SimError>>,
+    /// True when the confidence target stopped the run before the sample count.
+    pub stopped_by_ci: bool,
+}
+
+impl<'a> MonteCarlo<'a> {
+    /// The nominal rocket of a one-motor `scenario`.
+    pub fn new(scenario: &'a Scenario) -> Result<MonteCarlo<'a>, ScenarioError> {
+        let propulsion = match scenario.stages.as_slice() {
+            [
+                Stage {
+                    propulsion:
+                        StagePropulsion::Motors {
+                            propulsion,
+                            count: 1,
+                        },
+                    ..
+                },
+            ] => propulsion,
+            _ => {
+                return Err(ScenarioError::Invalid(
+                    "thrust mc flies one-motor rockets ([rocket] and [motor]); this file has stages, an engine or a cluster".into(),
+                ));
+            }
+        };
+        let kind = scenario
+            .spec
+            .single_motor()
+            .map(|m| ModelKind::from_name(&m.thrust_model, m.degree))
+            .transpose()
+            .map_err(|e| ScenarioError::Invalid(e.to_string()))?
+            .unwrap_or(ModelKind::Linear);
+        Ok(MonteCarlo {
+            scenario,
+            vehicle: scenario.spec.vehicle(),
+            propulsion,
+            kind,
+        })
+    }
+
+    /// The spreads of the rocket file.
+    pub fn dispersion(&self) -> &Dispersion {
+        &self.scenario.spec.dispersion
+    }
+
+    /// Flies sample `p`: offsets added to the nominal inputs (a zero offset leaves an input
+    /// exactly as it is, so spreads of zero give the nominal flight bit for bit).
+    pub fn fly(&self, p: &Perturbation) -> Result<Outcome, SimError> {
+        let scenario = self.scenario;
+        let mut vehicle = self.vehicle.clone();
+        vehicle.dry_mass_kg += p.dry_mass_kg;
+        if vehicle.dry_mass_kg.is_nan() || vehicle.dry_mass_kg <= 0.0 {
+            return Err(SimError::Input("a sampled dry mass is not above 0".into()));
+        }
+        if p.cd != 0.0 {
+            vehicle.drag = offset_drag(&vehicle.drag, p.cd);
+        }
+        let scaled;
+        let mut propulsion = self.propulsion;
+        if p.total_impulse_percent != 0.0 || p.delay_s != 0.0 {
+            let factor: f64 = 1.0 + p.total_impulse_percent / 100.0;
+            let mut motor = propulsion.motor.clone();
+            for point in &mut motor.points {
+                point.thrust_n *= factor.max(0.0);
+            }
+            let model = if p.total_impulse_percent != 0.0 {
+                AnyThrust::new(&motor, self.kind).map_err(|e| SimError::Input(e.to_string()))?
+            } else {
+                propulsion.model.clone()
+            };
+            scaled = Propulsion {
+                motor,
+                model,
+                delay_s: propulsion.delay_s.map(|d| (d + p.delay_s).max(0.0)),
+            };
+            propulsion = &scaled;
+        }
+        let mut environment: Environment = scenario.environment.clone();
+        environment.wind_mps = (environment.wind_mps + p.wind_mps).max(0.0);
+        environment.wind_from_deg += p.wind_from_deg;
+        let mut launch: Launch = scenario.launch;
+        let mut flipped = false;
+        if p.rail_angle_deg != 0.0 {
+            // Tilted past the vertical: the same angle on the other side of it.
+            let elevation = launch.elevation_deg - p.rail_angle_deg;
+            if elevation > 90.0 {
+                launch.elevation_deg = 180.0 - elevation;
+                launch.heading_deg += 180.0;
+                flipped = true;
+            } else {
+                launch.elevation_deg = elevation.max(1.0);
+            }
+        }
+        let flight = fly_single(
+            &vehicle,
+            propulsion,
+            &environment,
+            &launch,
+            &scenario.settings,
+            scenario.planar(),
+            scenario.spec.guidance,
+        )?;
+        let mut outcome = Outcome::of(&flight);
+        if flipped {
+            // Flown in the reversed plane: back to the nominal heading's axes.
+            outcome.downrange_m = -outcome.downrange_m;
+            outcome.crossrange_m = -outcome.crossrange_m;
+        }
+        Ok(outcome)
+    }
+
+    /// Flies `samples` samples of `seed` on the current rayon pool (batches of [`BATCH`]
+    /// until the 95 % half-width of the mean apogee is below `until_ci_m`, when given),
+    /// calling `flown(index)` as samples finish.
+    pub fn run(
+        &self,
+        samples: usize,
+        seed: u64,
+        until_ci_m: Option<f64>,
+        flown: &(dyn Fn(usize) + Sync),
+    ) -> Run {
+        let dispersion = self.dispersion();
+        let mut run = Run {
+            draws: Vec::new(),
+            outcomes: Vec::new(),
+            stopped_by_ci: false,
+        };
+        while run.outcomes.len() < samples {
+            let start = run.outcomes.len();
+            let end = match until_ci_m {
+                Some(_) => (start + BATCH).min(samples),
+                None => samples,
+            };
+            let batch: Vec<(Perturbation, Result<Outcome, SimError>)> = (start..end)
+                .into_par_iter()
+                .map(|index| {
+                    let draw = dispersion.draw(seed, index as u64);
+                    let outcome = self.fly(&draw);
+                    flown(index);
+                    (draw, outcome)
+                })
+                .collect();
+            for (draw, outcome) in batch {
+                run.draws.push(draw);
+                run.outcomes.push(outcome);
+            }
+            if let Some(target) = until_ci_m {
+                let apogees: Vec<f64> = run
+                    .outcomes
+                    .iter()
+                    .filter_map(|o| o.as_ref().ok().map(|o| o.apogee_m))
+                    .collect();
+                if Statistics::of(&apogees).mean_half_width_95() < target {
+                    run.stopped_by_ci = true;
+                    break;
+                }
+            }
+        }
+        run
+    }
+}
+
+impl Run {
+    /// The samples that flew.
+    pub fn flown(&self) -> Vec<Outcome> {
+        self.outcomes
+            .iter()
+            .filter_map(|o| o.as_ref().ok().copied())
+            .collect()
+    }
+}

@@ -1,0 +1,192 @@
+//! A Monte Carlo run as a report: the JSON of `thrust mc`, its text table and the plot of
+//! its histograms and landing points.
+
+use crate::{Histogram, ReportError, plot_dispersion};
+use serde_json::{Value, json};
+use thrust_design::{Dispersion, MonteCarlo, Outcome, Perturbation, Run, Spread, Statistics};
+use thrust_sim::Drag;
+
+fn statistics_json(values: &[f64]) -> Value {
+    if values.is_empty() {
+        return Value::Null;
+    }
+    let s = Statistics::of(values);
+    json!({"mean": s.mean, "std": s.std, "min": s.min, "p05": s.p05, "p50": s.p50, "p95": s.p95, "max": s.max})
+}
+
+fn spread_json(spread: &Spread) -> Value {
+    match *spread {
+        Spread::Normal { sd } => json!({"distribution": "normal", "sd": sd}),
+        Spread::Uniform { half_width } => {
+            json!({"distribution": "uniform", "half_width": half_width, "sd": spread.sd()})
+        }
+    }
+}
+
+/// An input's name, spread, nominal value and offset in a draw.
+type InputEntry = (&'static str, Option<Spread>, f64, fn(&Perturbation) -> f64);
+
+/// Each declared input: its nominal value, its spread, and the mean and standard deviation
+/// of the values drawn.
+fn inputs_json(dispersion: &Dispersion, nominal: &MonteCarlo<'_>, draws: &[Perturbation]) -> Value {
+    let prepared = nominal.scenario;
+    let cd = match &nominal.vehicle.drag {
+        Drag::Constant(cd) => *cd,
+        Drag::MachTable(table) => table.first().map_or(0.0, |p| p.1),
+    };
+    let entries: [InputEntry; 7] = [
+        (
+            "dry_mass_kg",
+            dispersion.dry_mass_kg,
+            nominal.vehicle.dry_mass_kg,
+            |p| p.dry_mass_kg,
+        ),
+        ("cd", dispersion.cd, cd, |p| p.cd),
+        (
+            "total_impulse_percent",
+            dispersion.total_impulse_percent,
+            0.0,
+            |p| p.total_impulse_percent,
+        ),
+        (
+            "delay_s",
+            dispersion.delay_s,
+            nominal.propulsion.delay_s.unwrap_or(0.0),
+            |p| p.delay_s,
+        ),
+        ("rail_angle_deg", dispersion.rail_angle_deg, 0.0, |p| {
+            p.rail_angle_deg
+        }),
+        (
+            "wind_mps",
+            dispersion.wind_mps,
+            prepared.environment.wind_mps,
+            |p| p.wind_mps,
+        ),
+        (
+            "wind_from_deg",
+            dispersion.wind_from_deg,
+            prepared.environment.wind_from_deg,
+            |p| p.wind_from_deg,
+        ),
+    ];
+    let mut object = serde_json::Map::new();
+    for (name, spread, base, offset) in entries {
+        let Some(spread) = spread else { continue };
+        let values: Vec<f64> = draws.iter().map(|p| base + offset(p)).collect();
+        let s = Statistics::of(&values);
+        let mut entry = spread_json(&spread);
+        if let Some(map) = entry.as_object_mut() {
+            map.insert("nominal".into(), json!(base));
+            map.insert("sampled_mean".into(), json!(s.mean));
+            map.insert("sampled_std".into(), json!(s.std));
+        }
+        object.insert(name.into(), entry);
+    }
+    Value::Object(object)
+}
+
+/// The JSON of `thrust mc`: counts, the statistics of each result, the nominal flight and
+/// each declared input's spread with the values drawn.
+pub fn monte_carlo_json(mc: &MonteCarlo<'_>, run: &Run, nominal: &Outcome, seed: u64) -> Value {
+    let flown = run.flown();
+    let failed = run.outcomes.len() - flown.len();
+    let column =
+        |f: fn(&Outcome) -> Option<f64>| -> Vec<f64> { flown.iter().filter_map(f).collect() };
+    let apogees = column(|o| Some(o.apogee_m));
+    let apogee_stats = Statistics::of(&apogees);
+    json!({
+        "name": mc.scenario.spec.name,
+        "samples": run.outcomes.len(),
+        "seed": seed,
+        "failed": failed,
+        "stopped_by": if run.stopped_by_ci { "until_ci" } else { "samples" },
+        "apogee_ci95_half_width_m": if apogee_stats.count > 1 { json!(apogee_stats.mean_half_width_95()) } else { Value::Null },
+        "apogee_m": statistics_json(&apogees),
+        "max_speed_mps": statistics_json(&column(|o| Some(o.max_speed_mps))),
+        "landing_distance_m": statistics_json(&column(|o| o.landing_distance_m)),
+        "landing_speed_mps": statistics_json(&column(|o| o.landing_speed_mps)),
+        "downrange_m": statistics_json(&column(|o| o.landing_distance_m.map(|_| o.downrange_m))),
+        "crossrange_m": statistics_json(&column(|o| o.landing_distance_m.map(|_| o.crossrange_m))),
+        "nominal": {
+            "apogee_m": nominal.apogee_m,
+            "max_speed_mps": nominal.max_speed_mps,
+            "landing_distance_m": nominal.downrange_m.hypot(nominal.crossrange_m),
+            "landing_speed_mps": nominal.landing_speed_mps,
+        },
+        "inputs": inputs_json(mc.dispersion(), mc, &run.draws),
+    })
+}
+
+/// The four histograms (apogee, max speed, landing distance and speed) and the landing
+/// points, downrange along the heading and crossrange to its right.
+pub fn monte_carlo_plot(title: &str, run: &Run) -> Result<String, ReportError> {
+    let flown = run.flown();
+    let column =
+        |f: fn(&Outcome) -> Option<f64>| -> Vec<f64> { flown.iter().filter_map(f).collect() };
+    let histograms = [
+        ("apogee (m)", column(|o| Some(o.apogee_m))),
+        ("max speed (m/s)", column(|o| Some(o.max_speed_mps))),
+        ("landing distance (m)", column(|o| o.landing_distance_m)),
+        ("landing speed (m/s)", column(|o| o.landing_speed_mps)),
+    ]
+    .map(|(label, values)| Histogram {
+        label: label.into(),
+        values,
+    });
+    let points: Vec<(f64, f64)> = flown
+        .iter()
+        .filter(|o| o.landing_distance_m.is_some())
+        .map(|o| (o.downrange_m, o.crossrange_m))
+        .collect();
+    plot_dispersion(
+        title,
+        &histograms,
+        "downrange (m)",
+        "crossrange (m, right of the heading)",
+        &points,
+    )
+}
+
+/// The run as a table of statistics for a terminal.
+pub fn monte_carlo_text(report: &Value) -> String {
+    let mut text = format!(
+        "{}: {} samples (seed {}, {} failed, stopped by {})\n",
+        report["name"].as_str().unwrap_or("rocket"),
+        report["samples"],
+        report["seed"],
+        report["failed"],
+        report["stopped_by"].as_str().unwrap_or("")
+    );
+    text.push_str(&format!(
+        "  {:<22} {:>10} {:>9} {:>10} {:>10} {:>10} {:>10} {:>10}\n",
+        "", "mean", "std", "min", "p05", "p50", "p95", "max"
+    ));
+    for (key, label) in [
+        ("apogee_m", "apogee (m)"),
+        ("max_speed_mps", "max speed (m/s)"),
+        ("landing_distance_m", "landing distance (m)"),
+        ("landing_speed_mps", "landing speed (m/s)"),
+    ] {
+        let s = &report[key];
+        if s.is_null() {
+            text.push_str(&format!("  {label:<22} (none)\n"));
+            continue;
+        }
+        let v = |field: &str| s[field].as_f64().unwrap_or(f64::NAN);
+        text.push_str(&format!(
+            "  {label:<22} {:>10.2} {:>9.2} {:>10.2} {:>10.2} {:>10.2} {:>10.2} {:>10.2}\n",
+            v("mean"),
+            v("std"),
+            v("min"),
+            v("p05"),
+            v("p50"),
+            v("p95"),
+            v("max")
+        ));
+    }
+    if let Some(half) = report["apogee_ci95_half_width_m"].as_f64() {
+        text.push_str(&format!("  mean apogee ± {half:.2} m (95 % confidence)\n"));
+    }
+    text
+}
