@@ -16,12 +16,17 @@
 
 use plotters::prelude::*;
 
+mod flight;
 mod guide;
 mod json;
 mod monte_carlo;
 mod motors;
 mod table;
 
+pub use flight::{
+    ComparisonReport, FlightReport, GuidanceInput, Inputs, MotorInput, PropulsionInput, StageInput,
+    Stats,
+};
 pub use guide::{guide_html, guide_table, guide_text, guide_values};
 pub use json::motor_json;
 pub use monte_carlo::{monte_carlo_json, monte_carlo_plot, monte_carlo_text};

@@ -146,6 +146,12 @@ pub enum EventKind {
     Landing,
 }
 
+impl serde::Serialize for EventKind {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        serializer.serialize_str(self.name())
+    }
+}
+
 impl EventKind {
     /// The contract name (`rail_exit`, `max_q`, ...).
     pub fn name(self) -> &'static str {
@@ -168,12 +174,15 @@ impl EventKind {
     }
 }
 
-/// Something that happened, and the state then.
-#[derive(Debug, Clone, PartialEq)]
+/// Something that happened, and the state then (serialised as `{name, time_s, altitude_m,
+/// speed_mps, device}`, the device only for a deployment).
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct Event {
     /// What.
+    #[serde(rename = "name")]
     pub kind: EventKind,
     /// The device, for a deployment.
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub device: Option<String>,
     /// When, s.
     pub time_s: f64,
@@ -237,7 +246,7 @@ pub enum SimError {
 }
 
 /// A spent stage flown on its own from separation (3-DOF).
-#[derive(Debug, Clone, PartialEq, Default)]
+#[derive(Debug, Clone, PartialEq, Default, serde::Serialize)]
 pub struct StageFlight {
     /// The stage's name.
     pub name: String,

@@ -180,7 +180,7 @@ pub fn read_flight_log(text: &str, options: &LogOptions) -> Result<FlightLog, St
 }
 
 /// A simulated flight held against a log.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct Comparison {
     /// Highest logged altitude above the pad, m.
     pub measured_apogee_m: f64,

@@ -1,0 +1,750 @@
+//! The flight report: what `thrust sim --format json` prints, as a type (serde), built from
+//! a [`Scenario`] and its [`Flight`]; its text, CSV and plots render from it.
+
+use crate::{Panel, ReportError, Series, SeriesStyle, Units, plot_curves, plot_panels};
+use serde::Serialize;
+use thrust_design::{PropulsionSpec, Scenario};
+use thrust_sim::{
+    Body, Comparison, Event, EventKind, Flight, FlightLog, G0_MPS2, GravityModel, Guidance,
+    StageFlight, Stop,
+};
+
+/// The motor flown (a one-motor rocket's, or the first stage's).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct MotorInput {
+    /// Designation.
+    pub designation: String,
+    /// Manufacturer.
+    pub manufacturer: String,
+    /// The file it came from (`bundled:NAME` for a bundled one).
+    pub source: String,
+}
+
+/// What drives a stage, as flown.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(tag = "kind", rename_all = "lowercase")]
+pub enum PropulsionInput {
+    /// Solid motors.
+    Motor {
+        /// How many, lit together.
+        count: u32,
+        /// The motor's designation.
+        designation: Option<String>,
+        /// Its manufacturer.
+        manufacturer: Option<String>,
+        /// Its file.
+        source: Option<String>,
+        /// `linear`, `spline`, `quartic`.
+        thrust_model: String,
+        /// The ejection delay, s.
+        delay_s: Option<f64>,
+    },
+    /// A liquid engine.
+    Liquid {
+        /// Full-throttle mass flow, kg/s.
+        mass_flow_kgps: f64,
+        /// Sea-level Isp, s.
+        isp_sea_level_s: f64,
+        /// Vacuum Isp, s.
+        isp_vacuum_s: f64,
+        /// `[time_s, fraction]` points.
+        throttle: Vec<[f64; 2]>,
+        /// Propellant loaded, kg.
+        propellant_kg: f64,
+        /// Kept back, kg.
+        landing_reserve_kg: f64,
+    },
+}
+
+/// One stage as flown.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct StageInput {
+    /// Its name.
+    pub name: String,
+    /// Dry mass, kg.
+    pub dry_mass_kg: f64,
+    /// Reference area, m².
+    pub reference_area_m2: f64,
+    /// Motors, engine, or null.
+    pub propulsion: Option<PropulsionInput>,
+    /// After its burnout, s.
+    pub separation_delay_s: f64,
+    /// After the stage below drops, s.
+    pub ignition_delay_s: f64,
+}
+
+/// Where the thrust points off the rail.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[serde(tag = "mode")]
+pub enum GuidanceInput {
+    /// Along the air-relative velocity.
+    #[serde(rename = "gravity-turn")]
+    GravityTurn,
+    /// A pitch programme.
+    #[serde(rename = "pitch-programme")]
+    PitchProgramme {
+        /// Before the turn, deg.
+        initial_pitch_deg: f64,
+        /// Start of the turn, s.
+        start_s: f64,
+        /// After the turn, deg.
+        final_pitch_deg: f64,
+        /// End of the turn, s.
+        end_s: f64,
+    },
+}
+
+/// The inputs the flight resolved.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Inputs {
+    /// The motor flown.
+    pub motor: Option<MotorInput>,
+    /// Its delay, s.
+    pub delay_s: Option<f64>,
+    /// Which rule gave the delay.
+    pub delay_from: Option<&'static str>,
+    /// A one-motor rocket's thrust model.
+    pub thrust_model: Option<String>,
+    /// Every stage.
+    pub stages: Vec<StageInput>,
+    /// Thrust direction.
+    pub guidance: GuidanceInput,
+    /// `1dof` or `3dof`.
+    pub flight_model: String,
+    /// `euler`, `rk4`, `dp45`.
+    pub integrator: String,
+    /// Step, s.
+    pub dt_s: f64,
+    /// Relative tolerance.
+    pub rtol: f64,
+    /// Absolute tolerance.
+    pub atol: f64,
+    /// `apogee` or `landing`.
+    pub stop: &'static str,
+    /// `earth`, `moon`, `mars`.
+    pub body: String,
+    /// The atmosphere's name.
+    pub atmosphere: String,
+    /// `constant` or `inverse-square`.
+    pub gravity: &'static str,
+    /// Site above sea level, m.
+    pub site_altitude_m: f64,
+    /// The rail's length, m.
+    pub rail_length_m: f64,
+    /// Rail angle above the horizon, deg.
+    pub elevation_deg: f64,
+    /// Launch azimuth, deg.
+    pub heading_deg: f64,
+}
+
+/// Integrator bookkeeping (not a result).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Stats {
+    /// Steps kept.
+    pub accepted_steps: u64,
+    /// Steps refused.
+    pub rejected_steps: u64,
+    /// Derivative evaluations.
+    pub evaluations: u64,
+}
+
+/// The flight held against a log (`--compare`).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ComparisonReport {
+    /// The log file.
+    pub log: String,
+    /// Its time column.
+    pub time_column: String,
+    /// Its altitude column.
+    pub altitude_column: String,
+    /// `m` or `ft`.
+    pub altitude_unit: &'static str,
+    /// The figures.
+    #[serde(flatten)]
+    pub comparison: Comparison,
+    /// The log, aligned (time on the flight's clock, height above the pad), for the plot.
+    #[serde(skip)]
+    pub logged: Vec<(f64, f64)>,
+}
+
+/// `thrust sim --format json`: every figure of the flight, its events, its spent stages, the
+/// inputs it resolved and the warnings (heights above the site unless `_asl_m`).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct FlightReport {
+    /// The rocket's name.
+    pub name: Option<String>,
+    /// Apogee above the site, m.
+    pub apogee_m: f64,
+    /// Apogee above sea level, m.
+    pub apogee_asl_m: f64,
+    /// When, s.
+    pub apogee_time_s: f64,
+    /// Highest speed (lift-off to apogee), m/s.
+    pub max_speed_mps: f64,
+    /// Highest acceleration along the path, m/s².
+    pub max_acceleration_mps2: f64,
+    /// Highest Mach; null in vacuum.
+    pub max_mach: Option<f64>,
+    /// Highest dynamic pressure, Pa.
+    pub max_q_pa: f64,
+    /// When, s.
+    pub max_q_time_s: f64,
+    /// Lift-off, s.
+    pub liftoff_time_s: f64,
+    /// End of powered flight, s.
+    pub burnout_time_s: f64,
+    /// Height at burnout, m.
+    pub burnout_altitude_m: Option<f64>,
+    /// Speed at burnout, m/s.
+    pub burnout_speed_mps: Option<f64>,
+    /// Flight-path angle at burnout, deg.
+    pub burnout_flight_path_deg: Option<f64>,
+    /// v²/2 − μ/r at burnout, J/kg.
+    pub specific_energy_jpkg: Option<f64>,
+    /// Speed off the rail, m/s.
+    pub rail_exit_speed_mps: Option<f64>,
+    /// Burnout to apogee, s.
+    pub optimal_delay_s: f64,
+    /// The delay flown, s.
+    pub delay_s: Option<f64>,
+    /// Delay minus optimum, s.
+    pub delay_error_s: Option<f64>,
+    /// Ejection, s.
+    pub ejection_time_s: Option<f64>,
+    /// Landing, s.
+    pub landing_time_s: Option<f64>,
+    /// Speed at landing, m/s.
+    pub landing_speed_mps: Option<f64>,
+    /// Highest descent speed, m/s.
+    pub max_descent_speed_mps: Option<f64>,
+    /// Along the heading, m.
+    pub downrange_m: f64,
+    /// Across it, right positive, m.
+    pub crossrange_m: f64,
+    /// From the pad, m.
+    pub landing_distance_m: f64,
+    /// Events in time order.
+    pub events: Vec<Event>,
+    /// Spent stages flown on.
+    pub stages: Vec<StageFlight>,
+    /// What the flight resolved.
+    pub inputs: Inputs,
+    /// Step counts.
+    pub stats: Stats,
+    /// What a rocketeer should know.
+    pub warnings: Vec<String>,
+    /// The log comparison, with `--compare`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub comparison: Option<ComparisonReport>,
+    /// "Alpha on Estes C6" or "Launcher (2 stages)": titles of text and plots.
+    #[serde(skip)]
+    pub label: String,
+    /// The body flown from (for the specific energy of the plots).
+    #[serde(skip)]
+    pub body: Body,
+    /// The flight itself, with its recorded samples.
+    #[serde(skip)]
+    pub flight: Flight,
+}
+
+impl FlightReport {
+    /// The report of `flight`, flown from `scenario`, with `warnings`.
+    pub fn new(scenario: &Scenario, flight: Flight, warnings: Vec<String>) -> FlightReport {
+        let spec = &scenario.spec;
+        let settings = &scenario.settings;
+        let first = scenario.first_motor();
+        let delay_s = first.and_then(|m| m.delay_s);
+        let inputs = Inputs {
+            motor: first.map(|m| MotorInput {
+                designation: m.loaded.parsed.value.designation.clone(),
+                manufacturer: m.loaded.parsed.value.manufacturer.clone(),
+                source: m.loaded.origin.clone(),
+            }),
+            delay_s,
+            delay_from: first.map(|m| m.delay_reason),
+            thrust_model: spec.single_motor().map(|m| m.thrust_model.clone()),
+            stages: stage_inputs(scenario),
+            guidance: match spec.guidance {
+                Guidance::GravityTurn => GuidanceInput::GravityTurn,
+                Guidance::PitchProgram {
+                    initial_deg,
+                    start_s,
+                    final_deg,
+                    end_s,
+                } => GuidanceInput::PitchProgramme {
+                    initial_pitch_deg: initial_deg,
+                    start_s,
+                    final_pitch_deg: final_deg,
+                    end_s,
+                },
+            },
+            flight_model: spec.flight_model.clone(),
+            integrator: settings.method.to_string(),
+            dt_s: settings.dt_s,
+            rtol: settings.rtol,
+            atol: settings.atol,
+            stop: match settings.stop {
+                Stop::Apogee => "apogee",
+                Stop::Landing => "landing",
+            },
+            body: spec.body_name.clone(),
+            atmosphere: spec.atmosphere_name.clone(),
+            gravity: match spec.gravity {
+                GravityModel::Constant => "constant",
+                GravityModel::InverseSquare => "inverse-square",
+            },
+            site_altitude_m: spec.site_altitude_m,
+            rail_length_m: spec.rail_length_m,
+            elevation_deg: spec.elevation_deg,
+            heading_deg: spec.heading_deg,
+        };
+        FlightReport {
+            name: spec.name.clone(),
+            apogee_m: flight.apogee_m,
+            apogee_asl_m: flight.apogee_m + spec.site_altitude_m,
+            apogee_time_s: flight.apogee_time_s,
+            max_speed_mps: flight.max_speed_mps,
+            max_acceleration_mps2: flight.max_acceleration_mps2,
+            max_mach: flight.max_mach,
+            max_q_pa: flight.max_q_pa,
+            max_q_time_s: flight.max_q_time_s,
+            liftoff_time_s: flight.liftoff_time_s,
+            burnout_time_s: flight.burnout_time_s,
+            burnout_altitude_m: flight.burnout_altitude_m,
+            burnout_speed_mps: flight.burnout_speed_mps,
+            burnout_flight_path_deg: flight.burnout_flight_path_deg,
+            specific_energy_jpkg: flight.specific_energy_jpkg,
+            rail_exit_speed_mps: flight.rail_exit_speed_mps,
+            optimal_delay_s: flight.optimal_delay_s,
+            delay_s,
+            delay_error_s: delay_s.map(|d| d - flight.optimal_delay_s),
+            ejection_time_s: flight.ejection_time_s,
+            landing_time_s: flight.landing_time_s,
+            landing_speed_mps: flight.landing_speed_mps,
+            max_descent_speed_mps: flight.max_descent_speed_mps,
+            downrange_m: flight.downrange_m,
+            crossrange_m: flight.crossrange_m,
+            landing_distance_m: flight.landing_distance_m,
+            events: flight.events.clone(),
+            stages: flight.stages.clone(),
+            inputs,
+            stats: Stats {
+                accepted_steps: flight.stats.accepted,
+                rejected_steps: flight.stats.rejected,
+                evaluations: flight.stats.evaluations,
+            },
+            warnings,
+            comparison: None,
+            label: vehicle_label(scenario),
+            body: scenario.environment.body,
+            flight,
+        }
+    }
+
+    /// Holds the flight against `log` (read from `file`), shifted by `offset_s` or aligned at
+    /// lift-off.
+    pub fn compare_with(
+        &mut self,
+        log: &FlightLog,
+        file: &str,
+        offset_s: Option<f64>,
+    ) -> Result<(), String> {
+        let comparison = thrust_sim::compare_flight(&self.flight, log, offset_s)?;
+        let logged = log
+            .times_s
+            .iter()
+            .zip(&log.altitudes_m)
+            .map(|(t, h)| (t + comparison.offset_s, *h))
+            .filter(|(t, _)| *t >= 0.0)
+            .collect();
+        self.comparison = Some(ComparisonReport {
+            log: file.to_string(),
+            time_column: log.time_column.clone(),
+            altitude_column: log.altitude_column.clone(),
+            altitude_unit: log.altitude_unit,
+            comparison,
+            logged,
+        });
+        Ok(())
+    }
+
+    /// The JSON text of `thrust sim --format json` (keys in alphabetical order).
+    pub fn json(&self) -> Result<String, ReportError> {
+        let value = serde_json::to_value(self).map_err(|e| ReportError::Table(e.to_string()))?;
+        serde_json::to_string_pretty(&value).map_err(|e| ReportError::Table(e.to_string()))
+    }
+
+    /// The simulated altitude and the log's on one plot; `None` without a comparison.
+    pub fn comparison_plot(&self) -> Option<Result<String, ReportError>> {
+        let compared = self.comparison.as_ref()?;
+        let simulated: Vec<(f64, f64)> = self
+            .flight
+            .resample(0.05)
+            .iter()
+            .map(|s| (s.t_s, s.altitude_m))
+            .collect();
+        let series = [
+            Series {
+                label: "thrust sim".into(),
+                points: simulated,
+                style: SeriesStyle::Line,
+            },
+            Series {
+                label: format!("log ({})", compared.altitude_column),
+                points: compared.logged.clone(),
+                style: SeriesStyle::Line,
+            },
+        ];
+        let c = &compared.comparison;
+        let title = format!(
+            "{}: apogee {:.1} m simulated, {:.1} m measured ({:+.2} %)",
+            self.name.as_deref().unwrap_or("rocket"),
+            c.simulated_apogee_m,
+            c.measured_apogee_m,
+            c.apogee_difference_percent
+        );
+        Some(plot_curves(
+            &title,
+            "time (s)",
+            "altitude above the pad (m)",
+            &series,
+            &[],
+        ))
+    }
+
+    /// The flight for a terminal: summary lines, the spent stages, the events, the warnings
+    /// and the log comparison.
+    pub fn text(&self, units: Units) -> String {
+        let (flight, inputs) = (&self.flight, &self.inputs);
+        let (length, length_unit, speed_unit) = match units {
+            Units::Si => (1.0, "m", "m/s"),
+            Units::Imperial => (1.0 / 0.3048, "ft", "ft/s"),
+        };
+        // (+ 0.0 turns a -0.0 into 0.0 before printing.)
+        let l = |m: f64| format!("{:.1} {length_unit}", m * length + 0.0);
+        let v = |mps: f64| format!("{:.1} {speed_unit}", mps * length + 0.0);
+        let option =
+            |value: Option<f64>, f: &dyn Fn(f64) -> String| value.map_or("none".to_string(), f);
+        let mut text = format!(
+            "{}  [{} model, {} {}, {}]\n",
+            self.label,
+            inputs.thrust_model.as_deref().unwrap_or("per-stage"),
+            inputs.flight_model,
+            inputs.integrator,
+            inputs.atmosphere,
+        );
+        text.push_str(&format!(
+            "  apogee         {} at {:.2} s\n",
+            l(flight.apogee_m),
+            flight.apogee_time_s
+        ));
+        text.push_str(&format!(
+            "  max speed      {} (Mach {}), max acceleration {:.1} {}/s² ({:.1} g)\n",
+            v(flight.max_speed_mps),
+            flight.max_mach.map_or("n/a".into(), |m| format!("{m:.3}")),
+            flight.max_acceleration_mps2 * length,
+            length_unit,
+            flight.max_acceleration_mps2 / G0_MPS2
+        ));
+        text.push_str(&format!("  max q          {:.0} Pa\n", flight.max_q_pa));
+        text.push_str(&format!(
+            "  rail exit      {}\n",
+            option(flight.rail_exit_speed_mps, &v)
+        ));
+        text.push_str(&format!(
+            "  burnout        {:.3} s\n",
+            flight.burnout_time_s
+        ));
+        if let (Some(h), Some(speed), Some(gamma)) = (
+            flight.burnout_altitude_m,
+            flight.burnout_speed_mps,
+            flight.burnout_flight_path_deg,
+        ) && inputs.flight_model == "3dof"
+        {
+            text.push_str(&format!(
+                "  at burnout     {} altitude, {}, flight path {gamma:.1}°, energy {:.3} MJ/kg\n",
+                l(h),
+                v(speed),
+                flight.specific_energy_jpkg.unwrap_or(f64::NAN) / 1e6
+            ));
+            text.push_str(&format!(
+                "  max q at       {:.1} s; downrange {}\n",
+                flight.max_q_time_s,
+                l(flight.downrange_m)
+            ));
+        }
+        let delay = match (&inputs.motor, inputs.delay_s, inputs.delay_from) {
+            (Some(_), Some(d), Some(reason)) => format!(
+                "{d} s ({reason}), {:+.2} s from the optimum",
+                d - flight.optimal_delay_s
+            ),
+            (Some(_), _, Some(reason)) => format!("none ({reason})"),
+            _ => "none (no motor)".into(),
+        };
+        text.push_str(&format!(
+            "  optimum delay  {:.2} s; chosen {delay}\n",
+            flight.optimal_delay_s
+        ));
+        if let Some(t) = flight.landing_time_s {
+            text.push_str(&format!(
+                "  landing        at {t:.1} s, {}; max descent {}\n",
+                option(flight.landing_speed_mps, &v),
+                option(flight.max_descent_speed_mps, &v)
+            ));
+            text.push_str(&format!(
+                "  drift          {} ({} downrange, {} crossrange)\n",
+                l(flight.landing_distance_m),
+                l(flight.downrange_m),
+                l(flight.crossrange_m)
+            ));
+        }
+        for stage in &flight.stages {
+            text.push_str(&format!(
+                "  stage {:<9} dropped at {:.1} s, apogee {}, {}\n",
+                stage.name,
+                stage.separation_time_s,
+                l(stage.apogee_m),
+                match (stage.landing_time_s, stage.landing_speed_mps) {
+                    (Some(t), Some(speed)) => format!(
+                        "lands at {t:.1} s, {}, {} downrange",
+                        v(speed),
+                        l(stage.downrange_m)
+                    ),
+                    _ => "not landed by the time guard".into(),
+                }
+            ));
+        }
+        text.push_str("  events:\n");
+        for e in &flight.events {
+            let device = e
+                .device
+                .as_ref()
+                .map(|d| format!(" ({d})"))
+                .unwrap_or_default();
+            text.push_str(&format!(
+                "    {:>9.3} s  {:<17} {:>10}  {:>10}\n",
+                e.time_s,
+                format!("{}{device}", e.kind.name()),
+                l(e.altitude_m),
+                v(e.speed_mps)
+            ));
+        }
+        for warning in &self.warnings {
+            text.push_str(&format!("  warning: {warning}\n"));
+        }
+        if let Some(comparison) = &self.comparison {
+            text.push_str(&comparison_text(&comparison.comparison));
+        }
+        text
+    }
+
+    /// The recorded flight at `step_s` intervals (and every event) as CSV: `t_s`,
+    /// `altitude_m`, `speed_mps`, `acceleration_mps2` (vertical in 3-DOF, where
+    /// `max_acceleration_mps2` is along the path), mass, thrust, drag, Mach, q, downrange and
+    /// the two velocity components. Empty but for the header unless flown with `record`.
+    pub fn csv(&self, step_s: f64) -> String {
+        let flight = &self.flight;
+        let mut text = String::from(
+            "t_s,altitude_m,speed_mps,acceleration_mps2,mass_kg,thrust_n,drag_n,mach,dynamic_pressure_pa,downrange_m,horizontal_velocity_mps,vertical_velocity_mps\n",
+        );
+        for s in flight.resample(step_s) {
+            let mach = s.mach.map(|m| m.to_string()).unwrap_or_default();
+            text.push_str(&format!(
+                "{},{},{},{},{},{},{},{mach},{},{},{},{}\n",
+                s.t_s,
+                s.altitude_m,
+                s.horizontal_velocity_mps.hypot(s.vertical_velocity_mps),
+                s.acceleration_mps2,
+                s.mass_kg,
+                s.thrust_n,
+                s.drag_n,
+                s.dynamic_pressure_pa,
+                s.downrange_m,
+                s.horizontal_velocity_mps,
+                s.vertical_velocity_mps
+            ));
+        }
+        text
+    }
+
+    /// Stacked panels against time with the events marked: altitude, speed and acceleration
+    /// for a vertical flight; altitude, speed, Mach, downrange, flight-path angle, mass, q and
+    /// specific energy in 3-DOF.
+    pub fn plot(&self) -> Result<String, ReportError> {
+        let flight = &self.flight;
+        // About 2,000 points per curve: 10 ms for a model rocket, coarser for a long flight.
+        let duration_s = flight.samples.last().map_or(0.0, |s| s.t_s);
+        let samples = flight.resample((duration_s / 2000.0).max(0.01));
+        let series = |label: &str, f: &dyn Fn(&thrust_sim::Sample) -> f64| Series {
+            label: label.into(),
+            points: samples.iter().map(|s| (s.t_s, f(s))).collect(),
+            style: SeriesStyle::Line,
+        };
+        let panels = if self.inputs.flight_model == "3dof" {
+            let (body, site) = (self.body, self.inputs.site_altitude_m);
+            vec![
+                Panel {
+                    y_label: "altitude (km)".into(),
+                    series: vec![series("altitude", &|s| s.altitude_m / 1e3)],
+                },
+                Panel {
+                    y_label: "speed (m/s)".into(),
+                    series: vec![series("speed", &|s| {
+                        s.horizontal_velocity_mps.hypot(s.vertical_velocity_mps)
+                    })],
+                },
+                Panel {
+                    y_label: "Mach".into(),
+                    series: vec![series("Mach", &|s| s.mach.unwrap_or(0.0))],
+                },
+                Panel {
+                    y_label: "downrange (km)".into(),
+                    series: vec![series("downrange", &|s| s.downrange_m / 1e3)],
+                },
+                Panel {
+                    y_label: "flight path (deg)".into(),
+                    series: vec![series("flight-path angle", &|s| {
+                        if s.horizontal_velocity_mps == 0.0 && s.vertical_velocity_mps == 0.0 {
+                            90.0
+                        } else {
+                            s.vertical_velocity_mps
+                                .atan2(s.horizontal_velocity_mps)
+                                .to_degrees()
+                        }
+                    })],
+                },
+                Panel {
+                    y_label: "mass (t)".into(),
+                    series: vec![series("mass", &|s| s.mass_kg / 1e3)],
+                },
+                Panel {
+                    y_label: "dynamic pressure (kPa)".into(),
+                    series: vec![series("q", &|s| s.dynamic_pressure_pa / 1e3)],
+                },
+                Panel {
+                    y_label: "specific energy (MJ/kg)".into(),
+                    series: vec![series("v²/2 − μ/r", &|s| {
+                        thrust_sim::specific_energy_jpkg(
+                            body,
+                            site + s.altitude_m,
+                            s.horizontal_velocity_mps.hypot(s.vertical_velocity_mps),
+                        ) / 1e6
+                    })],
+                },
+            ]
+        } else {
+            vec![
+                Panel {
+                    y_label: "altitude (m)".into(),
+                    series: vec![series("altitude", &|s| s.altitude_m)],
+                },
+                Panel {
+                    y_label: "speed (m/s)".into(),
+                    series: vec![series("speed", &|s| s.vertical_velocity_mps.abs())],
+                },
+                Panel {
+                    y_label: "acceleration (m/s²)".into(),
+                    series: vec![series("acceleration", &|s| s.acceleration_mps2)],
+                },
+            ]
+        };
+        let markers: Vec<(f64, String)> = flight
+            .events
+            .iter()
+            .filter(|e| !matches!(e.kind, EventKind::Ignition | EventKind::MaxQ))
+            .map(|e| {
+                (
+                    e.time_s,
+                    e.device.clone().map_or(e.kind.name().to_string(), |d| {
+                        format!("{} {d}", e.kind.name())
+                    }),
+                )
+            })
+            .collect();
+        plot_panels(&self.label, "time (s)", &panels, &markers)
+    }
+}
+
+fn stage_inputs(scenario: &Scenario) -> Vec<StageInput> {
+    scenario
+        .spec
+        .stages
+        .iter()
+        .zip(&scenario.motors)
+        .map(|(stage, motor)| StageInput {
+            name: stage.name.clone(),
+            dry_mass_kg: stage.airframe.dry_mass_kg,
+            reference_area_m2: stage.airframe.reference_area_m2,
+            propulsion: match &stage.propulsion {
+                PropulsionSpec::Unpowered => None,
+                PropulsionSpec::Motors { motor: spec, count } => Some(PropulsionInput::Motor {
+                    count: *count,
+                    designation: motor
+                        .as_ref()
+                        .map(|m| m.loaded.parsed.value.designation.clone()),
+                    manufacturer: motor
+                        .as_ref()
+                        .map(|m| m.loaded.parsed.value.manufacturer.clone()),
+                    source: motor.as_ref().map(|m| m.loaded.origin.clone()),
+                    thrust_model: spec.thrust_model.clone(),
+                    delay_s: motor.as_ref().and_then(|m| m.delay_s),
+                }),
+                PropulsionSpec::Liquid {
+                    engine,
+                    propellant_kg,
+                    landing_reserve_kg,
+                } => Some(PropulsionInput::Liquid {
+                    mass_flow_kgps: engine.mass_flow_kgps,
+                    isp_sea_level_s: engine.isp_sea_level_s,
+                    isp_vacuum_s: engine.isp_vacuum_s,
+                    throttle: engine.throttle.iter().map(|p| [p.0, p.1]).collect(),
+                    propellant_kg: *propellant_kg,
+                    landing_reserve_kg: *landing_reserve_kg,
+                }),
+            },
+            separation_delay_s: stage.separation_delay_s,
+            ignition_delay_s: stage.ignition_delay_s,
+        })
+        .collect()
+}
+
+/// "Alpha on Estes C6" or "Launcher (2 stages)".
+fn vehicle_label(prepared: &Scenario) -> String {
+    let name = prepared.spec.name.as_deref().unwrap_or("rocket");
+    match (prepared.spec.single_motor(), prepared.first_motor()) {
+        (Some(_), Some(motor)) => {
+            let motor = &motor.loaded.parsed.value;
+            format!("{name} on {} {}", motor.manufacturer, motor.designation)
+        }
+        _ => {
+            let count = prepared.stages.len();
+            format!(
+                "{name} ({count} stage{})",
+                if count == 1 { "" } else { "s" }
+            )
+        }
+    }
+}
+
+fn comparison_text(c: &Comparison) -> String {
+    let speed = match c.measured_max_speed_mps {
+        Some(measured) => format!(
+            "; max speed {:.1} m/s simulated, {measured:.1} m/s logged",
+            c.simulated_max_speed_mps
+        ),
+        None => String::new(),
+    };
+    format!(
+        "  compared with the log: apogee {:.1} m simulated, {:.1} m measured ({:+.1} m, {:+.2} %); apogee at {:.2} s vs {:.2} s{speed}; ascent RMS {:.2} m over {} points (log shifted {:+.3} s: {})\n",
+        c.simulated_apogee_m,
+        c.measured_apogee_m,
+        c.apogee_difference_m,
+        c.apogee_difference_percent,
+        c.simulated_apogee_time_s,
+        c.measured_apogee_time_s,
+        c.ascent_rms_m,
+        c.compared_points,
+        c.offset_s,
+        c.alignment
+    )
+}
