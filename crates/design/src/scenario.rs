@@ -134,16 +134,7 @@ pub fn fly_single(
     if !planar && launch.elevation_deg == 90.0 {
         return fly(vehicle, propulsion, environment, launch, settings);
     }
-    let stage = Stage {
-        name: "rocket".into(),
-        airframe: vehicle.clone(),
-        propulsion: StagePropulsion::Motors {
-            propulsion: propulsion.clone(),
-            count: 1,
-        },
-        ignition_delay_s: 0.0,
-        separation_delay_s: 0.0,
-    };
+    let stage = Stage::single("rocket", vehicle, propulsion);
     fly_planar(&[stage], guidance, environment, launch, settings)
 }
 

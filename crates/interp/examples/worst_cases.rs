@@ -2,30 +2,13 @@
 //! table (the full corpus when it is there, else the committed sample).
 //! Run: `cargo run --release -p thrust-interp --example worst_cases`.
 
-use std::path::PathBuf;
 use thrust_interp::{AnyThrust, FitReport, LinearThrust, ModelKind, SplineThrust, ThrustModel};
-use thrust_parser::{Motor, SourceFormat, read_motor_entries};
+use thrust_parser::Motor;
 
 fn corpus_motors() -> Vec<(String, Motor)> {
-    let root: PathBuf =
+    let root =
         thrust_testdata::full_corpus("worst_cases").unwrap_or_else(thrust_testdata::sample_dir);
-    let mut motors = Vec::new();
-    for (name, path) in thrust_testdata::motor_files(&root) {
-        let (Some(format), Ok(bytes)) = (SourceFormat::from_path(&name), std::fs::read(&path))
-        else {
-            continue;
-        };
-        let Ok(entries) = read_motor_entries(&bytes, format) else {
-            continue;
-        };
-        motors.extend(
-            entries
-                .into_iter()
-                .flatten()
-                .map(|m| (name.clone(), m.value)),
-        );
-    }
-    motors
+    thrust_testdata::motors_in(&root)
 }
 
 fn main() {

@@ -2,12 +2,11 @@
 //! motor of the corpus.
 
 use proptest::prelude::*;
-use std::path::PathBuf;
 use thrust_interp::{
     AnyThrust, FitReport, LinearThrust, MassModel, MassSource, ModelKind, MotorStatistics,
     SplineThrust, ThrustModel, propellant_mass_kg,
 };
-use thrust_parser::{CurvePoint, Delays, Motor, MotorType, SourceFormat, read_motor_entries};
+use thrust_parser::{CurvePoint, Delays, Motor, MotorType, SourceFormat};
 
 const KINDS: [ModelKind; 3] = [
     ModelKind::Linear,
@@ -90,34 +89,10 @@ fn triangle_by_hand() {
     assert!(report.rms_error_n < 1e-9);
 }
 
-/// The full corpus when it is there, else the committed sample.
-fn corpus_dir() -> PathBuf {
-    thrust_testdata::full_corpus("models").unwrap_or_else(thrust_testdata::sample_dir)
-}
-
+/// The motors of the full corpus when it is there, else of the committed sample.
 fn corpus_motors() -> Vec<(String, Motor)> {
-    let mut motors = Vec::new();
-    for folder in ["eng", "rse"] {
-        let mut paths: Vec<PathBuf> = std::fs::read_dir(corpus_dir().join(folder))
-            .unwrap()
-            .map(|e| e.unwrap().path())
-            .collect();
-        paths.sort();
-        for path in paths {
-            let name = path.file_name().unwrap().to_string_lossy().into_owned();
-            let format = SourceFormat::from_path(&name).unwrap();
-            let Ok(entries) = read_motor_entries(&std::fs::read(&path).unwrap(), format) else {
-                continue;
-            };
-            motors.extend(
-                entries
-                    .into_iter()
-                    .flatten()
-                    .map(|m| (name.clone(), m.value)),
-            );
-        }
-    }
-    motors
+    let root = thrust_testdata::full_corpus("models").unwrap_or_else(thrust_testdata::sample_dir);
+    thrust_testdata::motors_in(&root)
 }
 
 #[test]

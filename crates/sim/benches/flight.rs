@@ -97,16 +97,7 @@ fn flights(c: &mut Criterion) {
         elevation_deg: 85.0,
         ..launch
     };
-    let alpha = Stage {
-        name: "alpha".into(),
-        airframe: vehicle.clone(),
-        propulsion: StagePropulsion::Motors {
-            propulsion: propulsion.clone(),
-            count: 1,
-        },
-        ignition_delay_s: 0.0,
-        separation_delay_s: 0.0,
-    };
+    let alpha = Stage::single("alpha", &vehicle, &propulsion);
     let settings = thrust_sim::Settings {
         rtol: 1e-8,
         atol: 1e-8,

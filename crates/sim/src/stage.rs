@@ -174,6 +174,22 @@ pub struct Stage {
     pub separation_delay_s: f64,
 }
 
+impl Stage {
+    /// A one-motor rocket as a stage: lit at 0, never separating.
+    pub fn single(name: &str, airframe: &Vehicle, propulsion: &Propulsion) -> Stage {
+        Stage {
+            name: name.into(),
+            airframe: airframe.clone(),
+            propulsion: StagePropulsion::Motors {
+                propulsion: propulsion.clone(),
+                count: 1,
+            },
+            ignition_delay_s: 0.0,
+            separation_delay_s: 0.0,
+        }
+    }
+}
+
 /// Where the thrust points once off the rail.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Guidance {

@@ -133,14 +133,10 @@ impl Dynamics<2> for Vertical<'_> {
     }
 
     fn breakpoints(&self) -> Vec<f64> {
-        self.propulsion
-            .motor
-            .points
-            .iter()
-            .map(|p| p.time_s)
-            .chain([self.burnout_s])
-            .chain(self.ejection_s)
-            .collect()
+        let mut times = self.pad_times();
+        times.push(self.burnout_s);
+        times.extend(self.ejection_s);
+        times
     }
 
     fn devices(&self) -> impl Iterator<Item = (usize, &RecoveryDevice)> {

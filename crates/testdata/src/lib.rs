@@ -81,3 +81,27 @@ pub fn motor_files(root: &Path) -> Vec<(String, PathBuf)> {
     files.sort();
     files
 }
+
+/// Every motor that reads from the files under `root`, with its file's name (entries that do
+/// not read are left out).
+pub fn motors_in(root: &Path) -> Vec<(String, thrust_parser::Motor)> {
+    let mut motors = Vec::new();
+    for (name, path) in motor_files(root) {
+        let (Some(format), Ok(bytes)) = (
+            thrust_parser::SourceFormat::from_path(&name),
+            std::fs::read(&path),
+        ) else {
+            continue;
+        };
+        let Ok(entries) = thrust_parser::read_motor_entries(&bytes, format) else {
+            continue;
+        };
+        motors.extend(
+            entries
+                .into_iter()
+                .flatten()
+                .map(|m| (name.clone(), m.value)),
+        );
+    }
+    motors
+}
