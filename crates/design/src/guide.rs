@@ -133,8 +133,7 @@ pub fn guide_candidates<'a>(
     let mount_diameter_mm = spec_motor
         .mount_diameter_mm
         .unwrap_or(configured.loaded.parsed.value.diameter_m * 1000.0);
-    let kind = ModelKind::from_name(&spec_motor.thrust_model, spec_motor.degree)
-        .map_err(|e| ScenarioError::Invalid(e.to_string()))?;
+    let kind = spec_motor.thrust_model;
     let motors = library
         .iter()
         .filter(|m| {

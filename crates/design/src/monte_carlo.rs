@@ -107,10 +107,7 @@ impl<'a> MonteCarlo<'a> {
         let kind = scenario
             .spec
             .single_motor()
-            .map(|m| ModelKind::from_name(&m.thrust_model, m.degree))
-            .transpose()
-            .map_err(|e| ScenarioError::Invalid(e.to_string()))?
-            .unwrap_or(ModelKind::Linear);
+            .map_or(ModelKind::Linear, |m| m.thrust_model);
         Ok(MonteCarlo {
             scenario,
             vehicle: scenario.spec.vehicle(),

@@ -7,12 +7,12 @@ use crate::{
     MotorSource, MotorSpec, PropulsionSpec, RocketFileError, RocketSpec, read_rocket_file_in,
 };
 use std::path::Path;
-use thrust_interp::{AnyThrust, ModelKind};
+use thrust_interp::AnyThrust;
 use thrust_library::{LoadedMotor, MotorResolver};
 use thrust_parser::{SelectedDelay, manufacturer_matches};
 use thrust_sim::{
-    Deploy, Environment, EventKind, Flight, Guidance, Launch, Method, Propulsion, RecoveryDevice,
-    Settings, SimError, Stage, StagePropulsion, Vehicle, fly, fly_planar,
+    Deploy, Environment, EventKind, Flight, FlightModel, Guidance, Launch, Method, Propulsion,
+    RecoveryDevice, Settings, SimError, Stage, StagePropulsion, Vehicle, fly, fly_planar,
 };
 
 /// Below this rail-exit speed a rocket may weathercock or tip, m/s.
@@ -117,7 +117,7 @@ impl Scenario {
 
     /// True when the file asks for the 3-DOF model.
     pub fn planar(&self) -> bool {
-        self.spec.flight_model == "3dof"
+        self.spec.flight_model == FlightModel::ThreeDof
     }
 }
 
@@ -295,9 +295,7 @@ pub fn prepare(rocket_file: &Path, options: &Overrides<'_>) -> Result<Scenario, 
                 let (delay_s, delay_reason) =
                     resolve_delay(motor, &stage.airframe.recovery, &loaded)
                         .map_err(|e| invalid(format!("{origin}: {e}")))?;
-                let kind = ModelKind::from_name(&motor.thrust_model, motor.degree)
-                    .map_err(|e| invalid(e.to_string()))?;
-                let model = AnyThrust::new(&loaded.parsed.value, kind)
+                let model = AnyThrust::new(&loaded.parsed.value, motor.thrust_model)
                     .map_err(|e| invalid(format!("{}: {e}", loaded.origin)))?;
                 let propulsion = Propulsion {
                     motor: loaded.parsed.value.clone(),
@@ -420,6 +418,7 @@ pub fn flight_warnings(prepared: &Scenario, flight: &Flight) -> Vec<String> {
 #[allow(clippy::panic)]
 mod tests {
     use super::*;
+    use thrust_interp::ModelKind;
 
     fn loaded(delays: &str, delay: Option<SelectedDelay>) -> LoadedMotor {
         let text = format!("C6 18 70 {delays} 0.0108 0.0231 Estes\n0.1 10.0\n1.0 5.0\n1.2 0.0\n");
@@ -442,8 +441,7 @@ mod tests {
             delay_s,
             mount_diameter_mm: None,
             mount_length_mm: None,
-            thrust_model: "linear".into(),
-            degree: 4,
+            thrust_model: ModelKind::Linear,
             propellant_mass_kg: None,
             total_mass_kg: None,
         }

@@ -262,7 +262,9 @@ impl FlightReport {
             }),
             delay_s,
             delay_from: first.map(|m| m.delay_reason),
-            thrust_model: spec.single_motor().map(|m| m.thrust_model.clone()),
+            thrust_model: spec
+                .single_motor()
+                .map(|m| m.thrust_model.name().to_string()),
             stages: stage_inputs(scenario),
             guidance: match spec.guidance {
                 Guidance::GravityTurn => GuidanceInput::GravityTurn,
@@ -278,7 +280,7 @@ impl FlightReport {
                     end_s,
                 },
             },
-            flight_model: spec.flight_model.clone(),
+            flight_model: spec.flight_model.name().to_string(),
             integrator: settings.method.to_string(),
             dt_s: settings.dt_s,
             rtol: settings.rtol,
@@ -287,8 +289,8 @@ impl FlightReport {
                 Stop::Apogee => "apogee",
                 Stop::Landing => "landing",
             },
-            body: spec.body_name.clone(),
-            atmosphere: spec.atmosphere_name.clone(),
+            body: spec.body.name().to_string(),
+            atmosphere: spec.atmosphere.name().to_string(),
             gravity: match spec.gravity {
                 GravityModel::Constant => "constant",
                 GravityModel::InverseSquare => "inverse-square",
@@ -686,7 +688,7 @@ fn stage_inputs(scenario: &Scenario) -> Vec<StageInput> {
                         .as_ref()
                         .map(|m| m.loaded.parsed.value.manufacturer.clone()),
                     source: motor.as_ref().map(|m| m.loaded.origin.clone()),
-                    thrust_model: spec.thrust_model.clone(),
+                    thrust_model: spec.thrust_model.name().to_string(),
                     delay_s: motor.as_ref().and_then(|m| m.delay_s),
                 }),
                 PropulsionSpec::Liquid {

@@ -13,6 +13,22 @@ pub struct Body {
 }
 
 impl Body {
+    /// `earth`, `moon` or `mars` for the three named bodies, else `custom`.
+    ///
+    /// ```
+    /// assert_eq!(thrust_sim::Body::MOON.name(), "moon");
+    /// ```
+    pub fn name(&self) -> &'static str {
+        [
+            (Body::EARTH, "earth"),
+            (Body::MOON, "moon"),
+            (Body::MARS, "mars"),
+        ]
+        .iter()
+        .find(|(body, _)| body == self)
+        .map_or("custom", |(_, name)| name)
+    }
+
     /// Earth: R 6,371,000 m, g_s = g0.
     pub const EARTH: Body = Body {
         radius_m: 6_371_000.0,
@@ -92,6 +108,21 @@ pub enum Atmosphere {
     Vacuum,
     /// A weather sounding (with its wind).
     Sounding(std::sync::Arc<crate::sounding::Sounding>),
+}
+
+impl Atmosphere {
+    /// The name a rocket file gives it: `us1976`, `isothermal`, `constant`, `mars`,
+    /// `vacuum` or `sounding`.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Atmosphere::Us1976 { .. } => "us1976",
+            Atmosphere::Isothermal { .. } => "isothermal",
+            Atmosphere::Constant => "constant",
+            Atmosphere::Mars => "mars",
+            Atmosphere::Vacuum => "vacuum",
+            Atmosphere::Sounding(_) => "sounding",
+        }
+    }
 }
 
 /// R*, J/(mol·K) (US 1976).

@@ -70,6 +70,25 @@ pub struct Launch {
     pub heading_deg: f64,
 }
 
+/// Which equations of motion fly a rocket.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum FlightModel {
+    /// Vertical, one degree of freedom (height).
+    OneDof,
+    /// Planar point mass over a round body (downrange, height).
+    ThreeDof,
+}
+
+impl FlightModel {
+    /// `1dof` or `3dof`.
+    pub fn name(self) -> &'static str {
+        match self {
+            FlightModel::OneDof => "1dof",
+            FlightModel::ThreeDof => "3dof",
+        }
+    }
+}
+
 /// When the simulation ends.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Stop {

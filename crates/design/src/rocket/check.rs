@@ -3,6 +3,7 @@
 
 use super::raw::*;
 use super::*;
+use thrust_interp::ModelKind;
 
 pub(crate) fn position(text: &str, offset: usize) -> (u32, u32) {
     let prefix = &text[..offset.min(text.len())];
@@ -421,11 +422,9 @@ pub(crate) fn check_motor(
         )?),
         None => None,
     };
-    let thrust_model = match &motor.thrust_model {
-        Some(value) => c
-            .choice(value, "thrust_model", &["linear", "spline", "quartic"])?
-            .to_string(),
-        None => "linear".into(),
+    let thrust_model_name = match &motor.thrust_model {
+        Some(value) => c.choice(value, "thrust_model", &["linear", "spline", "quartic"])?,
+        None => "linear",
     };
     let whole = |value: &Option<Spanned<i64>>,
                  key: &str,
@@ -482,8 +481,8 @@ pub(crate) fn check_motor(
             delay_s,
             mount_diameter_mm: mount(&motor.mount_diameter_mm, "mount_diameter_mm")?,
             mount_length_mm: mount(&motor.mount_length_mm, "mount_length_mm")?,
-            thrust_model,
-            degree,
+            thrust_model: ModelKind::from_name(thrust_model_name, degree)
+                .unwrap_or(ModelKind::Linear),
             propellant_mass_kg: masses.0,
             total_mass_kg: masses.1,
         },

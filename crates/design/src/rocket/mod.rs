@@ -1,9 +1,10 @@
 //! The rocket file (TOML): every key of the documented table, unknown keys refused with
 //! their line, every value checked with its position.
 
+use thrust_interp::ModelKind;
 use thrust_sim::{
-    Atmosphere, Body, Deploy, Drag, Environment, G0_MPS2, GravityModel, Guidance, Launch,
-    LiquidEngine, Method, RecoveryDevice, Settings, Stop, Vehicle,
+    Atmosphere, Body, Deploy, Drag, Environment, FlightModel, G0_MPS2, GravityModel, Guidance,
+    Launch, LiquidEngine, Method, RecoveryDevice, Settings, Stop, Vehicle,
 };
 use toml::Spanned;
 
@@ -49,10 +50,8 @@ pub struct MotorSpec {
     pub mount_diameter_mm: Option<f64>,
     /// What fits (motor guide), mm.
     pub mount_length_mm: Option<f64>,
-    /// `linear`, `spline` or `quartic`.
-    pub thrust_model: String,
-    /// Polynomial degree for `quartic`.
-    pub degree: usize,
+    /// The thrust model (`linear`, `spline`, or `quartic` with its degree).
+    pub thrust_model: ModelKind,
     /// Replaces the file's propellant mass (as weighed), kg.
     pub propellant_mass_kg: Option<f64>,
     /// Replaces the file's loaded motor mass (as weighed), kg.
@@ -120,20 +119,16 @@ pub struct RocketSpec {
     pub site_altitude_m: f64,
     /// The body.
     pub body: Body,
-    /// Its name (`earth`, `moon`, `mars`).
-    pub body_name: String,
     /// Atmosphere model.
     pub atmosphere: Atmosphere,
-    /// Its name.
-    pub atmosphere_name: String,
     /// Gravity model.
     pub gravity: GravityModel,
     /// Wind speed, m/s.
     pub wind_mps: f64,
     /// Wind from, degrees.
     pub wind_from_deg: f64,
-    /// `1dof` or `3dof`.
-    pub flight_model: String,
+    /// The equations of motion.
+    pub flight_model: FlightModel,
     /// Integrator.
     pub method: Method,
     /// Step, s.
@@ -158,8 +153,8 @@ pub struct RocketSpec {
 /// let text = "[rocket]\ndry_mass_kg = 0.034\ndiameter_m = 0.0248\ncd = 0.75\n\n[motor]\nname = \"C6-5\"\n";
 /// let spec = thrust_design::read_rocket_file(text)?;
 /// assert_eq!((spec.stages[0].airframe.dry_mass_kg, spec.rail_length_m), (0.034, 1.0));
-/// assert_eq!(spec.single_motor().map(|m| m.thrust_model.as_str()), Some("linear"));
-/// assert_eq!(spec.flight_model, "1dof");
+/// assert_eq!(spec.single_motor().map(|m| m.thrust_model.name()), Some("linear"));
+/// assert_eq!(spec.flight_model, thrust_sim::FlightModel::OneDof);
 /// let error = thrust_design::read_rocket_file(&text.replace("0.034", "-1")).unwrap_err();
 /// assert_eq!((error.line, error.column), (2, 15));
 /// # Ok::<(), thrust_design::RocketFileError>(())
@@ -467,10 +462,13 @@ pub fn read_rocket_file_in(
                     format!("{reason} needs the planar model: use model = \"3dof\""),
                 );
             }
-            model.to_string()
+            match model {
+                "3dof" => FlightModel::ThreeDof,
+                _ => FlightModel::OneDof,
+            }
         }
-        None if needs_plane.is_some() => "3dof".into(),
-        None => "1dof".into(),
+        None if needs_plane.is_some() => FlightModel::ThreeDof,
+        None => FlightModel::OneDof,
     };
     let method = match &simulation.integrator {
         Some(value) => c
@@ -499,9 +497,7 @@ pub fn read_rocket_file_in(
         heading_deg,
         site_altitude_m,
         body,
-        body_name,
         atmosphere,
-        atmosphere_name,
         gravity,
         wind_mps,
         wind_from_deg,
