@@ -1,22 +1,17 @@
 //! The subcommands: each returns `Ok(true)` when all input was good, `Ok(false)` when some
 //! input was bad (already reported on stderr), `Err` when it could not run at all.
 
-use crate::output::{Outcome, write_atomically};
 use crate::{CurveFlags, Target, TextOrJson, emit};
-use anyhow::{Context, Result, anyhow, bail};
+use anyhow::{Context, Result, bail};
 use serde_json::{Value, json};
 use std::path::{Path, PathBuf};
 use thrust_library::{
-    FileMotors, LoadedMotor, PositionedError, read_file, resolve, user_library_dir,
+    FileMotors, LoadedMotor, PositionedError, import_file, is_csv, read_file, resolve,
+    user_library_dir,
 };
-use thrust_parser::{
-    CurveMetadata, Motor, SourceFormat, read_csv_curve, write_csv_curve, write_eng, write_rse,
-};
+use thrust_library::{Outcome, write_atomically};
+use thrust_parser::{CurveMetadata, Motor, write_csv_curve, write_eng, write_rse};
 use thrust_report::{Summary, Units, positioned};
-
-fn is_csv(argument: &str) -> bool {
-    SourceFormat::from_path(argument) == Some(SourceFormat::Csv)
-}
 
 impl CurveFlags {
     /// The metadata of a CSV curve; every missing flag is named.
@@ -60,27 +55,8 @@ impl CurveFlags {
 
 /// Reads a CSV curve file into a motor, metadata from the flags.
 fn read_csv_file(path: &Path, flags: &CurveFlags) -> Result<FileMotors> {
-    let origin = path.display().to_string();
-    let metadata = flags.metadata(&origin)?;
-    let bytes = std::fs::read(path).with_context(|| format!("{origin}: cannot read"))?;
-    let (text, decode_warnings) = thrust_parser::decode_text(&bytes);
-    match read_csv_curve(&text, &metadata) {
-        Ok(mut parsed) => {
-            parsed.warnings.splice(0..0, decode_warnings);
-            Ok(FileMotors {
-                motors: vec![LoadedMotor {
-                    origin,
-                    parsed,
-                    delay: None,
-                }],
-                errors: Vec::new(),
-            })
-        }
-        Err(error) => Ok(FileMotors {
-            motors: Vec::new(),
-            errors: vec![PositionedError { origin, error }],
-        }),
-    }
+    let metadata = flags.metadata(&path.display().to_string())?;
+    Ok(thrust_library::read_csv_file(path, &metadata)?)
 }
 
 /// A path (any format) or a library name, with `--designation` picking motors of a file.
@@ -401,19 +377,6 @@ pub fn convert(
     Ok(file.errors.is_empty())
 }
 
-/// A file name safe on every platform: letters, digits, `_`, `-`, `.`.
-fn safe_file_name(stem: &str) -> String {
-    stem.chars()
-        .map(|c| {
-            if c.is_ascii_alphanumeric() || c == '-' || c == '.' {
-                c
-            } else {
-                '_'
-            }
-        })
-        .collect()
-}
-
 pub fn import(
     files: &[PathBuf],
     library: Option<&Path>,
@@ -482,23 +445,12 @@ fn import_one(
     flags: &CurveFlags,
 ) -> Result<Vec<String>> {
     let origin = path.display().to_string();
-    let csv = is_csv(&origin);
-    let file = if csv {
-        read_csv_file(path, flags)?
-    } else {
-        read_file(path)?
-    };
-    if let Some(first) = file.errors.first() {
-        let more = file.errors.len() - 1;
-        let others = if more > 0 {
-            format!(" (and {more} more bad entries)")
-        } else {
-            String::new()
-        };
-        return Err(anyhow!("{first}{others}; not imported"));
-    }
+    let metadata = is_csv(&origin)
+        .then(|| flags.metadata(&origin))
+        .transpose()?;
+    let imported = import_file(path, folder, force, dry_run, metadata.as_ref())?;
     let mut lines = Vec::new();
-    for loaded in &file.motors {
+    for loaded in &imported.motors {
         let summary = Summary::new(loaded);
         let motor = &loaded.parsed.value;
         lines.push(format!(
@@ -516,37 +468,13 @@ fn import_one(
             lines.push(format!("  warning: {}", positioned(&origin, warning)));
         }
     }
-    let (name, bytes) = if csv {
-        let motors: Vec<Motor> = file.motors.iter().map(|m| m.parsed.value.clone()).collect();
-        let motor = motors
-            .first()
-            .ok_or_else(|| anyhow!("{origin}: no motor"))?;
-        let stem = safe_file_name(&format!("{}_{}", motor.manufacturer, motor.designation));
-        (format!("{stem}.eng"), write_eng(&motors).text.into_bytes())
-    } else {
-        let name = path
-            .file_name()
-            .ok_or_else(|| anyhow!("{origin}: not a file name"))?;
-        (
-            name.to_string_lossy().into_owned(),
-            std::fs::read(path).with_context(|| format!("{origin}: cannot read"))?,
-        )
-    };
-    let target = folder.join(&name);
-    if dry_run {
-        lines.push(format!("  would write {}", target.display()));
-        return Ok(lines);
-    }
-    let outcome = write_atomically(&target, &bytes, force)?;
-    lines.push(format!(
-        "  {} {}",
-        match outcome {
-            Outcome::Created => "added as",
-            Outcome::Unchanged => "already in the library as",
-            Outcome::Replaced => "replaced",
-        },
-        target.display()
-    ));
+    let target = imported.target.display();
+    lines.push(match imported.outcome {
+        None => format!("  would write {target}"),
+        Some(Outcome::Created) => format!("  added as {target}"),
+        Some(Outcome::Unchanged) => format!("  already in the library as {target}"),
+        Some(Outcome::Replaced) => format!("  replaced {target}"),
+    });
     Ok(lines)
 }
 

@@ -1,10 +1,10 @@
 //! `thrust compare` and `thrust motors`: motor comparison reports and library search.
 
 use crate::emit;
-use crate::output::write_atomically;
 use anyhow::{Result, anyhow, bail};
 use std::path::Path;
 use thrust_interp::{ImpulseClass, ModelKind};
+use thrust_library::write_atomically;
 use thrust_library::{LoadedMotor, library_motors};
 use thrust_parser::manufacturer_matches;
 use thrust_report::{

@@ -1,6 +1,5 @@
 //! `thrust curve`: a thrust model sampled in time, with its mass, and how well it fits.
 
-use crate::output::write_atomically;
 use crate::{CsvOrJson, MassChoice, emit};
 use anyhow::{Result, anyhow, bail};
 use serde_json::{Value, json};
@@ -10,6 +9,7 @@ use thrust_interp::{
     point_mass_difference_kg,
 };
 use thrust_library::LoadedMotor;
+use thrust_library::write_atomically;
 use thrust_report::{Series, SeriesStyle, plot_curves};
 
 /// Most samples one run prints (a day-long burn at 1 ms is 86 million: ask for a longer step).

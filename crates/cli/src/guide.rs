@@ -2,10 +2,11 @@
 
 use crate::compare::class_range;
 use crate::emit;
-use crate::output::{progress, write_atomically};
+use crate::output::progress;
 use anyhow::{Result, anyhow};
 use std::path::Path;
 use thrust_design::{Overrides, guide_candidates, prepare};
+use thrust_library::write_atomically;
 use thrust_library::{Library, scan_library};
 use thrust_report::{guide_html, guide_text, guide_values};
 

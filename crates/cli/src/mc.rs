@@ -1,11 +1,12 @@
 //! `thrust mc`: Monte Carlo dispersion of a one-motor rocket over the spreads of its
 //! `[dispersion]` table.
 
-use crate::output::{progress, write_atomically};
+use crate::output::progress;
 use crate::{TextOrJson, emit};
 use anyhow::{Context, Result, anyhow, bail};
 use std::path::Path;
 use thrust_design::{MonteCarlo, Overrides, Perturbation, prepare};
+use thrust_library::write_atomically;
 use thrust_report::{monte_carlo_json, monte_carlo_plot, monte_carlo_text};
 
 /// What `thrust mc` was asked.

@@ -1,11 +1,11 @@
 //! `thrust sim` and `thrust chute`.
 
-use crate::output::write_atomically;
 use crate::{TextOrJson, emit};
 use anyhow::{Context, Result, anyhow, bail};
 use serde_json::json;
 use std::path::Path;
 use thrust_design::{Overrides, flight_warnings, prepare};
+use thrust_library::write_atomically;
 use thrust_report::{FlightReport, Units};
 use thrust_sim::{Atmosphere, G0_MPS2, descent_speed_mps, parachute_diameter_m};
 

@@ -16,6 +16,12 @@ use thrust_parser::{
     Error, Motor, Parsed, SelectedDelay, SourceFormat, find_motor, read_motor_entries,
 };
 
+mod import;
+mod store;
+
+pub use import::{Imported, import_file, is_csv, read_csv_file, safe_file_name};
+pub use store::{Outcome, StoreError, write_atomically};
+
 mod bundled {
     include!(concat!(env!("OUT_DIR"), "/bundled.rs"));
 }
@@ -40,6 +46,12 @@ pub enum LibraryError {
     /// A name the library does not know, or knows several motors by.
     #[error("{0}")]
     Lookup(String),
+    /// A file refused by the import (a bad entry, no motor).
+    #[error("{0}")]
+    NotImported(String),
+    /// A file that could not be written.
+    #[error(transparent)]
+    Store(#[from] StoreError),
     /// No user library folder could be found.
     #[error("no data directory on this platform; give --library DIR or set THRUST_LIBRARY")]
     NoDataDirectory,

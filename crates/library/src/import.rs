@@ -1,0 +1,129 @@
+//! Adding motor files to the user library: each file checked first (a file with a bad entry
+//! is refused whole), a CSV curve stored as `.eng` with its metadata, nothing overwritten.
+
+use crate::{FileMotors, LibraryError, LoadedMotor, Outcome, PositionedError, read_file};
+use std::path::{Path, PathBuf};
+use thrust_parser::{CurveMetadata, SourceFormat, read_csv_curve, write_eng};
+
+/// True for a `.csv` path.
+pub fn is_csv(path: &str) -> bool {
+    SourceFormat::from_path(path) == Some(SourceFormat::Csv)
+}
+
+/// Reads a CSV curve file into a motor, its metadata given.
+pub fn read_csv_file(path: &Path, metadata: &CurveMetadata) -> Result<FileMotors, LibraryError> {
+    let origin = path.display().to_string();
+    let bytes = std::fs::read(path).map_err(|source| LibraryError::Read {
+        path: origin.clone(),
+        source,
+    })?;
+    let (text, decode_warnings) = thrust_parser::decode_text(&bytes);
+    Ok(match read_csv_curve(&text, metadata) {
+        Ok(mut parsed) => {
+            parsed.warnings.splice(0..0, decode_warnings);
+            FileMotors {
+                motors: vec![LoadedMotor {
+                    origin,
+                    parsed,
+                    delay: None,
+                }],
+                errors: Vec::new(),
+            }
+        }
+        Err(error) => FileMotors {
+            motors: Vec::new(),
+            errors: vec![PositionedError { origin, error }],
+        },
+    })
+}
+
+/// A file name safe on every platform: letters, digits, `_`, `-`, `.`.
+///
+/// ```
+/// assert_eq!(thrust_library::safe_file_name("Club G85/Blue"), "Club_G85_Blue");
+/// ```
+pub fn safe_file_name(stem: &str) -> String {
+    stem.chars()
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || c == '-' || c == '.' {
+                c
+            } else {
+                '_'
+            }
+        })
+        .collect()
+}
+
+/// What importing one file did.
+#[derive(Debug)]
+pub struct Imported {
+    /// Its motors, with their warnings.
+    pub motors: Vec<LoadedMotor>,
+    /// Where it went (or would go) in the library.
+    pub target: PathBuf,
+    /// What happened there; `None` for a dry run.
+    pub outcome: Option<Outcome>,
+}
+
+/// Checks `path` and writes it into the library `folder` (a CSV curve, with `metadata`, as
+/// `MANUFACTURER_DESIGNATION.eng`; any other file as it is). A different file of the same
+/// name is replaced only with `force`; `dry_run` writes nothing.
+pub fn import_file(
+    path: &Path,
+    folder: &Path,
+    force: bool,
+    dry_run: bool,
+    metadata: Option<&CurveMetadata>,
+) -> Result<Imported, LibraryError> {
+    let origin = path.display().to_string();
+    let file = match (is_csv(&origin), metadata) {
+        (true, Some(metadata)) => read_csv_file(path, metadata)?,
+        (true, None) => {
+            return Err(LibraryError::NotImported(format!(
+                "{origin}: a CSV curve needs its metadata"
+            )));
+        }
+        (false, _) => read_file(path)?,
+    };
+    if let Some(first) = file.errors.first() {
+        let more = file.errors.len() - 1;
+        let others = if more > 0 {
+            format!(" (and {more} more bad entries)")
+        } else {
+            String::new()
+        };
+        return Err(LibraryError::NotImported(format!(
+            "{first}{others}; not imported"
+        )));
+    }
+    let (name, bytes) = if is_csv(&origin) {
+        let motors: Vec<_> = file.motors.iter().map(|m| m.parsed.value.clone()).collect();
+        let Some(motor) = motors.first() else {
+            return Err(LibraryError::NotImported(format!("{origin}: no motor")));
+        };
+        let stem = safe_file_name(&format!("{}_{}", motor.manufacturer, motor.designation));
+        (format!("{stem}.eng"), write_eng(&motors).text.into_bytes())
+    } else {
+        let Some(name) = path.file_name() else {
+            return Err(LibraryError::NotImported(format!(
+                "{origin}: not a file name"
+            )));
+        };
+        let bytes = std::fs::read(path).map_err(|source| LibraryError::Read {
+            path: origin.clone(),
+            source,
+        })?;
+        (name.to_string_lossy().into_owned(), bytes)
+    };
+    let target = folder.join(&name);
+    let outcome = if dry_run {
+        None
+    } else {
+        Some(crate::write_atomically(&target, &bytes, force)?)
+    };
+    Ok(Imported {
+        motors: file.motors,
+        target,
+        outcome,
+    })
+}
