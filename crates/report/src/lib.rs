@@ -16,6 +16,7 @@
 
 use plotters::prelude::*;
 
+mod curve;
 mod flight;
 mod guide;
 mod json;
@@ -23,6 +24,7 @@ mod monte_carlo;
 mod motors;
 mod table;
 
+pub use curve::{CurveReport, CurveSample, MAX_IMPULSE_ERROR_PERCENT};
 pub use flight::{
     ComparisonReport, FlightReport, GuidanceInput, Inputs, MotorInput, PropulsionInput, StageInput,
     Stats,
