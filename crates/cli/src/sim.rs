@@ -7,7 +7,6 @@ use std::path::Path;
 use thrust_design::{Overrides, flight_warnings, prepare};
 use thrust_library::write_atomically;
 use thrust_report::{FlightReport, Units};
-use thrust_sim::{Atmosphere, G0_MPS2, descent_speed_mps, parachute_diameter_m};
 
 /// What `thrust sim` writes besides standard output.
 pub struct SimOutputs<'a> {
@@ -83,33 +82,12 @@ pub fn chute(
     altitude_m: f64,
     format: TextOrJson,
 ) -> Result<bool> {
-    for (name, value) in [
-        ("--mass", Some(mass_kg)),
-        ("--speed", speed_mps),
-        ("--diameter", diameter_m),
-        ("--cd", Some(cd)),
-    ] {
-        if let Some(v) = value
-            && (v.is_nan() || v <= 0.0 || v.is_infinite())
-        {
-            bail!("{name} must be above 0, not {v}");
-        }
-    }
-    if !(-1000.0..=80_000.0).contains(&altitude_m) {
-        bail!("--altitude must lie between -1,000 and 80,000 m");
-    }
-    let density = Atmosphere::Us1976 {
-        temperature_offset_k: 0.0,
-    }
-    .air(altitude_m)
-    .density_kgpm3;
-    let (diameter, speed) = match (speed_mps, diameter_m) {
-        (Some(v), None) => (parachute_diameter_m(mass_kg, v, cd, density, G0_MPS2), v),
-        (None, Some(d)) => (d, descent_speed_mps(mass_kg, d, cd, density, G0_MPS2)),
-        _ => bail!(
-            "give --speed (to size a canopy) or --diameter (to get its descent speed), not both"
-        ),
-    };
+    let sized = thrust_sim::size_chute(mass_kg, speed_mps, diameter_m, cd, altitude_m)?;
+    let (diameter, speed, density) = (
+        sized.diameter_m,
+        sized.descent_speed_mps,
+        sized.air_density_kgpm3,
+    );
     match format {
         TextOrJson::Json => emit(&format!(
             "{}\n",

@@ -73,3 +73,71 @@ pub fn descent_speed_mps(
         / (std::f64::consts::PI * density_kgpm3 * cd * diameter_m.powi(2)))
     .sqrt()
 }
+
+/// A canopy sized for a descent speed, or the speed under a canopy, at a height in the US
+/// 1976 atmosphere (`thrust chute`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ChuteSizing {
+    /// Canopy diameter, m.
+    pub diameter_m: f64,
+    /// Descent speed, m/s.
+    pub descent_speed_mps: f64,
+    /// Air density there, kg/m³.
+    pub air_density_kgpm3: f64,
+}
+
+/// Sizes a canopy of drag coefficient `cd` for `mass_kg` at `altitude_m` above sea level:
+/// give the descent speed for the diameter, or the diameter for the speed (not both).
+///
+/// ```
+/// let sized = thrust_sim::size_chute(1.0, Some(5.0), None, 0.8, 0.0)?;
+/// let back = thrust_sim::size_chute(1.0, None, Some(sized.diameter_m), 0.8, 0.0)?;
+/// assert!((back.descent_speed_mps - 5.0).abs() < 1e-12);
+/// assert!(thrust_sim::size_chute(1.0, Some(5.0), Some(1.0), 0.8, 0.0).is_err());
+/// # Ok::<(), thrust_sim::SimError>(())
+/// ```
+pub fn size_chute(
+    mass_kg: f64,
+    speed_mps: Option<f64>,
+    diameter_m: Option<f64>,
+    cd: f64,
+    altitude_m: f64,
+) -> Result<ChuteSizing, SimError> {
+    for (name, value) in [
+        ("--mass", Some(mass_kg)),
+        ("--speed", speed_mps),
+        ("--diameter", diameter_m),
+        ("--cd", Some(cd)),
+    ] {
+        if let Some(v) = value
+            && (v.is_nan() || v <= 0.0 || v.is_infinite())
+        {
+            return Err(SimError::Input(format!("{name} must be above 0, not {v}")));
+        }
+    }
+    if !(-1000.0..=80_000.0).contains(&altitude_m) {
+        return Err(SimError::Input(
+            "--altitude must lie between -1,000 and 80,000 m".into(),
+        ));
+    }
+    let density = Atmosphere::Us1976 {
+        temperature_offset_k: 0.0,
+    }
+    .air(altitude_m)
+    .density_kgpm3;
+    let (diameter_m, descent_speed_mps) = match (speed_mps, diameter_m) {
+        (Some(v), None) => (parachute_diameter_m(mass_kg, v, cd, density, G0_MPS2), v),
+        (None, Some(d)) => (d, descent_speed_mps(mass_kg, d, cd, density, G0_MPS2)),
+        _ => {
+            return Err(SimError::Input(
+                "give --speed (to size a canopy) or --diameter (to get its descent speed), not both"
+                    .into(),
+            ));
+        }
+    };
+    Ok(ChuteSizing {
+        diameter_m,
+        descent_speed_mps,
+        air_density_kgpm3: density,
+    })
+}
