@@ -2,8 +2,9 @@
 
 use crate::build::{At, RawMotor, RawPoint};
 use crate::error::{Error, ErrorKind, Parsed, Result, Span, Warning, WarningKind};
+use crate::fields::{delimiter_of, line_fields};
 use crate::motor::{CurvePoint, Motor, MotorType, SourceFormat};
-use crate::number::{is_blank, number_field, parse_number, split_fields};
+use crate::number::{is_blank, number_field, parse_number};
 use crate::text::{lines, to_u32};
 use crate::write::{Written, number};
 
@@ -63,11 +64,7 @@ fn rows(text: &str) -> Result<Vec<Row<'_>>> {
     let first = line_texts
         .iter()
         .find(|l| !is_blank(l) && !l.trim_start().starts_with('#'));
-    let delimiter = first.and_then(|l| {
-        [b',', b';', b'\t']
-            .into_iter()
-            .find(|d| l.as_bytes().contains(d))
-    });
+    let delimiter = first.and_then(|l| delimiter_of(l));
     let mut rows = Vec::new();
     for (index, line_text) in line_texts.iter().enumerate() {
         let number = to_u32(index + 1);
@@ -75,48 +72,7 @@ fn rows(text: &str) -> Result<Vec<Row<'_>>> {
         if is_blank(line_text) || content.starts_with('#') || content.starts_with(';') {
             continue;
         }
-        let mut fields = Vec::new();
-        match delimiter {
-            Some(delimiter) => {
-                let mut reader = csv::ReaderBuilder::new()
-                    .has_headers(false)
-                    .flexible(true)
-                    .delimiter(delimiter)
-                    .from_reader(line_text.as_bytes());
-                let mut record = csv::StringRecord::new();
-                let read = reader.read_record(&mut record).map_err(|e| {
-                    Error::new(
-                        ErrorKind::Csv {
-                            message: e.to_string(),
-                        },
-                        Some(Span::new(number, 1)),
-                    )
-                })?;
-                if read {
-                    let mut offset = 0;
-                    for raw in line_text.split(char::from(delimiter)) {
-                        let value = raw.trim().trim_matches('"').trim();
-                        let start = offset + (raw.len() - raw.trim_start().len());
-                        offset += raw.len() + 1;
-                        let column =
-                            to_u32(line_text[..start.min(line_text.len())].chars().count() + 1);
-                        fields.push((value, Span::new(number, column)));
-                    }
-                    fields.truncate(record.len().max(1));
-                }
-            }
-            None => {
-                let split = split_fields(line_text);
-                for token in split.stored() {
-                    let start = token.as_ptr() as usize - line_text.as_ptr() as usize;
-                    let column = to_u32(line_text[..start].chars().count() + 1);
-                    fields.push((*token, Span::new(number, column)));
-                }
-            }
-        }
-        while fields.last().is_some_and(|(v, _)| v.is_empty()) {
-            fields.pop();
-        }
+        let fields = line_fields(line_text, delimiter, number)?;
         rows.push(Row {
             fields,
             line: number,

@@ -27,6 +27,7 @@ mod csv_curve;
 mod delays;
 mod eng;
 mod error;
+mod fields;
 pub mod limits;
 
 /// Standard gravity g0, m/s² (kilogram-force, specific impulse, the Isp law): the one
@@ -44,6 +45,7 @@ pub use csv_curve::{CurveMetadata, read_csv_curve, write_csv_curve};
 pub use delays::{PLUGGED_THRESHOLD_S, parse_delays};
 pub use eng::{EngDocument, EngEntry, Field, parse_eng_document, read_eng, write_eng};
 pub use error::{Error, ErrorKind, Parsed, Result, Span, Warning, WarningKind};
+pub use fields::{delimiter_of, line_fields};
 pub use lookup::{Found, LookupError, SelectedDelay, find_motor, manufacturer_matches};
 pub use motor::{CurvePoint, Delays, Motor, MotorType, SourceFormat, motor_difference};
 pub use rse::{

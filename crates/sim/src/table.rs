@@ -1,6 +1,7 @@
-//! Numeric tables from text files (drag tables, soundings, flight logs): comma, semicolon,
-//! tab or space separated, an optional header row (also as a `#` comment, as OpenRocket
-//! writes it), columns found by name.
+//! Numeric tables from text files (drag tables, soundings, flight logs): each line split by
+//! thrust-parser's one field splitter (comma, semicolon, tab or spaces, through the `csv`
+//! crate), an optional header row (also as a `#` comment, as OpenRocket writes it), columns
+//! found by name.
 
 /// Largest table read, in rows (a 10 Hz log of a day-long flight is under 10⁶).
 const MAX_ROWS: usize = 2_000_000;
@@ -14,21 +15,7 @@ pub struct Table {
     pub rows: Vec<(usize, Vec<f64>)>,
 }
 
-fn split(line: &str) -> Vec<&str> {
-    let fields: Vec<&str> = if line.contains(',') {
-        line.split(',').collect()
-    } else if line.contains(';') {
-        line.split(';').collect()
-    } else if line.contains('\t') {
-        line.split('\t').collect()
-    } else {
-        line.split_whitespace().collect()
-    };
-    fields.into_iter().map(str::trim).collect()
-}
-
 fn number(field: &str) -> f64 {
-    let field = field.trim_matches('"');
     if field.is_empty() {
         return f64::NAN;
     }
@@ -58,17 +45,20 @@ impl Table {
                 Some(rest) => (true, rest.trim()),
                 None => (false, line),
             };
-            let fields = split(body);
+            let line_number = u32::try_from(index + 1).unwrap_or(u32::MAX);
+            let fields: Vec<&str> =
+                thrust_parser::line_fields(body, thrust_parser::delimiter_of(body), line_number)
+                    .map_err(|e| e.to_string())?
+                    .into_iter()
+                    .map(|(field, _)| field)
+                    .collect();
             let values: Vec<f64> = fields.iter().map(|f| number(f)).collect();
             let numeric = values.iter().any(|v| !v.is_nan());
             if !numeric {
                 // Names: the header if it comes before the data (a `#` line only when it
                 // names several columns).
                 if rows.is_empty() && (!comment || fields.len() > 1) {
-                    header = fields
-                        .iter()
-                        .map(|f| f.trim_matches('"').to_lowercase())
-                        .collect();
+                    header = fields.iter().map(|f| f.to_lowercase()).collect();
                 }
                 continue;
             }
