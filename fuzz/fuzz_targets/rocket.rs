@@ -6,6 +6,6 @@ use libfuzzer_sys::fuzz_target;
 fuzz_target!(|data: &[u8]| {
     let text = String::from_utf8_lossy(data);
     if let Err(error) = thrust_design::read_rocket_file(&text) {
-        assert!(error.line >= 1 && error.column >= 1, "{error}");
+        assert!(error.span.line >= 1 && error.span.column >= 1, "{error}");
     }
 });

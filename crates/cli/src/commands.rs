@@ -185,7 +185,7 @@ fn lint_rocket_file(path: &Path, origin: &str) -> Vec<Problem> {
         Err(error) => vec![Problem {
             severity: "error",
             origin: origin.into(),
-            span: Some(thrust_parser::Span::new(error.line, error.column)),
+            span: Some(error.span),
             message: error.message,
             hint: Some("the rocket-file keys, units and defaults are listed in the README".into()),
         }],

@@ -350,7 +350,7 @@ impl FlightReport {
         log: &FlightLog,
         file: &str,
         offset_s: Option<f64>,
-    ) -> Result<(), String> {
+    ) -> Result<(), thrust_sim::DataError> {
         let comparison = thrust_sim::compare_flight(&self.flight, log, offset_s)?;
         let logged = log
             .times_s

@@ -1,7 +1,7 @@
 //! Drag tables from files: Mach and C_D, with or without a header (RASAero and OpenRocket
 //! exports read by their column names).
 
-use crate::table::Table;
+use crate::table::{DataError, Table};
 
 /// A drag table read from a file, and what was done to make it usable.
 #[derive(Debug, Clone, PartialEq)]
@@ -21,9 +21,9 @@ pub struct DragTable {
 /// let table = thrust_sim::read_drag_table("0.5,0.62\n0.1,0.60\n0.1,0.64\n", false)?;
 /// assert_eq!(table.points, vec![(0.1, 0.62), (0.5, 0.62)]);
 /// assert_eq!(table.warnings.len(), 2);
-/// # Ok::<(), String>(())
+/// # Ok::<(), thrust_sim::DataError>(())
 /// ```
-pub fn read_drag_table(text: &str, power_on: bool) -> Result<DragTable, String> {
+pub fn read_drag_table(text: &str, power_on: bool) -> Result<DragTable, DataError> {
     let table = Table::parse(text)?;
     let mut warnings = Vec::new();
     let headed = !table.header.is_empty();
@@ -69,11 +69,12 @@ pub fn read_drag_table(text: &str, power_on: bool) -> Result<DragTable, String> 
                 skipped += 1;
                 continue;
             }
-            return Err(format!("line {line}: expected two numbers, Mach and C_D"));
+            return Err(DataError::at(*line, "expected two numbers, Mach and C_D"));
         }
         if !(0.0..=100.0).contains(&mach) || !(0.0..=100.0).contains(&cd) {
-            return Err(format!(
-                "line {line}: Mach {mach}, C_D {cd}: both lie between 0 and 100"
+            return Err(DataError::at(
+                *line,
+                format!("Mach {mach}, C_D {cd}: both lie between 0 and 100"),
             ));
         }
         points.push((mach, cd));
@@ -155,16 +156,19 @@ mod tests {
         assert!(
             read_drag_table("", false)
                 .unwrap_err()
+                .to_string()
                 .contains("no (Mach, C_D) rows")
         );
         assert!(
             read_drag_table("0.1,-0.5\n", false)
                 .unwrap_err()
+                .to_string()
                 .contains("line 1")
         );
         assert!(
             read_drag_table("speed,cd\n1,2\n", false)
                 .unwrap_err()
+                .to_string()
                 .contains("no Mach column")
         );
     }

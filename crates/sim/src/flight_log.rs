@@ -2,7 +2,7 @@
 //! against a simulated flight.
 
 use crate::flight::Flight;
-use crate::table::Table;
+use crate::table::{DataError, Table};
 
 const FOOT_M: f64 = 0.3048;
 /// The rise above the pad's reading that marks lift-off in a log, m.
@@ -51,17 +51,17 @@ fn pick(header: &[String], score: impl Fn(&str) -> i32) -> Option<usize> {
         .map(|(_, i)| i)
 }
 
-fn named(header: &[String], wanted: &str) -> Result<usize, String> {
+fn named(header: &[String], wanted: &str) -> Result<usize, DataError> {
     let wanted = wanted.trim().to_lowercase();
     header
         .iter()
         .position(|h| *h == wanted)
         .or_else(|| header.iter().position(|h| h.contains(&wanted)))
         .ok_or_else(|| {
-            format!(
+            DataError::from(format!(
                 "no column named \"{wanted}\" (columns: {})",
                 header.join(", ")
-            )
+            ))
         })
 }
 
@@ -124,9 +124,9 @@ fn speed_score(name: &str) -> i32 {
 /// let log = thrust_sim::read_flight_log("Time (s),Altitude (Ft-AGL)\n0,0\n1,100\n2,150\n", &Default::default())?;
 /// assert_eq!(log.altitude_unit, "ft");
 /// assert!((log.altitudes_m[1] - 30.48).abs() < 1e-12);
-/// # Ok::<(), String>(())
+/// # Ok::<(), thrust_sim::DataError>(())
 /// ```
-pub fn read_flight_log(text: &str, options: &LogOptions) -> Result<FlightLog, String> {
+pub fn read_flight_log(text: &str, options: &LogOptions) -> Result<FlightLog, DataError> {
     let table = Table::parse(text)?;
     if table.header.is_empty() {
         return Err("a log needs a header naming its columns (time, altitude)".into());
@@ -246,7 +246,7 @@ pub fn compare_flight(
     flight: &Flight,
     log: &FlightLog,
     offset_s: Option<f64>,
-) -> Result<Comparison, String> {
+) -> Result<Comparison, DataError> {
     if flight.samples.len() < 2 {
         return Err("the flight was not recorded".into());
     }

@@ -32,7 +32,7 @@ pub use integrator::{Method, StepStats};
 pub use planar::{PlanarState, fly_planar, fly_planar_from};
 pub use sounding::{Level, Sounding, read_sounding};
 pub use stage::{Guidance, LiquidEngine, STANDARD_PRESSURE_PA, Stage, StagePropulsion};
-pub use table::Table;
+pub use table::{DataError, Table};
 pub use vehicle::{Deploy, Drag, Propulsion, RecoveryDevice, Vehicle};
 pub use vertical::{VerticalState, fly};
 

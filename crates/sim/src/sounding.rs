@@ -2,7 +2,7 @@
 //! radiosonde ascent, a reanalysis profile such as ERA5 pressure levels).
 
 use crate::environment::{Air, Atmosphere};
-use crate::table::Table;
+use crate::table::{DataError, Table};
 
 /// Specific gas constant of dry air, R*/M (US 1976 constants), J/(kg·K).
 const AIR_GAS_CONSTANT: f64 = 8.31432 / 0.0289644;
@@ -56,9 +56,9 @@ impl Sounding {
     /// assert!((air.temperature_k - 285.0).abs() < 1e-12);
     /// assert!((air.pressure_pa - (100_000.0f64 * 90_000.0).sqrt()).abs() < 1e-6);
     /// assert_eq!(sounding.wind_east_north_mps(500.0), (0.0, 5.0));
-    /// # Ok::<(), String>(())
+    /// # Ok::<(), thrust_sim::DataError>(())
     /// ```
-    pub fn new(mut levels: Vec<Level>) -> Result<Sounding, String> {
+    pub fn new(mut levels: Vec<Level>) -> Result<Sounding, DataError> {
         levels
             .retain(|l| l.height_asl_m.is_finite() && l.pressure_pa > 0.0 && l.temperature_k > 0.0);
         levels.sort_by(|a, b| a.height_asl_m.total_cmp(&b.height_asl_m));
@@ -152,15 +152,15 @@ impl Sounding {
     /// let sounding = thrust_sim::read_sounding(text)?;
     /// let (east, north) = sounding.wind_east_north_mps(550.0);
     /// assert!((east - 7.5).abs() < 1e-9 && north.abs() < 1e-9);
-    /// # Ok::<(), String>(())
+    /// # Ok::<(), thrust_sim::DataError>(())
     /// ```
-    pub fn parse(text: &str) -> Result<Sounding, String> {
+    pub fn parse(text: &str) -> Result<Sounding, DataError> {
         read_sounding(text)
     }
 }
 
 /// Reads a sounding file (see [`Sounding::parse`]).
-pub fn read_sounding(text: &str) -> Result<Sounding, String> {
+pub fn read_sounding(text: &str) -> Result<Sounding, DataError> {
     let table = Table::parse(text)?;
     if table.header.is_empty() {
         return Err(
@@ -223,8 +223,9 @@ pub fn read_sounding(text: &str) -> Result<Sounding, String> {
     for (line, row) in &table.rows {
         let (h, p, t) = (at(row, height), at(row, pressure), at(row, temperature));
         if h.is_nan() || p.is_nan() || t.is_nan() {
-            return Err(format!(
-                "line {line}: height, pressure and temperature must be numbers"
+            return Err(DataError::at(
+                *line,
+                "height, pressure and temperature must be numbers",
             ));
         }
         let (wind_east_mps, wind_north_mps) = match (east, north, speed, from) {
@@ -237,7 +238,7 @@ pub fn read_sounding(text: &str) -> Result<Sounding, String> {
             _ => (0.0, 0.0),
         };
         if !wind_east_mps.is_finite() || !wind_north_mps.is_finite() {
-            return Err(format!("line {line}: the wind must be numbers"));
+            return Err(DataError::at(*line, "the wind must be numbers"));
         }
         levels.push(Level {
             height_asl_m: h,
@@ -296,11 +297,13 @@ mod tests {
         assert!(
             read_sounding("1,2,3\n4,5,6\n")
                 .unwrap_err()
+                .to_string()
                 .contains("header")
         );
         assert!(
             read_sounding("height,pressure\n0,1000\n")
                 .unwrap_err()
+                .to_string()
                 .contains("no temperature column")
         );
     }

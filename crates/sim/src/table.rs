@@ -3,6 +3,53 @@
 //! crate), an optional header row (also as a `#` comment, as OpenRocket writes it), columns
 //! found by name.
 
+/// Why a data file (drag table, sounding, flight log) cannot be used: the line it is on,
+/// when there is one, and what is wrong.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct DataError {
+    /// The line, from 1.
+    pub line: Option<u32>,
+    /// What is wrong.
+    pub message: String,
+}
+
+impl DataError {
+    /// A problem on `line` (from 1).
+    pub fn at(line: usize, message: impl Into<String>) -> DataError {
+        DataError {
+            line: Some(u32::try_from(line).unwrap_or(u32::MAX)),
+            message: message.into(),
+        }
+    }
+}
+
+impl std::fmt::Display for DataError {
+    /// `line N: message`, or the message alone.
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self.line {
+            Some(line) => write!(f, "line {line}: {}", self.message),
+            None => f.write_str(&self.message),
+        }
+    }
+}
+
+impl std::error::Error for DataError {}
+
+impl From<String> for DataError {
+    fn from(message: String) -> DataError {
+        DataError {
+            line: None,
+            message,
+        }
+    }
+}
+
+impl From<&str> for DataError {
+    fn from(message: &str) -> DataError {
+        DataError::from(message.to_string())
+    }
+}
+
 /// Largest table read, in rows (a 10 Hz log of a day-long flight is under 10⁶).
 const MAX_ROWS: usize = 2_000_000;
 
@@ -31,9 +78,9 @@ impl Table {
     /// assert_eq!(table.header, ["mach", "cd"]);
     /// assert_eq!(table.rows[1], (3, vec![0.5, 0.55]));
     /// assert_eq!(table.column(&["cd"]), Some(1));
-    /// # Ok::<(), String>(())
+    /// # Ok::<(), thrust_sim::DataError>(())
     /// ```
-    pub fn parse(text: &str) -> Result<Table, String> {
+    pub fn parse(text: &str) -> Result<Table, DataError> {
         let mut header = Vec::new();
         let mut rows = Vec::new();
         for (index, raw) in text.lines().enumerate() {
@@ -48,7 +95,7 @@ impl Table {
             let line_number = u32::try_from(index + 1).unwrap_or(u32::MAX);
             let fields: Vec<&str> =
                 thrust_parser::line_fields(body, thrust_parser::delimiter_of(body), line_number)
-                    .map_err(|e| e.to_string())?
+                    .map_err(|e| DataError::at(index + 1, e.kind().to_string()))?
                     .into_iter()
                     .map(|(field, _)| field)
                     .collect();
@@ -66,7 +113,10 @@ impl Table {
                 continue;
             }
             if rows.len() >= MAX_ROWS {
-                return Err(format!("line {}: more than {MAX_ROWS} rows", index + 1));
+                return Err(DataError::at(
+                    index + 1,
+                    format!("more than {MAX_ROWS} rows"),
+                ));
             }
             rows.push((index + 1, values));
         }

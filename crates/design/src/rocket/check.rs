@@ -90,8 +90,7 @@ impl Checker<'_> {
     ) -> Result<T, RocketFileError> {
         let (line, column) = position(self.text, span.start);
         Err(RocketFileError {
-            line,
-            column,
+            span: thrust_parser::Span::new(line, column),
             message: message.into(),
         })
     }

@@ -2,6 +2,7 @@
 //! their line, every value checked with its position.
 
 use thrust_interp::ModelKind;
+use thrust_parser::Span;
 use thrust_sim::{
     Atmosphere, Body, Deploy, Drag, Environment, FlightModel, G0_MPS2, GravityModel, Guidance,
     Launch, LiquidEngine, Method, RecoveryDevice, Settings, Stop, Vehicle,
@@ -10,12 +11,10 @@ use toml::Spanned;
 
 /// A problem in a rocket file, with its position.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error("{line}:{column}: {message}")]
+#[error("{span}: {message}")]
 pub struct RocketFileError {
-    /// Line, from 1.
-    pub line: u32,
-    /// Column, from 1.
-    pub column: u32,
+    /// Where (line and column from 1), the motor files' `Span`.
+    pub span: Span,
     /// What is wrong and how to fix it.
     pub message: String,
 }
@@ -156,7 +155,7 @@ pub struct RocketSpec {
 /// assert_eq!(spec.single_motor().map(|m| m.thrust_model.name()), Some("linear"));
 /// assert_eq!(spec.flight_model, thrust_sim::FlightModel::OneDof);
 /// let error = thrust_design::read_rocket_file(&text.replace("0.034", "-1")).unwrap_err();
-/// assert_eq!((error.line, error.column), (2, 15));
+/// assert_eq!((error.span.line, error.span.column), (2, 15));
 /// # Ok::<(), thrust_design::RocketFileError>(())
 /// ```
 pub fn read_rocket_file(text: &str) -> Result<RocketSpec, RocketFileError> {
@@ -167,8 +166,7 @@ pub fn read_rocket_file(text: &str) -> Result<RocketSpec, RocketFileError> {
 /// relative to its folder.
 pub fn load_rocket_file(path: &std::path::Path) -> Result<RocketSpec, RocketFileError> {
     let text = std::fs::read_to_string(path).map_err(|error| RocketFileError {
-        line: 1,
-        column: 1,
+        span: Span::new(1, 1),
         message: format!("cannot read: {error}"),
     })?;
     read_rocket_file_in(
@@ -199,8 +197,7 @@ pub fn read_rocket_file_in(
             .replace("expected f64", "expected a number")
             .replace("expected i64", "expected a whole number");
         RocketFileError {
-            line,
-            column,
+            span: Span::new(line, column),
             message,
         }
     })?;
@@ -589,7 +586,7 @@ mod tests {
     #[test]
     fn unknown_keys_name_the_key_and_line() {
         let error = read_rocket_file(&format!("{GOOD}colour = \"red\"\n")).unwrap_err();
-        assert_eq!(error.line, 8);
+        assert_eq!(error.span.line, 8);
         assert!(
             error.message.contains("unknown key `colour`"),
             "{}",
@@ -600,7 +597,7 @@ mod tests {
     #[test]
     fn values_are_checked_where_they_stand() {
         let error = read_rocket_file(&GOOD.replace("0.0248", "0")).unwrap_err();
-        assert_eq!((error.line, error.column), (4, 14));
+        assert_eq!((error.span.line, error.span.column), (4, 14));
         assert!(error.message.contains("diameter_m = 0: must be above 0 m"));
         let error = read_rocket_file(&format!("{GOOD}[[recovery]]\ncd = 0.8\n")).unwrap_err();
         assert!(
@@ -615,7 +612,7 @@ mod tests {
             "{}",
             missing.message
         );
-        assert_eq!((missing.line, missing.column), (1, 1));
+        assert_eq!((missing.span.line, missing.span.column), (1, 1));
     }
 
     #[test]
