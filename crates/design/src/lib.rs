@@ -4,12 +4,14 @@
 #![deny(missing_docs)]
 #![deny(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
+mod data_files;
 mod dispersion;
 mod guide;
 mod monte_carlo;
 mod rocket;
 mod scenario;
 
+pub use data_files::{DataFiles, Folder, InMemory, MAX_DATA_FILE_BYTES};
 pub use dispersion::{Dispersion, Perturbation, SampleRng, Spread, Statistics};
 pub use guide::{
     Candidates, Guide, GuideEntry, Judged, MAX_DELAY_ERROR_S, MIN_THRUST_TO_WEIGHT, Verdict,
@@ -18,7 +20,7 @@ pub use guide::{
 pub use monte_carlo::{BATCH, MonteCarlo, Outcome, Run, offset_drag};
 pub use rocket::{
     MotorSource, MotorSpec, PropulsionSpec, RocketFileError, RocketSpec, StageSpec,
-    load_rocket_file, read_rocket_file, read_rocket_file_in,
+    load_rocket_file, read_rocket_file, read_rocket_file_in, read_rocket_file_with,
 };
 pub use scenario::{
     MIN_RAIL_EXIT_SPEED_MPS, Overrides, Scenario, ScenarioError, StageMotor, flight_warnings,

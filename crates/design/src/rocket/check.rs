@@ -17,8 +17,8 @@ pub(crate) fn position(text: &str, offset: usize) -> (u32, u32) {
 
 pub(crate) struct Checker<'a> {
     pub(crate) text: &'a str,
-    /// The rocket file's folder, for the data files it names.
-    pub(crate) folder: Option<&'a std::path::Path>,
+    /// Where the data files it names come from.
+    pub(crate) files: Option<&'a dyn crate::DataFiles>,
     /// Fix-ups made while reading data files.
     pub(crate) warnings: std::cell::RefCell<Vec<String>>,
 }
@@ -31,30 +31,15 @@ impl Checker<'_> {
         key: &str,
     ) -> Result<String, RocketFileError> {
         let name = value.get_ref();
-        let Some(folder) = self.folder else {
+        let Some(files) = self.files else {
             return self.error(
                 value.span(),
                 format!("{key} = \"{name}\": data files are read with the rocket file's folder (load_rocket_file)"),
             );
         };
-        let path = folder.join(name);
-        let too_big = std::fs::metadata(&path).is_ok_and(|m| m.len() > 64 << 20);
-        if too_big {
-            return self.error(
-                value.span(),
-                format!("{key} = \"{name}\": larger than 64 MiB"),
-            );
-        }
-        match std::fs::read(&path) {
-            Ok(bytes) => Ok(String::from_utf8_lossy(&bytes).into_owned()),
-            Err(error) => self.error(
-                value.span(),
-                format!(
-                    "{key} = \"{name}\": cannot read {}: {error}",
-                    path.display()
-                ),
-            ),
-        }
+        files
+            .read(name)
+            .or_else(|why| self.error(value.span(), format!("{key} = \"{name}\": {why}")))
     }
 
     pub(crate) fn warn(&self, message: String) {

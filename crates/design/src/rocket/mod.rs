@@ -180,9 +180,39 @@ pub fn read_rocket_file_in(
     text: &str,
     folder: Option<&std::path::Path>,
 ) -> Result<RocketSpec, RocketFileError> {
+    match folder {
+        Some(folder) => read_rocket_file_with(text, &crate::Folder(folder)),
+        None => read_rocket_text(text, None),
+    }
+}
+
+/// Reads and checks a rocket file's text, its data files from `files` (bytes a caller
+/// holds, or a folder).
+///
+/// ```
+/// use thrust_design::{InMemory, read_rocket_file_with};
+/// let text = "[rocket]\ndry_mass_kg = 0.034\ndiameter_m = 0.0248\ncd_mach_file = \"drag.csv\"\n[motor]\nname = \"C6-5\"\n";
+/// let files = InMemory::from([("drag.csv".to_string(), b"0.1,0.5\n0.5,0.6\n".to_vec())]);
+/// let spec = read_rocket_file_with(text, &files)?;
+/// assert_eq!(spec.stages[0].airframe.drag, thrust_sim::Drag::MachTable(vec![(0.1, 0.5), (0.5, 0.6)]));
+/// let missing = read_rocket_file_with(text, &InMemory::default()).unwrap_err();
+/// assert_eq!(missing.span.line, 4);
+/// # Ok::<(), thrust_design::RocketFileError>(())
+/// ```
+pub fn read_rocket_file_with(
+    text: &str,
+    files: &dyn crate::DataFiles,
+) -> Result<RocketSpec, RocketFileError> {
+    read_rocket_text(text, Some(files))
+}
+
+fn read_rocket_text(
+    text: &str,
+    files: Option<&dyn crate::DataFiles>,
+) -> Result<RocketSpec, RocketFileError> {
     let checker = Checker {
         text,
-        folder,
+        files,
         warnings: std::cell::RefCell::new(Vec::new()),
     };
     let raw: RawFile = toml::from_str(text).map_err(|error| {
