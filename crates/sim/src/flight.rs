@@ -372,11 +372,30 @@ impl Flight {
     /// altitude and velocity by cubic Hermite interpolation between steps, the rest linear.
     /// Empty unless the flight was flown with `record`.
     ///
+    /// A capsule thrown up at 16.2 m/s on the Moon (no air, g = 1.62 m/s²) is at
+    /// h = v₀t − g t²/2, which cubic Hermite pieces reproduce exactly; apogee gets its row:
+    ///
     /// ```
-    /// # use thrust_sim::*;
-    /// let flight = Flight { samples: vec![], ..example_flight() };
-    /// # fn example_flight() -> Flight { Flight::default() }
-    /// assert!(flight.resample(0.01).is_empty());
+    /// use thrust_sim::*;
+    /// let capsule = Stage { name: "capsule".into(),
+    ///     airframe: Vehicle { dry_mass_kg: 10.0, reference_area_m2: 0.1, ..Vehicle::default() },
+    ///     propulsion: StagePropulsion::Unpowered, ignition_delay_s: 0.0, separation_delay_s: 0.0 };
+    /// let moon = Environment { body: Body::MOON, gravity: GravityModel::Constant,
+    ///     atmosphere: Atmosphere::Vacuum, site_altitude_m: 0.0, wind_mps: 0.0, wind_from_deg: 0.0 };
+    /// let launch = Launch { guided_length_m: 0.0, elevation_deg: 90.0, heading_deg: 0.0 };
+    /// let settings = Settings { record: true, ..Settings::default() };
+    /// let start = PlanarState { vertical_velocity_mps: 16.2, ..PlanarState::default() };
+    /// let flight = fly_planar_from(&[capsule], Guidance::GravityTurn, &moon, &launch, &settings, 0.0, start)?;
+    /// let rows = flight.resample(0.25);
+    /// let at = |t: f64| rows.iter().find(|s| (s.t_s - t).abs() < 1e-9).map(|s| s.altitude_m);
+    /// for t in [1.0, 4.5, 13.25] {
+    ///     let exact = 16.2 * t - 0.5 * 1.62 * t * t;
+    ///     assert!((at(t).unwrap() - exact).abs() < 1e-6, "{t} s");
+    /// }
+    /// assert!((at(10.0).unwrap() - 81.0).abs() < 1e-6); // apogee, v₀²/2g
+    /// assert!(rows.len() > 80 && rows.windows(2).all(|w| w[0].t_s < w[1].t_s));
+    /// assert!(Flight { samples: vec![], ..flight }.resample(0.01).is_empty());
+    /// # Ok::<(), SimError>(())
     /// ```
     pub fn resample(&self, step_s: f64) -> Vec<Sample> {
         let (Some(first), Some(last)) = (self.samples.first(), self.samples.last()) else {
