@@ -17,7 +17,7 @@ pub use guide::{
     Candidates, Guide, GuideEntry, Judged, MAX_DELAY_ERROR_S, MIN_THRUST_TO_WEIGHT, Verdict,
     assess, fits_mount, guide, guide_candidates, judge,
 };
-pub use monte_carlo::{BATCH, MonteCarlo, Outcome, Run, offset_drag};
+pub use monte_carlo::{BATCH, MonteCarlo, Outcome, Run, offset_drag, perturbed_vehicle};
 pub use rocket::{
     MotorSource, MotorSpec, PropulsionSpec, RocketFileError, RocketSpec, StageSpec,
     load_rocket_file, read_rocket_file, read_rocket_file_in, read_rocket_file_with,

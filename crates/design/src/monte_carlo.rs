@@ -62,6 +62,37 @@ pub fn offset_drag(drag: &Drag, offset: f64) -> Drag {
     }
 }
 
+/// The airframe of sample `p`: its dry mass offset, and its C_D offset in every drag table
+/// (power off and, where the file gives one, power on).
+///
+/// ```
+/// use thrust_design::{Perturbation, perturbed_vehicle};
+/// use thrust_sim::{Drag, Vehicle};
+/// let nominal = Vehicle { dry_mass_kg: 1.0, drag: Drag::Constant(0.5),
+///     power_on_drag: Some(Drag::MachTable(vec![(0.1, 0.4), (1.0, 0.6)])), ..Vehicle::default() };
+/// let p = Perturbation { dry_mass_kg: 0.1, cd: 0.05, ..Perturbation::default() };
+/// let sampled = perturbed_vehicle(&nominal, &p)?;
+/// assert_eq!(sampled.dry_mass_kg, 1.1);
+/// assert_eq!(sampled.drag, Drag::Constant(0.55));
+/// assert_eq!(sampled.power_on_drag, Some(Drag::MachTable(vec![(0.1, 0.45), (1.0, 0.65)])));
+/// # Ok::<(), thrust_sim::SimError>(())
+/// ```
+pub fn perturbed_vehicle(nominal: &Vehicle, p: &Perturbation) -> Result<Vehicle, SimError> {
+    let mut vehicle = nominal.clone();
+    vehicle.dry_mass_kg += p.dry_mass_kg;
+    if vehicle.dry_mass_kg.is_nan() || vehicle.dry_mass_kg <= 0.0 {
+        return Err(SimError::Input("a sampled dry mass is not above 0".into()));
+    }
+    if p.cd != 0.0 {
+        vehicle.drag = offset_drag(&vehicle.drag, p.cd);
+        vehicle.power_on_drag = vehicle
+            .power_on_drag
+            .as_ref()
+            .map(|drag| offset_drag(drag, p.cd));
+    }
+    Ok(vehicle)
+}
+
 /// The nominal rocket, and everything a sample varies.
 pub struct MonteCarlo<'a> {
     /// The rocket as the file gives it.
@@ -125,14 +156,7 @@ impl<'a> MonteCarlo<'a> {
     /// exactly as it is, so spreads of zero give the nominal flight bit for bit).
     pub fn fly(&self, p: &Perturbation) -> Result<Outcome, SimError> {
         let scenario = self.scenario;
-        let mut vehicle = self.vehicle.clone();
-        vehicle.dry_mass_kg += p.dry_mass_kg;
-        if vehicle.dry_mass_kg.is_nan() || vehicle.dry_mass_kg <= 0.0 {
-            return Err(SimError::Input("a sampled dry mass is not above 0".into()));
-        }
-        if p.cd != 0.0 {
-            vehicle.drag = offset_drag(&vehicle.drag, p.cd);
-        }
+        let vehicle = perturbed_vehicle(&self.vehicle, p)?;
         let scaled;
         let mut propulsion = self.propulsion;
         if p.total_impulse_percent != 0.0 || p.delay_s != 0.0 {
