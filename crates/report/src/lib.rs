@@ -1,5 +1,8 @@
-//! Reports of motors, curves and flights: SVG plots (with `plotters`), and the shared
-//! formatting helpers of the CLI.
+//! What a person reads, from the data the libraries return: the [`FlightReport`] (the
+//! `thrust sim --format json` contract as a type, with its text, CSV and plots), motor
+//! summaries and comparisons ([`Summary`]), the motor guide and Monte Carlo reports, the
+//! sampled curve ([`CurveReport`]), one [`Table`] type with text, Markdown, CSV and HTML
+//! renderers, and SVG plots (with `plotters`).
 //!
 //! Brief overview: [`plot_curves`] draws one or more [`Series`] (lines, or data points as
 //! markers) on axes with units and a legend, and returns self-contained SVG text.

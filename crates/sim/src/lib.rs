@@ -1,10 +1,16 @@
 //! Rocket flight simulation.
 //!
 //! Brief overview: a [`Vehicle`] (airframe, [`Drag`], [`RecoveryDevice`]s) with a
-//! [`Propulsion`] (a motor and its thrust model from `thrust-interp`) flies in an
-//! [`Environment`] ([`Atmosphere`], [`Body`], [`GravityModel`], wind) off a [`Launch`] rail;
-//! [`fly`] integrates it with a [`Method`] (Euler, RK4, Dormand–Prince 5(4)) and returns a
+//! [`Propulsion`] (a motor and its thrust model from `thrust-interp`), or a stack of
+//! [`Stage`]s, flies in an [`Environment`] ([`Atmosphere`], [`Body`], [`GravityModel`], wind)
+//! off a [`Launch`] rail; [`fly`] (1-DOF, vertical) or [`fly_planar`] (3-DOF, in the vertical
+//! plane) integrates it with a [`Method`] (Euler, RK4, Dormand–Prince 5(4)) and returns a
 //! [`Flight`]: summary figures, [`Event`]s and, when asked, every step.
+//!
+//! Both run on one flight engine ([`engine`]): a model supplies its named `Copy` state, its
+//! derivative and what happens at its breakpoints through [`engine::Dynamics`]; lift-off,
+//! step control, event location, maxima, recovery, drift, recording and the [`Flight`] are
+//! the engine's. A model is one more implementation of the trait, never a copy of the loop.
 #![deny(missing_docs)]
 #![deny(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
