@@ -5,8 +5,7 @@ use crate::{Panel, ReportError, Series, SeriesStyle, Units, plot_curves, plot_pa
 use serde::Serialize;
 use thrust_design::{PropulsionSpec, Scenario};
 use thrust_sim::{
-    Body, Comparison, Event, EventKind, Flight, FlightLog, G0_MPS2, GravityModel, Guidance,
-    StageFlight, Stop,
+    Body, Comparison, EventKind, Flight, FlightLog, G0_MPS2, GravityModel, Guidance, Stop,
 };
 
 /// The motor flown (a one-motor rocket's, or the first stage's).
@@ -173,60 +172,16 @@ pub struct ComparisonReport {
 pub struct FlightReport {
     /// The rocket's name.
     pub name: Option<String>,
-    /// Apogee above the site, m.
-    pub apogee_m: f64,
     /// Apogee above sea level, m.
     pub apogee_asl_m: f64,
-    /// When, s.
-    pub apogee_time_s: f64,
-    /// Highest speed (lift-off to apogee), m/s.
-    pub max_speed_mps: f64,
-    /// Highest acceleration along the path, m/s².
-    pub max_acceleration_mps2: f64,
-    /// Highest Mach; null in vacuum.
-    pub max_mach: Option<f64>,
-    /// Highest dynamic pressure, Pa.
-    pub max_q_pa: f64,
-    /// When, s.
-    pub max_q_time_s: f64,
-    /// Lift-off, s.
-    pub liftoff_time_s: f64,
-    /// End of powered flight, s.
-    pub burnout_time_s: f64,
-    /// Height at burnout, m.
-    pub burnout_altitude_m: Option<f64>,
-    /// Speed at burnout, m/s.
-    pub burnout_speed_mps: Option<f64>,
-    /// Flight-path angle at burnout, deg.
-    pub burnout_flight_path_deg: Option<f64>,
-    /// v²/2 − μ/r at burnout, J/kg.
-    pub specific_energy_jpkg: Option<f64>,
-    /// Speed off the rail, m/s.
-    pub rail_exit_speed_mps: Option<f64>,
-    /// Burnout to apogee, s.
-    pub optimal_delay_s: f64,
     /// The delay flown, s.
     pub delay_s: Option<f64>,
     /// Delay minus optimum, s.
     pub delay_error_s: Option<f64>,
-    /// Ejection, s.
-    pub ejection_time_s: Option<f64>,
-    /// Landing, s.
-    pub landing_time_s: Option<f64>,
-    /// Speed at landing, m/s.
-    pub landing_speed_mps: Option<f64>,
-    /// Highest descent speed, m/s.
-    pub max_descent_speed_mps: Option<f64>,
-    /// Along the heading, m.
-    pub downrange_m: f64,
-    /// Across it, right positive, m.
-    pub crossrange_m: f64,
-    /// From the pad, m.
-    pub landing_distance_m: f64,
-    /// Events in time order.
-    pub events: Vec<Event>,
-    /// Spent stages flown on.
-    pub stages: Vec<StageFlight>,
+    /// The flight's figures (apogee, maxima, burnout, landing, drift), its events and its
+    /// spent stages; with its recorded samples, which are not serialised.
+    #[serde(flatten)]
+    pub flight: Flight,
     /// What the flight resolved.
     pub inputs: Inputs,
     /// Step counts.
@@ -242,9 +197,6 @@ pub struct FlightReport {
     /// The body flown from (for the specific energy of the plots).
     #[serde(skip)]
     pub body: Body,
-    /// The flight itself, with its recorded samples.
-    #[serde(skip)]
-    pub flight: Flight,
 }
 
 impl FlightReport {
@@ -302,33 +254,9 @@ impl FlightReport {
         };
         FlightReport {
             name: spec.name.clone(),
-            apogee_m: flight.apogee_m,
             apogee_asl_m: flight.apogee_m + spec.site_altitude_m,
-            apogee_time_s: flight.apogee_time_s,
-            max_speed_mps: flight.max_speed_mps,
-            max_acceleration_mps2: flight.max_acceleration_mps2,
-            max_mach: flight.max_mach,
-            max_q_pa: flight.max_q_pa,
-            max_q_time_s: flight.max_q_time_s,
-            liftoff_time_s: flight.liftoff_time_s,
-            burnout_time_s: flight.burnout_time_s,
-            burnout_altitude_m: flight.burnout_altitude_m,
-            burnout_speed_mps: flight.burnout_speed_mps,
-            burnout_flight_path_deg: flight.burnout_flight_path_deg,
-            specific_energy_jpkg: flight.specific_energy_jpkg,
-            rail_exit_speed_mps: flight.rail_exit_speed_mps,
-            optimal_delay_s: flight.optimal_delay_s,
             delay_s,
             delay_error_s: delay_s.map(|d| d - flight.optimal_delay_s),
-            ejection_time_s: flight.ejection_time_s,
-            landing_time_s: flight.landing_time_s,
-            landing_speed_mps: flight.landing_speed_mps,
-            max_descent_speed_mps: flight.max_descent_speed_mps,
-            downrange_m: flight.downrange_m,
-            crossrange_m: flight.crossrange_m,
-            landing_distance_m: flight.landing_distance_m,
-            events: flight.events.clone(),
-            stages: flight.stages.clone(),
             inputs,
             stats: Stats {
                 accepted_steps: flight.stats.accepted,

@@ -285,8 +285,9 @@ pub struct StageFlight {
     pub events: Vec<Event>,
 }
 
-/// A flown flight: summary figures, events and (when recorded) every step.
-#[derive(Debug, Clone, PartialEq, Default)]
+/// A flown flight: summary figures, events and (when recorded) every step. Serialised
+/// without the step counts and the samples (the figures of `thrust sim --format json`).
+#[derive(Debug, Clone, PartialEq, Default, serde::Serialize)]
 pub struct Flight {
     /// Events in time order.
     pub events: Vec<Event>,
@@ -335,8 +336,10 @@ pub struct Flight {
     /// Distance from the pad, m.
     pub landing_distance_m: f64,
     /// Integrator statistics.
+    #[serde(skip)]
     pub stats: StepStats,
     /// Every accepted step and event (when `record` was set).
+    #[serde(skip)]
     pub samples: Vec<Sample>,
     /// Spent stages flown on from their separation (3-DOF).
     pub stages: Vec<StageFlight>,
