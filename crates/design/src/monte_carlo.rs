@@ -4,9 +4,7 @@
 use crate::{Dispersion, Perturbation, Scenario, ScenarioError, Statistics, fly_single};
 use rayon::prelude::*;
 use thrust_interp::{AnyThrust, ModelKind};
-use thrust_sim::{
-    Drag, Environment, Flight, Launch, Propulsion, SimError, Stage, StagePropulsion, Vehicle,
-};
+use thrust_sim::{Drag, Environment, Flight, Launch, Propulsion, SimError, Vehicle};
 
 /// Samples flown between two checks of a confidence target.
 pub const BATCH: usize = 1000;
@@ -118,22 +116,10 @@ pub struct Run {
 impl<'a> MonteCarlo<'a> {
     /// The nominal rocket of a one-motor `scenario`.
     pub fn new(scenario: &'a Scenario) -> Result<MonteCarlo<'a>, ScenarioError> {
-        let propulsion = match scenario.stages.as_slice() {
-            [
-                Stage {
-                    propulsion:
-                        StagePropulsion::Motors {
-                            propulsion,
-                            count: 1,
-                        },
-                    ..
-                },
-            ] => propulsion,
-            _ => {
-                return Err(ScenarioError::Invalid(
-                    "thrust mc flies one-motor rockets ([rocket] and [motor]); this file has stages, an engine or a cluster".into(),
-                ));
-            }
+        let Some(propulsion) = scenario.single_propulsion() else {
+            return Err(ScenarioError::Invalid(
+                "thrust mc flies one-motor rockets ([rocket] and [motor]); this file has stages, an engine or a cluster".into(),
+            ));
         };
         let kind = scenario
             .spec

@@ -84,8 +84,8 @@ impl Scenario {
         self.motors.iter().flatten().next()
     }
 
-    /// Flies it with the model the file asks for.
-    pub fn fly(&self) -> Result<Flight, SimError> {
+    /// The motor of a one-stage, one-motor rocket.
+    pub fn single_propulsion(&self) -> Option<&Propulsion> {
         match self.stages.as_slice() {
             [
                 Stage {
@@ -96,7 +96,15 @@ impl Scenario {
                         },
                     ..
                 },
-            ] => fly_single(
+            ] => Some(propulsion),
+            _ => None,
+        }
+    }
+
+    /// Flies it with the model the file asks for.
+    pub fn fly(&self) -> Result<Flight, SimError> {
+        match self.single_propulsion() {
+            Some(propulsion) => fly_single(
                 &self.spec.vehicle(),
                 propulsion,
                 &self.environment,
@@ -105,7 +113,7 @@ impl Scenario {
                 self.planar(),
                 self.spec.guidance,
             ),
-            _ => fly_planar(
+            None => fly_planar(
                 &self.stages,
                 self.spec.guidance,
                 &self.environment,

@@ -5,7 +5,8 @@ use crate::{Panel, ReportError, Series, SeriesStyle, Units, plot_curves, plot_pa
 use serde::Serialize;
 use thrust_design::{PropulsionSpec, Scenario};
 use thrust_sim::{
-    Body, Comparison, EventKind, Flight, FlightLog, G0_MPS2, GravityModel, Guidance, Stop,
+    Body, Comparison, EventKind, Flight, FlightLog, FlightModel, G0_MPS2, GravityModel, Guidance,
+    Stop,
 };
 
 /// The motor flown (a one-motor rocket's, or the first stage's).
@@ -109,7 +110,7 @@ pub struct Inputs {
     /// Thrust direction.
     pub guidance: GuidanceInput,
     /// `1dof` or `3dof`.
-    pub flight_model: String,
+    pub flight_model: FlightModel,
     /// `euler`, `rk4`, `dp45`.
     pub integrator: String,
     /// Step, s.
@@ -232,7 +233,7 @@ impl FlightReport {
                     end_s,
                 },
             },
-            flight_model: spec.flight_model.name().to_string(),
+            flight_model: spec.flight_model,
             integrator: settings.method.to_string(),
             dt_s: settings.dt_s,
             rtol: settings.rtol,
@@ -359,7 +360,7 @@ impl FlightReport {
             "{}  [{} model, {} {}, {}]\n",
             self.label,
             inputs.thrust_model.as_deref().unwrap_or("per-stage"),
-            inputs.flight_model,
+            inputs.flight_model.name(),
             inputs.integrator,
             inputs.atmosphere,
         );
@@ -389,7 +390,7 @@ impl FlightReport {
             flight.burnout_altitude_m,
             flight.burnout_speed_mps,
             flight.burnout_flight_path_deg,
-        ) && inputs.flight_model == "3dof"
+        ) && inputs.flight_model == FlightModel::ThreeDof
         {
             text.push_str(&format!(
                 "  at burnout     {} altitude, {}, flight path {gamma:.1}°, energy {:.3} MJ/kg\n",
@@ -510,7 +511,7 @@ impl FlightReport {
             points: samples.iter().map(|s| (s.t_s, f(s))).collect(),
             style: SeriesStyle::Line,
         };
-        let panels = if self.inputs.flight_model == "3dof" {
+        let panels = if self.inputs.flight_model == FlightModel::ThreeDof {
             let (body, site) = (self.body, self.inputs.site_altitude_m);
             vec![
                 Panel {

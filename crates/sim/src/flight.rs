@@ -79,6 +79,12 @@ pub enum FlightModel {
     ThreeDof,
 }
 
+impl serde::Serialize for FlightModel {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        serializer.serialize_str(self.name())
+    }
+}
+
 impl FlightModel {
     /// `1dof` or `3dof`.
     pub fn name(self) -> &'static str {
