@@ -353,6 +353,10 @@ pub fn run<const N: usize, D: Dynamics<N>>(
         ..Track::default()
     };
     let mut canopy_open = false;
+    // The running maxima live in locals (registers) while stepping; the track gets them at
+    // the end.
+    let (mut max_speed, mut max_q) = (track.max_speed, track.max_q);
+    let (mut max_acceleration, mut max_mach, mut max_descent) = (0.0f64, None::<f64>, None::<f64>);
     let (mut t, mut y) = (t0, y0);
     if settings.record {
         track.samples.push(model.evaluate(&mode, t, &y, t).sample);
@@ -437,21 +441,19 @@ pub fn run<const N: usize, D: Dynamics<N>>(
             (mode.apogee.is_none() || settings.record).then(|| model.evaluate(&mode, t, &y, t));
         if let (None, Some(now)) = (mode.apogee, &now) {
             let speed = k.speed_mps();
-            if speed > track.max_speed.0 {
-                track.max_speed = (speed, t, k.altitude_m);
+            if speed > max_speed.0 {
+                max_speed = (speed, t, k.altitude_m);
             }
-            if now.sample.dynamic_pressure_pa > track.max_q.0 {
-                track.max_q = (now.sample.dynamic_pressure_pa, t, k.altitude_m);
+            if now.sample.dynamic_pressure_pa > max_q.0 {
+                max_q = (now.sample.dynamic_pressure_pa, t, k.altitude_m);
             }
-            track.max_acceleration_mps2 = track
-                .max_acceleration_mps2
-                .max(model.speed_rate(&y, &now.derivative));
+            max_acceleration = max_acceleration.max(model.speed_rate(&y, &now.derivative));
             if let Some(mach) = now.sample.mach {
-                track.max_mach = Some(track.max_mach.map_or(mach, |m| m.max(mach)));
+                max_mach = Some(max_mach.map_or(mach, |m| m.max(mach)));
             }
         } else if k.vertical_velocity_mps < 0.0 {
             let descent = k.speed_mps();
-            track.max_descent_mps = Some(track.max_descent_mps.map_or(descent, |m| m.max(descent)));
+            max_descent = Some(max_descent.map_or(descent, |m| m.max(descent)));
         }
         if let (true, Some(now)) = (settings.record, now) {
             track.samples.push(now.sample);
@@ -513,6 +515,9 @@ pub fn run<const N: usize, D: Dynamics<N>>(
     track.end = (t, model.kinematics(&y));
     track.stats = stepper.stats;
     track.mode = mode;
+    (track.max_speed, track.max_q) = (max_speed, max_q);
+    track.max_acceleration_mps2 = max_acceleration;
+    (track.max_mach, track.max_descent_mps) = (max_mach, max_descent);
     Ok(track)
 }
 

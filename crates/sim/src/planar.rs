@@ -132,6 +132,8 @@ impl Dynamics<4> for Planar<'_> {
         }
     }
 
+    // Inlined into each call, so that a step's derivative-only calls drop the sample.
+    #[inline(always)]
     fn evaluate(
         &self,
         mode: &Mode,

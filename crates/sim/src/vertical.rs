@@ -56,6 +56,8 @@ impl Dynamics<2> for Vertical<'_> {
         }
     }
 
+    // Inlined into each call, so that a step's derivative-only calls drop the sample.
+    #[inline(always)]
     fn evaluate(
         &self,
         mode: &Mode,
