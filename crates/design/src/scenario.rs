@@ -506,4 +506,106 @@ mod tests {
             Ok((None, "plugged"))
         );
     }
+
+    /// A rocket file in its own folder, made ready with the bundled motors.
+    fn scenario(text: &str, motor: Option<&str>) -> Result<Scenario, ScenarioError> {
+        let folder = tempfile::tempdir().map_err(|e| invalid(e.to_string()))?;
+        let path = folder.path().join("rocket.toml");
+        std::fs::write(&path, text).map_err(|e| invalid(e.to_string()))?;
+        let library = thrust_library::Library { user_dir: None };
+        prepare(
+            &path,
+            &Overrides {
+                motor,
+                integrator: None,
+                dt_s: None,
+                rtol: None,
+                resolver: &library,
+            },
+        )
+    }
+
+    const ALPHA: &str = "[rocket]\ndry_mass_kg = 0.034\ndiameter_m = 0.0248\ncd = 0.75\n\
+        [motor]\nname = \"C6-5\"\n[launch]\nrail_length_m = 0.9\n\
+        [[recovery]]\ncd = 0.8\ndiameter_m = 0.305\n";
+
+    #[test]
+    fn masses_as_weighed_replace_the_files_but_not_a_stand_ins() {
+        let weighed = ALPHA.replace(
+            "name = \"C6-5\"",
+            "name = \"C6-5\"\npropellant_mass_kg = 0.0125\ntotal_mass_kg = 0.0245",
+        );
+        let file = scenario(&weighed, None).unwrap_or_else(|e| panic!("{e}"));
+        let motor = &file.single_propulsion().map(|p| p.motor.clone());
+        assert_eq!(
+            motor
+                .as_ref()
+                .map(|m| (m.propellant_mass_kg, m.total_mass_kg)),
+            Some((0.0125, 0.0245))
+        );
+        // A --motor stand-in keeps its own file's masses (the A8: 3.12 g of 16.35 g).
+        let stand_in = scenario(&weighed, Some("A8-3")).unwrap_or_else(|e| panic!("{e}"));
+        let a8 = stand_in.single_propulsion().map(|p| p.motor.clone());
+        assert_eq!(
+            a8.map(|m| (m.designation, m.total_mass_kg)),
+            Some(("A8".to_string(), 0.01635))
+        );
+        let heavier = ALPHA.replace("name = \"C6-5\"", "name = \"C6-5\"\ntotal_mass_kg = 0.005");
+        assert!(
+            scenario(&heavier, None)
+                .err()
+                .is_some_and(|e| e.to_string().contains("below its propellant mass"))
+        );
+    }
+
+    #[test]
+    fn a_tilted_rail_or_a_named_model_chooses_three_dof() {
+        let vertical = scenario(ALPHA, None).unwrap_or_else(|e| panic!("{e}"));
+        assert!(!vertical.planar());
+        let tilted = ALPHA.replace(
+            "rail_length_m = 0.9",
+            "rail_length_m = 0.9\nelevation_deg = 85",
+        );
+        assert!(scenario(&tilted, None).is_ok_and(|s| s.planar()));
+        let named = format!("{ALPHA}[simulation]\nmodel = \"3dof\"\n");
+        assert!(scenario(&named, None).is_ok_and(|s| s.planar()));
+    }
+
+    #[test]
+    fn a_short_rail_is_warned_about_and_a_long_one_is_not() {
+        // On a 0.2 m rod the Alpha leaves at about 11 m/s; on a 3 m rail above 15 m/s.
+        let short = ALPHA.replace("rail_length_m = 0.9", "rail_length_m = 0.2");
+        let long = ALPHA.replace("rail_length_m = 0.9", "rail_length_m = 3.0");
+        let warned = |text: &str| {
+            let ready = scenario(text, None).unwrap_or_else(|e| panic!("{e}"));
+            let flight = ready.fly().unwrap_or_else(|e| panic!("{e}"));
+            let speed = flight.rail_exit_speed_mps.unwrap_or(0.0);
+            let warnings = flight_warnings(&ready, &flight);
+            (
+                speed,
+                warnings.iter().any(|w| w.starts_with("rail exit speed")),
+            )
+        };
+        let (slow, slow_warned) = warned(&short);
+        let (fast, fast_warned) = warned(&long);
+        assert!(slow < MIN_RAIL_EXIT_SPEED_MPS && slow_warned, "{slow} m/s");
+        assert!(fast > MIN_RAIL_EXIT_SPEED_MPS && !fast_warned, "{fast} m/s");
+    }
+
+    #[test]
+    fn a_zero_delay_with_a_parachute_is_warned_about() {
+        let zero = ALPHA.replace("name = \"C6-5\"", "name = \"C6-0\"");
+        let ready = scenario(&zero, None).unwrap_or_else(|e| panic!("{e}"));
+        let flight = ready.fly().unwrap_or_else(|e| panic!("{e}"));
+        let warnings = flight_warnings(&ready, &flight);
+        assert!(
+            warnings.iter().any(|w| w.contains("0-second delay")),
+            "{warnings:?}"
+        );
+        // The parachute opens at burnout, far before apogee: that is said too.
+        assert!(
+            warnings.iter().any(|w| w.contains("before apogee")),
+            "{warnings:?}"
+        );
+    }
 }

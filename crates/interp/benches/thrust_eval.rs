@@ -13,13 +13,11 @@ fn sweep(c: &mut Criterion) {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../motors");
     let mut group = c.benchmark_group("thrust_eval");
     for file in ["Cesaroni_M1670.eng", "Estes_C6_1.eng"] {
-        let Ok(bytes) = std::fs::read(root.join(file)) else {
-            continue;
-        };
-        let Ok(mut motors) = read_motors(&bytes, SourceFormat::Eng) else {
-            continue;
-        };
-        let motor = motors.remove(0).value;
+        let bytes = std::fs::read(root.join(file)).unwrap_or_else(|e| panic!("motors/{file}: {e}"));
+        let motor = read_motors(&bytes, SourceFormat::Eng)
+            .unwrap_or_else(|e| panic!("motors/{file}: {e}"))
+            .remove(0)
+            .value;
         let times: Vec<f64> = (0..=(motor.burn_end_s() * 1000.0) as usize)
             .map(|i| i as f64 * 1e-3)
             .collect();
@@ -29,9 +27,8 @@ fn sweep(c: &mut Criterion) {
             ModelKind::Spline,
             ModelKind::Polynomial { degree: 4 },
         ] {
-            let Ok(model) = AnyThrust::new(&motor, kind) else {
-                continue;
-            };
+            let model = AnyThrust::new(&motor, kind)
+                .unwrap_or_else(|e| panic!("{} of motors/{file}: {e}", kind.name()));
             group.bench_function(format!("{}/{}", kind.name(), motor.designation), |b| {
                 b.iter(|| {
                     times
