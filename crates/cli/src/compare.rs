@@ -8,7 +8,7 @@ use thrust_library::write_atomically;
 use thrust_library::{LoadedMotor, library_motors};
 use thrust_parser::manufacturer_matches;
 use thrust_report::{
-    Summary, comparison_json, comparison_plot, comparison_table, comparison_values, html_page,
+    Summary, comparison_html, comparison_json, comparison_plot, comparison_table, comparison_values,
 };
 
 /// Output formats of `compare` and `motors`.
@@ -40,14 +40,7 @@ fn render(
             "{}\n",
             serde_json::to_string_pretty(&comparison_json(summaries))?
         ),
-        ReportFormat::Html => html_page(
-            title,
-            &format!(
-                "{}{}",
-                comparison_table(summaries).html(),
-                comparison_plot(summaries, kind)?
-            ),
-        ),
+        ReportFormat::Html => comparison_html(title, summaries, kind)?,
     })
 }
 

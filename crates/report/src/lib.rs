@@ -36,8 +36,8 @@ pub use guide::{guide_html, guide_table, guide_text, guide_values};
 pub use json::motor_json;
 pub use monte_carlo::{monte_carlo_json, monte_carlo_plot, monte_carlo_text};
 pub use motors::{
-    Summary, Units, comparison_json, comparison_plot, comparison_table, comparison_values,
-    positioned,
+    Summary, Units, comparison_html, comparison_json, comparison_plot, comparison_table,
+    comparison_values, positioned,
 };
 
 pub use table::{Align, Table, html_escape, html_page};

@@ -2,7 +2,7 @@
 //! and its text form) and the comparison of several (`thrust compare`, `thrust motors`):
 //! tables, JSON and the overlaid thrust curves.
 
-use crate::{ReportError, Series, SeriesStyle, Span, Table, plot_curves};
+use crate::{Align, ReportError, Series, SeriesStyle, Span, Table, plot_curves};
 use serde_json::{Value, json};
 use thrust_interp::{AnyThrust, ModelKind, MotorStatistics, ThrustModel, designation_warning};
 use thrust_library::LoadedMotor;
@@ -333,4 +333,20 @@ pub fn comparison_plot(summaries: &[Summary<'_>], kind: ModelKind) -> Result<Str
         spans.clear();
     }
     plot_curves(&title, "time (s)", "thrust (N)", &series, &spans)
+}
+
+/// One self-contained page: the comparison table (numbers right-aligned) and the plot.
+pub fn comparison_html(
+    title: &str,
+    summaries: &[Summary<'_>],
+    kind: ModelKind,
+) -> Result<String, ReportError> {
+    let mut align = vec![Align::Right; HEADERS.len()];
+    align[0] = Align::Left;
+    align[HEADERS.len() - 1] = Align::Left;
+    let table = comparison_table(summaries).aligned(&align);
+    Ok(crate::html_page(
+        title,
+        &format!("{}{}", table.html(), comparison_plot(summaries, kind)?),
+    ))
 }
