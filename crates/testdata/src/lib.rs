@@ -27,6 +27,7 @@ pub fn full_corpus(test: &str) -> Option<PathBuf> {
         Some(dir) => PathBuf::from(dir),
         None => repo_root().join("../shared/corpus"),
     };
+    let root = std::fs::canonicalize(&root).unwrap_or(root);
     if root.join("eng").is_dir() && root.join("rse").is_dir() {
         say(&format!(
             "{test}: ran over the full corpus at {}",
