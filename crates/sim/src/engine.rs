@@ -717,6 +717,146 @@ fn peak_between(thrust: impl Fn(f64) -> f64, times: &[f64]) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::environment::{Atmosphere, Body, GravityModel};
+
+    /// A third model written against the trait alone: a ball thrown straight up in vacuum.
+    struct Ball {
+        g_mps2: f64,
+    }
+
+    #[derive(Debug, Clone, Copy)]
+    struct BallState {
+        height_m: f64,
+        velocity_mps: f64,
+    }
+
+    impl From<[f64; 2]> for BallState {
+        fn from([height_m, velocity_mps]: [f64; 2]) -> BallState {
+            BallState {
+                height_m,
+                velocity_mps,
+            }
+        }
+    }
+
+    impl From<BallState> for [f64; 2] {
+        fn from(y: BallState) -> [f64; 2] {
+            [y.height_m, y.velocity_mps]
+        }
+    }
+
+    impl Dynamics<2> for Ball {
+        type State = BallState;
+        fn kinematics(&self, y: &BallState) -> Kinematics {
+            Kinematics {
+                altitude_m: y.height_m,
+                vertical_velocity_mps: y.velocity_mps,
+                ..Kinematics::default()
+            }
+        }
+        fn evaluate(&self, _: &Mode, t: f64, y: &BallState, _: f64) -> Evaluation<BallState> {
+            Evaluation {
+                derivative: BallState {
+                    height_m: y.velocity_mps,
+                    velocity_mps: -self.g_mps2,
+                },
+                sample: Sample {
+                    t_s: t,
+                    altitude_m: y.height_m,
+                    vertical_velocity_mps: y.velocity_mps,
+                    acceleration_mps2: -self.g_mps2,
+                    mass_kg: 1.0,
+                    thrust_n: 0.0,
+                    drag_n: 0.0,
+                    mach: None,
+                    dynamic_pressure_pa: 0.0,
+                    downrange_m: 0.0,
+                    horizontal_velocity_mps: 0.0,
+                },
+            }
+        }
+        fn speed_rate(&self, _: &BallState, f: &BallState) -> f64 {
+            f.velocity_mps
+        }
+        fn q_rate(&self, _: &BallState, _: &BallState) -> f64 {
+            0.0
+        }
+        fn rail_distance_m(&self, y: &BallState) -> f64 {
+            y.height_m
+        }
+        fn breakpoints(&self) -> Vec<f64> {
+            Vec::new()
+        }
+        fn devices(&self) -> impl Iterator<Item = (usize, &RecoveryDevice)> {
+            std::iter::empty()
+        }
+        fn at_breakpoint(&mut self, _: f64, _: &BallState, _: &mut Happenings) -> bool {
+            false
+        }
+        fn final_burnout_s(&self) -> f64 {
+            0.0
+        }
+        fn drift_mps(&self, _: &BallState) -> (f64, f64) {
+            (0.0, 0.0)
+        }
+        fn pad_times(&self) -> Vec<f64> {
+            Vec::new()
+        }
+        fn pad_thrust_n(&self, _: f64) -> f64 {
+            0.0
+        }
+        fn pad_mass_kg(&self, _: f64) -> f64 {
+            1.0
+        }
+        fn rail_sine(&self) -> f64 {
+            1.0
+        }
+    }
+
+    #[test]
+    fn a_new_model_flies_on_the_engine_alone() {
+        // Thrown up at 20 m/s under 9.8 m/s²: apogee v²/2g = 20.408 m at v/g = 2.0408 s,
+        // back down at 2v/g with the speed it left with.
+        let environment = Environment {
+            body: Body::EARTH,
+            gravity: GravityModel::Constant,
+            atmosphere: Atmosphere::Vacuum,
+            site_altitude_m: 0.0,
+            wind_mps: 0.0,
+            wind_from_deg: 0.0,
+        };
+        let launch = Launch {
+            guided_length_m: 0.0,
+            elevation_deg: 90.0,
+            heading_deg: 0.0,
+        };
+        let settings = Settings::default();
+        let conditions = Conditions {
+            environment: &environment,
+            launch: &launch,
+            settings: &settings,
+        };
+        let start = BallState {
+            height_m: 0.0,
+            velocity_mps: 20.0,
+        };
+        let track = run(
+            &mut Ball { g_mps2: 9.8 },
+            Mode::default(),
+            (0.0, start),
+            &conditions,
+            true,
+        )
+        .unwrap_or_default();
+        let (g, v) = (9.8, 20.0);
+        let apogee = track.apogee.unwrap_or_default();
+        assert!((apogee.0 - v / g).abs() < 1e-9 && (apogee.1 - v * v / (2.0 * g)).abs() < 1e-9);
+        let landing = track.landing.unwrap_or_default();
+        assert!((landing.0 - 2.0 * v / g).abs() < 1e-9 && (landing.1 - v).abs() < 1e-9);
+        let flight = assemble(track, 0.0, Vec::new(), 0.0, &environment);
+        let names: Vec<&str> = flight.events.iter().map(|e| e.kind.name()).collect();
+        assert_eq!(names, ["max_q", "max_speed", "apogee", "landing"]);
+    }
 
     #[test]
     fn lift_off_is_bisected_inside_the_first_positive_interval() {
