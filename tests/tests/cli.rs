@@ -52,7 +52,13 @@ fn info_json_has_every_contract_field_with_independent_values() {
         (number(a8, "isp_s") - number(a8, "total_impulse_ns") / (0.0033 * 9.80665)).abs() < 1e-9
     );
     assert_eq!(a8["points"][0], serde_json::json!([0.0, 0.0]));
-    assert!(a8["warnings"][0].as_str().unwrap().starts_with("10:1:"));
+    // The late start is a note, with its code and position.
+    assert_eq!(a8["warnings"][0]["code"], "curve_starts_late");
+    assert_eq!(a8["warnings"][0]["severity"], "note");
+    assert_eq!(
+        (&a8["warnings"][0]["line"], &a8["warnings"][0]["column"]),
+        (&serde_json::json!(10), &serde_json::json!(1))
+    );
 }
 
 #[test]
@@ -159,7 +165,15 @@ fn lint_reports_positions_and_exit_codes() {
     assert!(run.stdout.contains("looks like grams"));
     let json = sandbox.json(&["lint", "--format", "json", &corpus("eng/Estes_A8.eng")]);
     assert_eq!(json[0]["problems"][0]["line"], 10);
-    assert_eq!(json[0]["problems"][0]["severity"], "warning");
+    assert_eq!(json[0]["problems"][0]["severity"], "note");
+    assert_eq!(json[0]["problems"][0]["code"], "curve_starts_late");
+    // Notes never fail --deny-warnings; a warning (G101's thrust step) does, above.
+    let run = sandbox.run(&["lint", "--deny-warnings", &corpus("eng/Estes_A8.eng")]);
+    assert_eq!(run.code, Some(0), "{}", run.stdout);
+    assert!(
+        run.stdout
+            .contains("Estes_A8.eng:10:1: note: the curve starts at 0.041 s")
+    );
 }
 
 #[test]

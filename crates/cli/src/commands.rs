@@ -11,7 +11,7 @@ use thrust_library::{
 };
 use thrust_library::{Outcome, write_atomically};
 use thrust_parser::{CurveMetadata, Motor, write_csv_curve, write_eng, write_rse};
-use thrust_report::{Summary, Units, positioned};
+use thrust_report::{Summary, Units, diagnostic_line};
 
 impl CurveFlags {
     /// The metadata of a CSV curve; every missing flag is named.
@@ -145,6 +145,7 @@ fn file_report(origin: &str, problems: &[Problem]) -> Value {
         .iter()
         .map(|p| {
             json!({
+                "code": p.code,
                 "severity": p.severity,
                 "line": p.span.map(|s| s.line),
                 "column": p.span.map(|s| s.column),
@@ -156,45 +157,59 @@ fn file_report(origin: &str, problems: &[Problem]) -> Value {
     json!({"file": origin, "problems": problems})
 }
 
-/// A rocket file's problems: its first error, with position.
-fn lint_rocket_file(path: &Path, origin: &str) -> Vec<Problem> {
-    let text = match std::fs::read(path) {
-        Ok(bytes) => String::from_utf8_lossy(&bytes).into_owned(),
-        Err(error) => {
-            return vec![Problem {
-                severity: "error",
-                origin: origin.into(),
-                span: None,
-                message: format!("cannot read: {error}"),
-                hint: None,
-            }];
-        }
+/// A rocket file's problems: its first error with its position, else the input checks of
+/// the rocket made ready to fly (its motors found), and how many motors it resolved.
+fn lint_rocket_file(path: &Path, origin: &str, library: Option<&Path>) -> (Vec<Problem>, usize) {
+    let problem = |severity, code, span, message: String, hint: Option<String>| Problem {
+        severity,
+        code,
+        origin: origin.into(),
+        span,
+        message,
+        hint,
     };
-    match thrust_design::read_rocket_file_in(&text, Some(path.parent().unwrap_or(Path::new(".")))) {
-        Ok(spec) => spec
-            .warnings
-            .into_iter()
-            .map(|message| Problem {
-                severity: "warning",
-                origin: origin.into(),
-                span: None,
-                message,
-                hint: None,
-            })
-            .collect(),
-        Err(error) => vec![Problem {
-            severity: "error",
-            origin: origin.into(),
-            span: Some(error.span),
-            message: error.message,
-            hint: Some("the rocket-file keys, units and defaults are listed in the README".into()),
-        }],
+    let resolver = thrust_library::Library { user_dir: library };
+    let overrides = thrust_design::Overrides {
+        motor: None,
+        integrator: None,
+        dt_s: None,
+        rtol: None,
+        resolver: &resolver,
+    };
+    match thrust_design::prepare(path, &overrides) {
+        Ok(scenario) => {
+            let motors = scenario.motors.iter().flatten().count();
+            let found = thrust_design::input_checks(&scenario)
+                .into_iter()
+                .map(|d| problem(d.severity.name(), Some(d.code), d.span, d.message, None))
+                .collect();
+            (found, motors)
+        }
+        Err(thrust_design::ScenarioError::RocketFile { error, .. }) => (
+            vec![problem(
+                "error",
+                None,
+                Some(error.span),
+                error.message,
+                Some("the rocket-file keys, units and defaults are listed in the README".into()),
+            )],
+            0,
+        ),
+        Err(error) => {
+            let message = error.to_string();
+            let message = message
+                .strip_prefix(&format!("{origin}: "))
+                .map_or(message.clone(), str::to_string);
+            (vec![problem("error", None, None, message, None)], 0)
+        }
     }
 }
 
 /// One problem found by `lint`.
 struct Problem {
     severity: &'static str,
+    /// The finding's stable code (none for an error).
+    code: Option<&'static str>,
     origin: String,
     span: Option<thrust_parser::Span>,
     message: String,
@@ -206,6 +221,7 @@ pub fn lint(
     format: TextOrJson,
     deny_warnings: bool,
     flags: &CurveFlags,
+    library: Option<&Path>,
 ) -> Result<bool> {
     let mut problems = Vec::new();
     let mut reports = Vec::new();
@@ -214,7 +230,9 @@ pub fn lint(
         let origin = path.display().to_string();
         let start = problems.len();
         if origin.to_ascii_lowercase().ends_with(".toml") {
-            problems.extend(lint_rocket_file(path, &origin));
+            let (found, resolved) = lint_rocket_file(path, &origin, library);
+            problems.extend(found);
+            motors += resolved;
             reports.push(file_report(&origin, &problems[start..]));
             continue;
         }
@@ -228,8 +246,10 @@ pub fn lint(
                 motors += file.motors.len();
                 for loaded in &file.motors {
                     for warning in &Summary::new(loaded).warnings {
+                        let finding = thrust_parser::Diagnostic::from(warning);
                         problems.push(Problem {
-                            severity: "warning",
+                            severity: finding.severity.name(),
+                            code: Some(finding.code),
                             origin: origin.clone(),
                             span: warning.span,
                             message: warning.message.clone(),
@@ -240,6 +260,7 @@ pub fn lint(
                 for error in file.errors {
                     problems.push(Problem {
                         severity: "error",
+                        code: None,
                         origin: origin.clone(),
                         span: error.error.span(),
                         message: error.error.kind().to_string(),
@@ -262,6 +283,7 @@ pub fn lint(
                 };
                 problems.push(Problem {
                     severity: "error",
+                    code: None,
                     origin: origin.clone(),
                     span,
                     message,
@@ -271,11 +293,12 @@ pub fn lint(
         }
         reports.push(file_report(&origin, &problems[start..]));
     }
+    let mut notes = 0usize;
     for problem in &problems {
-        if problem.severity == "error" {
-            errors += 1
-        } else {
-            warnings += 1
+        match problem.severity {
+            "error" => errors += 1,
+            "note" => notes += 1,
+            _ => warnings += 1,
         }
     }
     match format {
@@ -295,7 +318,7 @@ pub fn lint(
                 text.push_str(&format!("{place}: {}: {}{hint}\n", p.severity, p.message));
             }
             text.push_str(&format!(
-                "{} file(s), {motors} motor(s): {errors} error(s), {warnings} warning(s)\n",
+                "{} file(s), {motors} motor(s): {errors} error(s), {warnings} warning(s), {notes} note(s)\n",
                 files.len()
             ));
             emit(&text);
@@ -354,7 +377,7 @@ pub fn convert(
     }
     for loaded in &file.motors {
         for warning in &loaded.parsed.warnings {
-            eprintln!("warning: {}", positioned(&loaded.origin, warning));
+            eprintln!("{}", diagnostic_line(Some(&loaded.origin), &warning.into()));
         }
     }
     let motors: Vec<Motor> = file.motors.iter().map(|m| m.parsed.value.clone()).collect();
@@ -465,7 +488,10 @@ fn import_one(
             summary.stats.burn_time_s
         ));
         for warning in &summary.warnings {
-            lines.push(format!("  warning: {}", positioned(&origin, warning)));
+            lines.push(format!(
+                "  {}",
+                diagnostic_line(Some(&origin), &warning.into())
+            ));
         }
     }
     let target = imported.target.display();

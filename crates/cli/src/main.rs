@@ -151,6 +151,9 @@ struct MotorsArgs {
 struct SimArgs {
     /// The rocket file (TOML).
     rocket: PathBuf,
+    /// Exit 1 when the flight gives a warning or a danger (notes never fail).
+    #[arg(long)]
+    deny_warnings: bool,
     /// Fly this motor instead of the file's (a path or library name).
     #[arg(long)]
     motor: Option<String>,
@@ -315,14 +318,17 @@ struct InfoArgs {
 
 #[derive(Args)]
 struct LintArgs {
-    /// Motor files to check.
+    /// Motor files and rocket files (.toml) to check.
     #[arg(required = true)]
     files: Vec<PathBuf>,
     #[arg(long, value_enum, default_value = "text")]
     format: TextOrJson,
-    /// Exit 1 on warnings too.
+    /// Exit 1 on a warning or a danger too (notes never fail).
     #[arg(long)]
     deny_warnings: bool,
+    /// User library folder for the motors rocket files name.
+    #[arg(long)]
+    library: Option<PathBuf>,
     #[command(flatten)]
     curve: CurveFlags,
 }
@@ -416,9 +422,15 @@ fn main() -> ExitCode {
             args.units,
             args.library.as_deref(),
         ),
-        Command::Lint(args) => {
-            commands::lint(&args.files, args.format, args.deny_warnings, &args.curve)
-        }
+        Command::Lint(args) => commands::lint(
+            &args.files,
+            args.format,
+            args.deny_warnings,
+            &args.curve,
+            thrust_library::user_library_dir(args.library.as_deref())
+                .ok()
+                .as_deref(),
+        ),
         Command::Convert(args) => commands::convert(
             &args.input,
             args.to,
@@ -447,6 +459,7 @@ fn main() -> ExitCode {
                 csv_step_s: args.csv_step,
                 plot: args.plot.as_deref(),
                 force: args.force,
+                deny_warnings: args.deny_warnings,
                 compare: args.compare.as_deref().map(|log| sim::CompareOptions {
                     log,
                     log_options: thrust_sim::LogOptions {

@@ -16,6 +16,7 @@ pub struct SimOutputs<'a> {
     pub csv_step_s: f64,
     pub plot: Option<&'a Path>,
     pub force: bool,
+    pub deny_warnings: bool,
     pub compare: Option<CompareOptions<'a>>,
 }
 
@@ -70,7 +71,7 @@ pub fn sim(rocket_file: &Path, options: &Overrides<'_>, outputs: &SimOutputs<'_>
     if let Some(path) = outputs.plot {
         write(path, report.plot()?, "plot")?;
     }
-    Ok(true)
+    Ok(!outputs.deny_warnings || !report.warnings.iter().any(|w| w.is_actionable()))
 }
 
 /// `thrust chute`: the diameter for a descent speed, or the speed under a diameter.

@@ -1,6 +1,7 @@
 //! The motor guide: a one-motor rocket flown on every motor that fits its mount, each
 //! judged by the rules below and ranked by apogee.
 
+use crate::checks::MIN_THRUST_TO_WEIGHT;
 use crate::{MIN_RAIL_EXIT_SPEED_MPS, Scenario, ScenarioError, fly_single};
 use rayon::prelude::*;
 use serde::Serialize;
@@ -8,8 +9,6 @@ use thrust_interp::{AnyThrust, ImpulseClass, ModelKind, MotorStatistics};
 use thrust_library::LoadedMotor;
 use thrust_sim::{Deploy, G0_MPS2, Propulsion, SimError, Stop};
 
-/// Below this average thrust-to-weight ratio the rocket is sluggish off the pad.
-pub const MIN_THRUST_TO_WEIGHT: f64 = 5.0;
 /// A delay further than this from the optimum opens the parachute too far from apogee, s.
 pub const MAX_DELAY_ERROR_S: f64 = 1.0;
 

@@ -4,6 +4,7 @@
 #![deny(missing_docs)]
 #![deny(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
+mod checks;
 mod data_files;
 mod dispersion;
 mod guide;
@@ -11,18 +12,20 @@ mod monte_carlo;
 mod rocket;
 mod scenario;
 
+pub use checks::{
+    DANGER_RAIL_EXIT_SPEED_MPS, DANGER_THRUST_TO_WEIGHT, EJECTION_DANGER_S, EJECTION_WARNING_S,
+    MAX_DEPLOY_SPEED_MPS, MAX_LANDING_SPEED_MPS, MAX_STREAMER_LANDING_SPEED_MPS,
+    MIN_RAIL_EXIT_SPEED_MPS, MIN_THRUST_TO_WEIGHT, flight_warnings, input_checks, thrust_to_weight,
+};
 pub use data_files::{DataFiles, Folder, InMemory, MAX_DATA_FILE_BYTES};
 pub use dispersion::{Dispersion, Perturbation, SampleRng, Spread, Statistics};
 pub use guide::{
-    Candidates, Guide, GuideEntry, Judged, MAX_DELAY_ERROR_S, MIN_THRUST_TO_WEIGHT, Verdict,
-    assess, fits_mount, guide, guide_candidates, judge,
+    Candidates, Guide, GuideEntry, Judged, MAX_DELAY_ERROR_S, Verdict, assess, fits_mount, guide,
+    guide_candidates, judge,
 };
 pub use monte_carlo::{BATCH, MonteCarlo, Outcome, Run, offset_drag, perturbed_vehicle};
 pub use rocket::{
     MotorSource, MotorSpec, PropulsionSpec, RocketFileError, RocketSpec, StageSpec,
     load_rocket_file, read_rocket_file, read_rocket_file_in, read_rocket_file_with,
 };
-pub use scenario::{
-    MIN_RAIL_EXIT_SPEED_MPS, Overrides, Scenario, ScenarioError, StageMotor, flight_warnings,
-    fly_single, prepare,
-};
+pub use scenario::{Overrides, Scenario, ScenarioError, StageMotor, fly_single, prepare};

@@ -11,12 +11,9 @@ use thrust_interp::AnyThrust;
 use thrust_library::{LoadedMotor, MotorResolver};
 use thrust_parser::{SelectedDelay, manufacturer_matches};
 use thrust_sim::{
-    Deploy, Environment, EventKind, Flight, FlightModel, Guidance, Launch, Method, Propulsion,
-    RecoveryDevice, Settings, SimError, Stage, StagePropulsion, Vehicle, fly, fly_planar,
+    Deploy, Environment, Flight, FlightModel, Guidance, Launch, Method, Propulsion, RecoveryDevice,
+    Settings, SimError, Stage, StagePropulsion, Vehicle, fly, fly_planar,
 };
-
-/// Below this rail-exit speed a rocket may weathercock or tip, m/s.
-pub const MIN_RAIL_EXIT_SPEED_MPS: f64 = 15.0;
 
 /// Why a rocket file cannot be made ready to fly.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -121,6 +118,28 @@ impl Scenario {
                 &self.settings,
             ),
         }
+    }
+
+    /// The same rocket flown with no ejection charge (every motor's delay removed): the
+    /// apogee its ejection is measured against.
+    pub fn fly_without_ejection(&self) -> Result<Flight, SimError> {
+        let mut quiet = Scenario {
+            spec: self.spec.clone(),
+            motors: Vec::new(),
+            stages: self.stages.clone(),
+            environment: self.environment.clone(),
+            launch: self.launch,
+            settings: Settings {
+                record: false,
+                ..self.settings
+            },
+        };
+        for stage in &mut quiet.stages {
+            if let StagePropulsion::Motors { propulsion, .. } = &mut stage.propulsion {
+                propulsion.delay_s = None;
+            }
+        }
+        quiet.fly()
     }
 
     /// True when the file asks for the 3-DOF model.
@@ -353,80 +372,13 @@ pub fn prepare(rocket_file: &Path, options: &Overrides<'_>) -> Result<Scenario, 
     })
 }
 
-/// The warnings a rocketeer should see about `flight`, flown from `prepared`.
-pub fn flight_warnings(prepared: &Scenario, flight: &Flight) -> Vec<String> {
-    let mut warnings = prepared.spec.warnings.clone();
-    if let thrust_sim::Atmosphere::Sounding(sounding) = &prepared.environment.atmosphere
-        && let Some(top) = sounding.levels().last()
-        && flight.apogee_m + prepared.environment.site_altitude_m > top.height_asl_m
-    {
-        warnings.push(format!(
-            "the flight climbs above the sounding's highest level ({} m): extrapolated up by the US 1976 shape",
-            top.height_asl_m
-        ));
-    }
-    for stage in &prepared.stages {
-        let airframe = &stage.airframe;
-        for drag in std::iter::once(&airframe.drag).chain(&airframe.power_on_drag) {
-            if let (thrust_sim::Drag::MachTable(table), Some(mach)) = (drag, flight.max_mach)
-                && let Some(&(last, cd)) = table.last()
-                && mach > last
-            {
-                warnings.push(format!(
-                    "{}: Mach {mach:.2} is beyond the drag table's last point (Mach {last}): C_D held at {cd}",
-                    stage.name
-                ));
-            }
-        }
-    }
-    if let Some(speed) = flight
-        .rail_exit_speed_mps
-        .filter(|s| *s < MIN_RAIL_EXIT_SPEED_MPS)
-    {
-        warnings.push(format!(
-            "rail exit speed {speed:.1} m/s is below 15 m/s: the rocket may weathercock or tip"
-        ));
-    }
-    let ejection_devices: Vec<&str> = prepared
-        .stages
-        .iter()
-        .flat_map(|stage| &stage.airframe.recovery)
-        .filter(|d| d.deploy == Deploy::Ejection)
-        .map(|d| d.name.as_str())
-        .collect();
-    let delay_s = prepared.first_motor().and_then(|m| m.delay_s);
-    if delay_s == Some(0.0) && !ejection_devices.is_empty() {
-        warnings
-            .push("a 0-second delay with a parachute: it opens at burnout, at full speed".into());
-    }
-    for event in flight
-        .events
-        .iter()
-        .filter(|e| e.kind == EventKind::Deployment)
-    {
-        let name = event.device.as_deref().unwrap_or("");
-        if !ejection_devices.contains(&name) {
-            continue;
-        }
-        let from_apogee = event.time_s - flight.apogee_time_s;
-        if event.speed_mps > 20.0 || from_apogee.abs() > 1.0 {
-            warnings.push(format!(
-                "{name} opens at {:.1} m/s, {:.2} s {} apogee (optimum delay {:.2} s)",
-                event.speed_mps,
-                from_apogee.abs(),
-                if from_apogee < 0.0 { "before" } else { "after" },
-                flight.optimal_delay_s
-            ));
-        }
-    }
-    warnings
-}
-
 #[cfg(test)]
 #[allow(clippy::panic)]
 mod tests {
     use super::*;
+    use crate::{MIN_RAIL_EXIT_SPEED_MPS, flight_warnings};
     use thrust_interp::ModelKind;
+    use thrust_parser::Severity;
 
     fn loaded(delays: &str, delay: Option<SelectedDelay>) -> LoadedMotor {
         let text = format!("C6 18 70 {delays} 0.0108 0.0231 Estes\n0.1 10.0\n1.0 5.0\n1.2 0.0\n");
@@ -460,6 +412,7 @@ mod tests {
             name: "chute".into(),
             drag_area_m2: 0.05,
             deploy,
+            streamer: false,
         }]
     }
 
@@ -583,7 +536,7 @@ mod tests {
             let warnings = flight_warnings(&ready, &flight);
             (
                 speed,
-                warnings.iter().any(|w| w.starts_with("rail exit speed")),
+                warnings.iter().any(|w| w.code == "low_rail_exit_speed"),
             )
         };
         let (slow, slow_warned) = warned(&short);
@@ -593,19 +546,26 @@ mod tests {
     }
 
     #[test]
-    fn a_zero_delay_with_a_parachute_is_warned_about() {
+    fn a_zero_delay_with_a_parachute_is_an_early_ejection() {
+        // The C6-0 fires at burnout (1.86 s); flown without ejection the Alpha peaks about
+        // 5.5 s later: more than 2 s early, a danger.
         let zero = ALPHA.replace("name = \"C6-5\"", "name = \"C6-0\"");
         let ready = scenario(&zero, None).unwrap_or_else(|e| panic!("{e}"));
         let flight = ready.fly().unwrap_or_else(|e| panic!("{e}"));
         let warnings = flight_warnings(&ready, &flight);
-        assert!(
-            warnings.iter().any(|w| w.contains("0-second delay")),
+        let early = warnings.iter().find(|w| w.code == "early_ejection");
+        assert_eq!(
+            early.map(|w| w.severity),
+            Some(Severity::Danger),
             "{warnings:?}"
         );
-        // The parachute opens at burnout, far before apogee: that is said too.
+        // The C6-5 fires within a second of apogee: no ejection finding.
+        let five = scenario(ALPHA, None).unwrap_or_else(|e| panic!("{e}"));
+        let flight = five.fly().unwrap_or_else(|e| panic!("{e}"));
         assert!(
-            warnings.iter().any(|w| w.contains("before apogee")),
-            "{warnings:?}"
+            !flight_warnings(&five, &flight)
+                .iter()
+                .any(|w| w.code.ends_with("_ejection"))
         );
     }
 }

@@ -121,7 +121,7 @@ pub fn read_csv_curve(text: &str, metadata: &CurveMetadata) -> Result<Parsed<Mot
             for (column, field, time_column) in [(0, time, true), (1, thrust, false)] {
                 if let Some((factor, unit)) = unit_factor(field.0, time_column) {
                     warnings.push(Warning::new(
-                        WarningKind::UnknownContent,
+                        WarningKind::UnitConverted,
                         Some(field.1),
                         format!("column \"{}\" is in {unit}; converted to SI", field.0),
                     ));

@@ -317,6 +317,136 @@ pub enum WarningKind {
     UnknownContent,
     /// The designation's class letter does not match the computed impulse.
     DesignationMismatch,
+    /// A CSV header's unit (`ms`, `lbf`, `kgf`, `kN`) was converted to SI.
+    UnitConverted,
+}
+
+/// How much a finding matters.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub enum Severity {
+    /// A rule applied as documented; nothing to act on.
+    Note,
+    /// Something to check: the input is odd or the flight is off.
+    Warning,
+    /// The flight is unsafe as given.
+    Danger,
+}
+
+impl Severity {
+    /// `note`, `warning`, `danger`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Severity::Note => "note",
+            Severity::Warning => "warning",
+            Severity::Danger => "danger",
+        }
+    }
+}
+
+impl fmt::Display for Severity {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl WarningKind {
+    /// The stable code of the finding (DESIGN §10; README "Warning codes").
+    ///
+    /// ```
+    /// use thrust_parser::{Severity, WarningKind};
+    /// assert_eq!(WarningKind::InsertedZeroPoint.code(), "curve_starts_late");
+    /// assert_eq!(WarningKind::InsertedZeroPoint.severity(), Severity::Note);
+    /// assert_eq!(WarningKind::Sorted.severity(), Severity::Warning);
+    /// ```
+    pub fn code(self) -> &'static str {
+        match self {
+            WarningKind::ByteOrderMark => "byte_order_mark",
+            WarningKind::NotUtf8 => "latin1_text",
+            WarningKind::InlineComment | WarningKind::CommentInData => "comment_in_data",
+            WarningKind::BlankLineInData => "blank_line_in_data",
+            WarningKind::ExtraHeaderFields => "extra_header_fields",
+            WarningKind::UnknownDelayToken => "unknown_delay_token",
+            WarningKind::DelayFromDesignation => "delay_from_designation",
+            WarningKind::InsertedZeroPoint => "curve_starts_late",
+            WarningKind::DuplicatePoint => "duplicate_point",
+            WarningKind::StepInCurve | WarningKind::StepPointsDropped => "thrust_step",
+            WarningKind::Sorted => "times_sorted",
+            WarningKind::NoFinalZero => "no_final_zero",
+            WarningKind::ZeroThrustInside => "zero_thrust_inside",
+            WarningKind::ZeroValue => "zero_value",
+            WarningKind::PointDataDropped => "point_data_dropped",
+            WarningKind::UnknownContent => "unknown_content",
+            WarningKind::DesignationMismatch => "designation_mismatch",
+            WarningKind::UnitConverted => "unit_converted",
+        }
+    }
+
+    /// Notes for the documented rules that change nothing a user must check (a BOM, a late
+    /// start, a blank line, a delay read from the designation, a converted unit); warnings
+    /// for the rest.
+    pub fn severity(self) -> Severity {
+        match self {
+            WarningKind::ByteOrderMark
+            | WarningKind::BlankLineInData
+            | WarningKind::DelayFromDesignation
+            | WarningKind::InsertedZeroPoint
+            | WarningKind::UnitConverted => Severity::Note,
+            _ => Severity::Warning,
+        }
+    }
+}
+
+/// A finding of any part of `thrust` (a reader, the rocket-file checks, a flight), as data:
+/// a stable code, its severity, the message and, where known, its position.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Diagnostic {
+    /// Stable code (`curve_starts_late`, `no_recovery`...).
+    pub code: &'static str,
+    /// How much it matters.
+    pub severity: Severity,
+    /// What happened, in words.
+    pub message: String,
+    /// Where, when a position is known.
+    pub span: Option<Span>,
+}
+
+impl Diagnostic {
+    /// A finding without a position.
+    pub fn new(code: &'static str, severity: Severity, message: impl Into<String>) -> Diagnostic {
+        Diagnostic {
+            code,
+            severity,
+            message: message.into(),
+            span: None,
+        }
+    }
+
+    /// The same finding at `span`.
+    pub fn at(self, span: Option<Span>) -> Diagnostic {
+        Diagnostic { span, ..self }
+    }
+
+    /// True for a warning or a danger (what `--deny-warnings` fails on).
+    pub fn is_actionable(&self) -> bool {
+        self.severity >= Severity::Warning
+    }
+}
+
+impl From<&Warning> for Diagnostic {
+    /// ```
+    /// use thrust_parser::{Diagnostic, Severity, Span, Warning, WarningKind};
+    /// let warning = Warning::new(WarningKind::Sorted, Some(Span::new(4, 1)), "sorted");
+    /// let d = Diagnostic::from(&warning);
+    /// assert_eq!((d.code, d.severity, d.span), ("times_sorted", Severity::Warning, Some(Span::new(4, 1))));
+    /// ```
+    fn from(warning: &Warning) -> Diagnostic {
+        Diagnostic {
+            code: warning.kind.code(),
+            severity: warning.kind.severity(),
+            message: warning.message.clone(),
+            span: warning.span,
+        }
+    }
 }
 
 /// A non-fatal finding: something the reader fixed up or the user should know.

@@ -44,7 +44,9 @@ pub use build::{common_name, split_designation_delay};
 pub use csv_curve::{CurveMetadata, read_csv_curve, write_csv_curve};
 pub use delays::{PLUGGED_THRESHOLD_S, parse_delays};
 pub use eng::{EngDocument, EngEntry, Field, parse_eng_document, read_eng, write_eng};
-pub use error::{Error, ErrorKind, Parsed, Result, Span, Warning, WarningKind};
+pub use error::{
+    Diagnostic, Error, ErrorKind, Parsed, Result, Severity, Span, Warning, WarningKind,
+};
 pub use fields::{delimiter_of, line_fields};
 pub use lookup::{Found, LookupError, SelectedDelay, find_motor, manufacturer_matches};
 pub use motor::{CurvePoint, Delays, Motor, MotorType, SourceFormat, motor_difference};

@@ -4,6 +4,7 @@
 use crate::{Panel, ReportError, Series, SeriesStyle, Units, plot_curves, plot_panels};
 use serde::Serialize;
 use thrust_design::{PropulsionSpec, Scenario};
+use thrust_parser::Diagnostic;
 use thrust_sim::{
     Body, Comparison, EventKind, Flight, FlightLog, FlightModel, G0_MPS2, GravityModel, Guidance,
     Stop,
@@ -187,8 +188,9 @@ pub struct FlightReport {
     pub inputs: Inputs,
     /// Step counts.
     pub stats: Stats,
-    /// What a rocketeer should know.
-    pub warnings: Vec<String>,
+    /// What a rocketeer should know: `{code, severity, message, line, column}` each.
+    #[serde(serialize_with = "crate::serialize_diagnostics")]
+    pub warnings: Vec<Diagnostic>,
     /// The log comparison, with `--compare`.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub comparison: Option<ComparisonReport>,
@@ -202,7 +204,7 @@ pub struct FlightReport {
 
 impl FlightReport {
     /// The report of `flight`, flown from `scenario`, with `warnings`.
-    pub fn new(scenario: &Scenario, flight: Flight, warnings: Vec<String>) -> FlightReport {
+    pub fn new(scenario: &Scenario, flight: Flight, warnings: Vec<Diagnostic>) -> FlightReport {
         let spec = &scenario.spec;
         let settings = &scenario.settings;
         let first = scenario.first_motor();
@@ -461,7 +463,7 @@ impl FlightReport {
             ));
         }
         for warning in &self.warnings {
-            text.push_str(&format!("  warning: {warning}\n"));
+            text.push_str(&format!("  {}\n", crate::diagnostic_line(None, warning)));
         }
         if let Some(comparison) = &self.comparison {
             text.push_str(&comparison_text(&comparison.comparison));

@@ -2,10 +2,11 @@
 
 use serde_json::{Value, json};
 use thrust_interp::MotorStatistics;
-use thrust_parser::{Motor, Warning};
+use thrust_parser::{Diagnostic, Motor, Warning};
 
 /// A motor's JSON object: metadata and statistics in SI units, units in every field name,
-/// the normalised points, the warnings, and where it came from. `selected_delay` is a number
+/// the normalised points, the warnings (`{code, severity, message, line, column}`), and where it
+/// came from. `selected_delay` is a number
 /// of seconds, `"plugged"` or null.
 ///
 /// ```
@@ -52,6 +53,9 @@ pub fn motor_json(
         "isp_s": stats.isp_s,
         "comments": motor.comments,
         "points": motor.points.iter().map(|p| [p.time_s, p.thrust_n]).collect::<Vec<_>>(),
-        "warnings": warnings.iter().map(ToString::to_string).collect::<Vec<_>>(),
+        "warnings": warnings
+            .iter()
+            .map(|w| crate::diagnostic_json(&Diagnostic::from(w)))
+            .collect::<Vec<_>>(),
     })
 }

@@ -20,6 +20,7 @@
 use plotters::prelude::*;
 
 mod curve;
+mod diagnostics;
 mod flight;
 mod guide;
 mod json;
@@ -28,6 +29,7 @@ mod motors;
 mod table;
 
 pub use curve::{CurveReport, CurveSample, MAX_IMPULSE_ERROR_PERCENT};
+pub use diagnostics::{diagnostic_json, diagnostic_line, serialize_diagnostics};
 pub use flight::{
     ComparisonReport, FlightReport, GuidanceInput, Inputs, MotorInput, PropulsionInput, StageInput,
     Stats,
@@ -37,7 +39,7 @@ pub use json::motor_json;
 pub use monte_carlo::{monte_carlo_json, monte_carlo_plot, monte_carlo_text};
 pub use motors::{
     Summary, Units, comparison_html, comparison_json, comparison_plot, comparison_table,
-    comparison_values, positioned,
+    comparison_values,
 };
 
 pub use table::{Align, Table, html_escape, html_page};

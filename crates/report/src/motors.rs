@@ -141,19 +141,11 @@ impl<'a> Summary<'a> {
         );
         for warning in &self.warnings {
             text.push_str(&format!(
-                "  warning: {}\n",
-                positioned(&self.loaded.origin, warning)
+                "  {}\n",
+                crate::diagnostic_line(Some(&self.loaded.origin), &warning.into())
             ));
         }
         text
-    }
-}
-
-/// `file:line:col: message`, or `file: message` without a position.
-pub fn positioned(origin: &str, warning: &Warning) -> String {
-    match warning.span {
-        Some(span) => format!("{origin}:{span}: {}", warning.message),
-        None => format!("{origin}: {}", warning.message),
     }
 }
 

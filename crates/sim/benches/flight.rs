@@ -34,6 +34,7 @@ fn flights(c: &mut Criterion) {
             name: "parachute".into(),
             drag_area_m2: 0.8 * std::f64::consts::PI * 0.305f64.powi(2) / 4.0,
             deploy: Deploy::Ejection,
+            streamer: false,
         }],
     };
     let environment = Environment {

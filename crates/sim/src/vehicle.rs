@@ -77,6 +77,8 @@ pub struct RecoveryDevice {
     pub drag_area_m2: f64,
     /// When it opens.
     pub deploy: Deploy,
+    /// A streamer (given by its drag area), not a parachute: it may land faster.
+    pub streamer: bool,
 }
 
 /// The rocket without its motor, plus recovery.

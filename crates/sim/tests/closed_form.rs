@@ -163,6 +163,7 @@ fn terminal_speed_under_a_canopy() {
         name: "main".into(),
         drag_area_m2: cd * area,
         deploy: Deploy::Apogee,
+        streamer: false,
     };
     let terminal = (2.0 * mass * G / (1.225 * (cd * area + 0.5 * 0.002))).sqrt();
     let flight = fly(

@@ -193,6 +193,7 @@ fn alpha(propulsion: Propulsion) -> (Vehicle, Stage) {
         name: "parachute".into(),
         drag_area_m2: 0.8 * std::f64::consts::PI * 0.305f64.powi(2) / 4.0,
         deploy: Deploy::Ejection,
+        streamer: false,
     }];
     let vehicle = Vehicle {
         dry_mass_kg: 0.034,
@@ -418,6 +419,7 @@ fn staging_drops_exactly_the_spent_stage_and_the_rest_flies_on() {
             name: "main".into(),
             drag_area_m2: 100.0,
             deploy: Deploy::Altitude(3000.0),
+            streamer: false,
         }],
     );
     let settings = Settings {

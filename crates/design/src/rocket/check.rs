@@ -4,6 +4,7 @@
 use super::raw::*;
 use super::*;
 use thrust_interp::ModelKind;
+use thrust_parser::{Diagnostic, Severity};
 
 pub(crate) fn position(text: &str, offset: usize) -> (u32, u32) {
     let prefix = &text[..offset.min(text.len())];
@@ -20,7 +21,7 @@ pub(crate) struct Checker<'a> {
     /// Where the data files it names come from.
     pub(crate) files: Option<&'a dyn crate::DataFiles>,
     /// Fix-ups made while reading data files.
-    pub(crate) warnings: std::cell::RefCell<Vec<String>>,
+    pub(crate) warnings: std::cell::RefCell<Vec<Diagnostic>>,
 }
 
 impl Checker<'_> {
@@ -42,8 +43,19 @@ impl Checker<'_> {
             .or_else(|why| self.error(value.span(), format!("{key} = \"{name}\": {why}")))
     }
 
-    pub(crate) fn warn(&self, message: String) {
-        self.warnings.borrow_mut().push(message);
+    /// A finding at the key `span` points at.
+    pub(crate) fn warn(
+        &self,
+        code: &'static str,
+        severity: Severity,
+        span: std::ops::Range<usize>,
+        message: String,
+    ) {
+        let (line, column) = position(self.text, span.start);
+        self.warnings.borrow_mut().push(
+            Diagnostic::new(code, severity, message)
+                .at(Some(thrust_parser::Span::new(line, column))),
+        );
     }
 
     /// A drag table from the file named at `key`.
@@ -57,7 +69,12 @@ impl Checker<'_> {
         match thrust_sim::read_drag_table(&text, power_on) {
             Ok(table) => {
                 for warning in table.warnings {
-                    self.warn(format!("{key} \"{}\": {warning}", value.get_ref()));
+                    self.warn(
+                        "drag_table_fixed",
+                        Severity::Note,
+                        value.span(),
+                        format!("{key} \"{}\": {warning}", value.get_ref()),
+                    );
                 }
                 Ok(Drag::MachTable(table.points))
             }
@@ -336,6 +353,7 @@ pub(crate) fn check_recovery(
             name,
             drag_area_m2,
             deploy,
+            streamer: device.drag_area_m2.is_some(),
         });
     }
     Ok(recovery)

@@ -143,7 +143,7 @@ pub struct RocketSpec {
     /// Monte Carlo spreads (`[dispersion]`).
     pub dispersion: crate::dispersion::Dispersion,
     /// What was fixed in the data files the rocket file names.
-    pub warnings: Vec<String>,
+    pub warnings: Vec<thrust_parser::Diagnostic>,
 }
 
 /// Reads and checks a rocket file's text.
@@ -419,11 +419,16 @@ fn read_rocket_text(
             if let Some(lowest) = sounding.levels().first()
                 && site_altitude_m < lowest.height_asl_m
             {
-                c.warn(format!(
+                c.warn(
+                    "sounding_extended",
+                    thrust_parser::Severity::Note,
+                    file.span(),
+                    format!(
                     "sounding \"{}\": the pad ({site_altitude_m} m) is below its lowest level ({} m): extrapolated down by the US 1976 shape",
                     file.get_ref(),
                     lowest.height_asl_m
-                ));
+                ),
+                );
             }
             Some(std::sync::Arc::new(sounding))
         }

@@ -1,0 +1,281 @@
+//! What a rocketeer must know about a flight before flying it (DESIGN §10): each check a
+//! [`Diagnostic`] with its stable code and severity.
+
+use crate::Scenario;
+use thrust_interp::MotorStatistics;
+use thrust_parser::{Diagnostic, Severity};
+use thrust_sim::{Deploy, EventKind, Flight, G0_MPS2, Stop};
+
+/// Below this rail-exit speed a rocket may weathercock or tip, m/s (a warning).
+pub const MIN_RAIL_EXIT_SPEED_MPS: f64 = 15.0;
+/// Below this rail-exit speed the flight is unsafe, m/s (a danger).
+pub const DANGER_RAIL_EXIT_SPEED_MPS: f64 = 10.0;
+/// The NAR/TRA rule: average thrust at least five times the lift-off weight (a warning).
+pub const MIN_THRUST_TO_WEIGHT: f64 = 5.0;
+/// Below this thrust-to-weight ratio the flight is unsafe (a danger).
+pub const DANGER_THRUST_TO_WEIGHT: f64 = 3.0;
+/// An ejection further than this from apogee is early or late, s (a warning).
+pub const EJECTION_WARNING_S: f64 = 1.0;
+/// An ejection further than this from apogee is unsafe, s (a danger).
+pub const EJECTION_DANGER_S: f64 = 2.0;
+/// A device opening faster than this may tear, m/s.
+pub const MAX_DEPLOY_SPEED_MPS: f64 = 20.0;
+/// Landing faster than this under a parachute (or with nothing open) is unsafe, m/s.
+pub const MAX_LANDING_SPEED_MPS: f64 = 10.0;
+/// Landing faster than this under streamers only is unsafe, m/s.
+pub const MAX_STREAMER_LANDING_SPEED_MPS: f64 = 15.0;
+
+fn finding(code: &'static str, severity: Severity, message: String) -> Diagnostic {
+    Diagnostic::new(code, severity, message)
+}
+
+/// Average thrust (over the 5 %-of-peak burn) of the first stage's motors over the lift-off
+/// weight; `None` without motors.
+pub fn thrust_to_weight(scenario: &Scenario) -> Option<f64> {
+    let first = scenario.motors.first()?.as_ref()?;
+    let count = match scenario.spec.stages.first().map(|s| &s.propulsion) {
+        Some(crate::PropulsionSpec::Motors { count, .. }) => f64::from(*count),
+        _ => 1.0,
+    };
+    let stats = MotorStatistics::of(&first.loaded.parsed.value);
+    let mass_kg: f64 = scenario
+        .stages
+        .iter()
+        .map(|stage| {
+            stage.airframe.dry_mass_kg
+                + match &stage.propulsion {
+                    thrust_sim::StagePropulsion::Motors { propulsion, count } => {
+                        f64::from(*count) * propulsion.motor.total_mass_kg
+                    }
+                    thrust_sim::StagePropulsion::Liquid { propellant_kg, .. } => *propellant_kg,
+                    thrust_sim::StagePropulsion::Unpowered => 0.0,
+                }
+        })
+        .sum();
+    Some(count * stats.average_thrust_n / (mass_kg * G0_MPS2))
+}
+
+/// The checks that need no flight: the motor fits its mount, thrust-to-weight.
+pub fn input_checks(scenario: &Scenario) -> Vec<Diagnostic> {
+    let mut found = scenario.spec.warnings.clone();
+    for (stage, motor) in scenario.spec.stages.iter().zip(&scenario.motors) {
+        let (crate::PropulsionSpec::Motors { motor: spec, .. }, Some(motor)) =
+            (&stage.propulsion, motor)
+        else {
+            continue;
+        };
+        let flown = &motor.loaded.parsed.value;
+        let (diameter_mm, length_mm) = (flown.diameter_m * 1000.0, flown.length_m * 1000.0);
+        if let Some(mount) = spec.mount_diameter_mm
+            && diameter_mm > mount + 0.5
+        {
+            found.push(finding(
+                "motor_does_not_fit",
+                Severity::Warning,
+                format!(
+                    "{}: the {} is {diameter_mm:.0} mm across, the mount {mount:.0} mm",
+                    stage.name, flown.designation
+                ),
+            ));
+        }
+        if let Some(mount) = spec.mount_length_mm
+            && length_mm > mount + 0.5
+        {
+            found.push(finding(
+                "motor_does_not_fit",
+                Severity::Warning,
+                format!(
+                    "{}: the {} is {length_mm:.0} mm long, the mount {mount:.0} mm",
+                    stage.name, flown.designation
+                ),
+            ));
+        }
+    }
+    if let Some(ratio) = thrust_to_weight(scenario)
+        && ratio < MIN_THRUST_TO_WEIGHT
+    {
+        let severity = if ratio < DANGER_THRUST_TO_WEIGHT {
+            Severity::Danger
+        } else {
+            Severity::Warning
+        };
+        found.push(finding(
+            "low_thrust_to_weight",
+            severity,
+            format!(
+                "thrust-to-weight {ratio:.2}: below {MIN_THRUST_TO_WEIGHT} the rocket leaves the rail slowly and arcs (NAR/TRA rule of 5:1)"
+            ),
+        ));
+    }
+    found
+}
+
+/// The last ejection of the flight: the top stage's, in a staged rocket.
+fn last_ejection_s(flight: &Flight) -> Option<f64> {
+    flight
+        .events
+        .iter()
+        .filter(|e| e.kind == EventKind::Ejection)
+        .map(|e| e.time_s)
+        .next_back()
+}
+
+/// Everything a rocketeer should know about `flight`, flown from `scenario`: the input
+/// checks, then the flight's (recovery, ejection against the apogee of the same flight flown
+/// without ejection, deployment and landing speeds, the rail exit, the data beyond its tables).
+pub fn flight_warnings(scenario: &Scenario, flight: &Flight) -> Vec<Diagnostic> {
+    let mut found = input_checks(scenario);
+    if let thrust_sim::Atmosphere::Sounding(sounding) = &scenario.environment.atmosphere
+        && let Some(top) = sounding.levels().last()
+        && flight.apogee_m + scenario.environment.site_altitude_m > top.height_asl_m
+    {
+        found.push(finding(
+            "sounding_extended",
+            Severity::Note,
+            format!(
+                "the flight climbs above the sounding's highest level ({} m): extrapolated up by the US 1976 shape",
+                top.height_asl_m
+            ),
+        ));
+    }
+    for stage in &scenario.stages {
+        let airframe = &stage.airframe;
+        for drag in std::iter::once(&airframe.drag).chain(&airframe.power_on_drag) {
+            if let (thrust_sim::Drag::MachTable(table), Some(mach)) = (drag, flight.max_mach)
+                && let Some(&(last, cd)) = table.last()
+                && mach > last
+            {
+                found.push(finding(
+                    "beyond_drag_table",
+                    Severity::Note,
+                    format!(
+                        "{}: Mach {mach:.2} is beyond the drag table's last point (Mach {last}): C_D held at {cd}",
+                        stage.name
+                    ),
+                ));
+            }
+        }
+    }
+    match flight.rail_exit_speed_mps {
+        Some(speed) if speed < MIN_RAIL_EXIT_SPEED_MPS => {
+            let severity = if speed < DANGER_RAIL_EXIT_SPEED_MPS {
+                Severity::Danger
+            } else {
+                Severity::Warning
+            };
+            found.push(finding(
+                "low_rail_exit_speed",
+                severity,
+                format!(
+                    "rail exit speed {speed:.2} m/s is below {MIN_RAIL_EXIT_SPEED_MPS} m/s: the rocket may weathercock or tip (a longer rail or a stronger motor)"
+                ),
+            ));
+        }
+        _ => {}
+    }
+    let devices: Vec<&thrust_sim::RecoveryDevice> = scenario
+        .stages
+        .iter()
+        .flat_map(|stage| &stage.airframe.recovery)
+        .collect();
+    for device in &devices {
+        if let Deploy::Altitude(height) = device.deploy
+            && height > flight.apogee_m
+        {
+            found.push(finding(
+                "deploy_above_apogee",
+                Severity::Warning,
+                format!(
+                    "{} is set to open at {height:.0} m, above the apogee ({:.0} m): it opens at apogee",
+                    device.name, flight.apogee_m
+                ),
+            ));
+        }
+    }
+    let deployments: Vec<&thrust_sim::Event> = flight
+        .events
+        .iter()
+        .filter(|e| e.kind == EventKind::Deployment)
+        .collect();
+    for event in &deployments {
+        if event.speed_mps > MAX_DEPLOY_SPEED_MPS {
+            found.push(finding(
+                "fast_deployment",
+                Severity::Warning,
+                format!(
+                    "{} opens at {:.1} m/s, faster than {MAX_DEPLOY_SPEED_MPS} m/s: it may tear or strip",
+                    event.device.as_deref().unwrap_or("a device"),
+                    event.speed_mps
+                ),
+            ));
+        }
+    }
+    let ejects = devices.iter().any(|d| d.deploy == Deploy::Ejection);
+    if ejects && let Some(ejection_s) = last_ejection_s(flight) {
+        let reference = scenario.fly_without_ejection().ok();
+        let apogee_s = reference.map_or(flight.apogee_time_s, |f| f.apogee_time_s);
+        let early_by = apogee_s - ejection_s;
+        if early_by.abs() > EJECTION_WARNING_S {
+            let severity = if early_by.abs() > EJECTION_DANGER_S {
+                Severity::Danger
+            } else {
+                Severity::Warning
+            };
+            let (code, side) = if early_by > 0.0 {
+                ("early_ejection", "before")
+            } else {
+                ("late_ejection", "after")
+            };
+            found.push(finding(
+                code,
+                severity,
+                format!(
+                    "the ejection charge fires {:.2} s {side} apogee (at {ejection_s:.2} s; apogee at {apogee_s:.2} s without it): choose a delay near {:.2} s",
+                    early_by.abs(),
+                    apogee_s - flight.burnout_time_s
+                ),
+            ));
+        }
+    }
+    if scenario.settings.stop == Stop::Landing
+        && let (Some(landing_s), Some(speed)) = (flight.landing_time_s, flight.landing_speed_mps)
+    {
+        let open: Vec<&&thrust_sim::RecoveryDevice> = devices
+            .iter()
+            .filter(|d| {
+                deployments
+                    .iter()
+                    .any(|e| e.time_s <= landing_s && e.device.as_deref() == Some(&d.name))
+            })
+            .collect();
+        if open.is_empty() && !devices.is_empty() {
+            found.push(finding(
+                "no_recovery",
+                Severity::Danger,
+                format!(
+                    "no recovery device opens before landing (at {landing_s:.1} s, {speed:.1} m/s): check the delay, the deploy event and a plugged motor"
+                ),
+            ));
+        }
+        let limit = if !open.is_empty() && open.iter().all(|d| d.streamer) {
+            MAX_STREAMER_LANDING_SPEED_MPS
+        } else {
+            MAX_LANDING_SPEED_MPS
+        };
+        if speed > limit && (!devices.is_empty() || flight.landing_time_s.is_some()) {
+            let under = match (open.is_empty(), limit == MAX_STREAMER_LANDING_SPEED_MPS) {
+                (true, _) => "with nothing open",
+                (false, true) => "under streamers",
+                (false, false) => "under its parachute",
+            };
+            found.push(finding(
+                "fast_landing",
+                Severity::Danger,
+                format!(
+                    "lands at {speed:.1} m/s {under}, faster than {limit} m/s: a bigger canopy (thrust chute sizes one)"
+                ),
+            ));
+        }
+    }
+    found
+}
