@@ -19,3 +19,5 @@ mod sweeps;
 mod flights;
 // golden outputs kept under tests/golden, numbers to 1e-9.
 mod golden;
+// the catalogue of dangerous and sound flights, each with its findings.
+mod dangerous_flights;
