@@ -37,6 +37,20 @@ fn every_catalogued_flight_gives_its_findings() {
             .current_dir(&folder)
             .output()
             .unwrap();
+        if want == &["error".to_string()] {
+            // A flight that cannot be flown: exit 1, the error positioned in the file, a hint.
+            let stderr = String::from_utf8_lossy(&output.stderr);
+            assert_eq!(output.status.code(), Some(1), "{file}: {stderr}");
+            let position = stderr
+                .strip_prefix(&format!("{file}:"))
+                .and_then(|rest| rest.split(':').next())
+                .and_then(|line| line.parse::<u32>().ok());
+            assert!(
+                position.is_some() && stderr.contains("(hint: "),
+                "{file}: {stderr}"
+            );
+            continue;
+        }
         assert!(
             output.status.success(),
             "{file}: {}",

@@ -35,9 +35,7 @@ pub fn sim(rocket_file: &Path, options: &Overrides<'_>, outputs: &SimOutputs<'_>
     if outputs.csv_step_s.is_nan() || outputs.csv_step_s <= 0.0 {
         bail!("--csv-step must be above 0 s");
     }
-    let flight = prepared
-        .fly()
-        .map_err(|e| anyhow!("{}: {e}", rocket_file.display()))?;
+    let flight = prepared.fly_explained(&rocket_file.display().to_string())?;
     let warnings = flight_warnings(&prepared, &flight);
     let mut report = FlightReport::new(&prepared, flight, warnings);
     if let Some(compare) = &outputs.compare {

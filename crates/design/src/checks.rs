@@ -91,6 +91,7 @@ pub fn input_checks(scenario: &Scenario) -> Vec<Diagnostic> {
             ));
         }
     }
+    found.extend(descent_checks(scenario));
     if let Some(ratio) = thrust_to_weight(scenario)
         && ratio < MIN_THRUST_TO_WEIGHT
     {
@@ -106,6 +107,70 @@ pub fn input_checks(scenario: &Scenario) -> Vec<Diagnostic> {
                 "thrust-to-weight {ratio:.2}: below {MIN_THRUST_TO_WEIGHT} the rocket leaves the rail slowly and arcs (NAR/TRA rule of 5:1)"
             ),
         ));
+    }
+    found
+}
+
+/// The terminal speed under each recovery device alone (without the body's drag), for its stage
+/// and those above it after burnout, at the site's air density: below 1 m/s a unit slip is
+/// likely (a diameter in inches typed as metres); above 15 m/s under a stage's only canopy too
+/// (a drogue of a dual deployment is meant to fall fast).
+fn descent_checks(scenario: &Scenario) -> Vec<Diagnostic> {
+    // The mass under a stage's devices: that stage and every one above it, motors burnt out.
+    let stage_mass_kg = |stage: &thrust_sim::Stage| {
+        stage.airframe.dry_mass_kg
+            + match &stage.propulsion {
+                thrust_sim::StagePropulsion::Motors { propulsion, count } => {
+                    f64::from(*count) * propulsion.motor.burnout_mass_kg()
+                }
+                _ => 0.0,
+            }
+    };
+    let environment = &scenario.environment;
+    let density = environment
+        .atmosphere
+        .air(environment.site_altitude_m)
+        .density_kgpm3;
+    let g = thrust_sim::gravity_mps2(
+        environment.body,
+        environment.gravity,
+        environment.site_altitude_m,
+    );
+    let mut found = Vec::new();
+    if density <= 0.0 {
+        return found;
+    }
+    for (j, (stage, spec)) in scenario
+        .stages
+        .iter()
+        .zip(&scenario.spec.stages)
+        .enumerate()
+    {
+        let burnout_mass_kg: f64 = scenario.stages[j..].iter().map(stage_mass_kg).sum();
+        let lone = stage.airframe.recovery.len() == 1;
+        for (device, span) in stage.airframe.recovery.iter().zip(&spec.recovery_spans) {
+            // The device alone: a body's drag (itself perhaps a unit slip) left out.
+            let area = device.drag_area_m2;
+            let speed = (2.0 * burnout_mass_kg * g / (density * area)).sqrt();
+            let hint = if speed < 1.0 {
+                "a canopy that large would barely fall: is diameter_m in inches or cm?"
+            } else if speed > 15.0 && lone && !device.streamer {
+                "a canopy that small would not slow it: is diameter_m in feet, or cd too small?"
+            } else {
+                continue;
+            };
+            found.push(
+                finding(
+                    "implausible_input",
+                    Severity::Warning,
+                    format!(
+                        "[[recovery]] {}: {burnout_mass_kg:.3} kg would descend at {speed:.2} m/s under it ({hint})",
+                        device.name
+                    ),
+                )
+                .at(Some(*span)),
+            );
+        }
     }
     found
 }

@@ -120,6 +120,27 @@ impl Scenario {
         }
     }
 
+    /// Flies it; a flight that cannot leave the pad names the input most likely at fault,
+    /// with its position in the rocket file `origin` (a mass typed in grams, say).
+    pub fn fly_explained(&self, origin: &str) -> Result<Flight, ScenarioError> {
+        self.fly().map_err(|error| {
+            let suspect = crate::input_checks(self)
+                .into_iter()
+                .find(|d| d.code == "implausible_input" && d.span.is_some());
+            match (&error, suspect) {
+                (SimError::NeverLeavesPad { .. }, Some(d)) => invalid(format!(
+                    "{origin}:{}: {error} (hint: {})",
+                    d.span.map_or(String::new(), |s| s.to_string()),
+                    d.message
+                )),
+                (SimError::NeverLeavesPad { .. }, None) => invalid(format!(
+                    "{origin}: {error} (hint: check dry_mass_kg, the motor's masses, and that the motor is the one meant)"
+                )),
+                _ => invalid(format!("{origin}: {error}")),
+            }
+        })
+    }
+
     /// The same rocket flown with no ejection charge (every motor's delay removed): the
     /// apogee its ejection is measured against.
     pub fn fly_without_ejection(&self) -> Result<Flight, SimError> {

@@ -217,14 +217,54 @@ pub(crate) fn check_stage(
             );
         }
     };
+    // Mass over frontal area: a model rocket carries about 100 kg/m², a launcher 10,000.
+    if let Some(diameter) = &stage.diameter_m {
+        let per_area = dry_mass_kg / reference_area_m2;
+        let d = *diameter.get_ref();
+        if per_area < 2.0 && d >= 1.0 {
+            c.warn(
+                "implausible_input",
+                Severity::Warning,
+                diameter.span(),
+                format!(
+                    "diameter_m = {d}: {dry_mass_kg} kg over {reference_area_m2:.1} m² of frontal area is lighter than any rocket; the unit is metres ({d} mm would be {})",
+                    d / 1000.0
+                ),
+            );
+        } else if per_area > 20_000.0 && d < 0.3 {
+            c.warn(
+                "implausible_input",
+                Severity::Warning,
+                stage.dry_mass_kg.span(),
+                format!(
+                    "dry_mass_kg = {dry_mass_kg}: {per_area:.0} kg/m² over a {:.1} mm body is denser than any rocket; the unit is kg ({dry_mass_kg} g would be {})",
+                    d * 1000.0,
+                    dry_mass_kg / 1000.0
+                ),
+            );
+        }
+    }
     let drag = match (&stage.cd, &stage.cd_mach, &stage.cd_mach_file) {
-        (Some(cd), None, None) => Drag::Constant(c.number(
-            cd,
-            "cd",
-            0.0,
-            100.0,
-            "a drag coefficient lies between 0 and 100",
-        )?),
+        (Some(cd), None, None) => {
+            let value = c.number(
+                cd,
+                "cd",
+                0.0,
+                100.0,
+                "a drag coefficient lies between 0 and 100",
+            )?;
+            if !(0.1..=2.0).contains(&value) {
+                c.warn(
+                    "implausible_input",
+                    Severity::Warning,
+                    cd.span(),
+                    format!(
+                        "cd = {value}: a rocket's drag coefficient lies between 0.1 and 2 (0.75 is typical of a model rocket)"
+                    ),
+                );
+            }
+            Drag::Constant(value)
+        }
         (None, Some(table), None) => {
             let points = table.get_ref().clone();
             let sorted = points.windows(2).all(|w| w[1][0] > w[0][0]);
@@ -307,6 +347,13 @@ pub(crate) fn check_stage(
         propulsion,
         ignition_delay_s: delay(&stage.ignition_delay_s, "ignition_delay_s")?,
         separation_delay_s: delay(&stage.separation_delay_s, "separation_delay_s")?,
+        recovery_spans: recovery
+            .iter()
+            .map(|device| {
+                let (line, column) = position(c.text, device.span().start);
+                thrust_parser::Span::new(line, column)
+            })
+            .collect(),
     })
 }
 

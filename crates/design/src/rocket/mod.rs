@@ -94,6 +94,8 @@ pub struct StageSpec {
     pub ignition_delay_s: f64,
     /// Separation after this stage's burnout, s.
     pub separation_delay_s: f64,
+    /// Where each of its `[[recovery]]` tables starts in the file (for findings about them).
+    pub recovery_spans: Vec<Span>,
 }
 
 /// A rocket file, checked: everything a flight needs except the motors themselves.
