@@ -25,6 +25,7 @@ fn runs() -> Vec<(String, Vec<String>)> {
         "examples/launcher-3dof.toml",
         "examples/mercury-redstone.toml",
         "examples/suborbital-crew.toml",
+        "examples/two_stage_c6.toml",
         "examples/flights/bella-lui-2020/bella-lui.toml",
         "examples/flights/cavour-2023/cavour.toml",
         "examples/flights/ndrt-2020/ndrt.toml",
@@ -178,6 +179,10 @@ fn runs() -> Vec<(String, Vec<String>)> {
             vec!["guide", "examples/alpha_a8.toml"],
         ),
         ("sim-alpha_c6.txt", vec!["sim", "examples/alpha_c6.toml"]),
+        (
+            "sim-two_stage_c6.txt",
+            vec!["sim", "examples/two_stage_c6.toml"],
+        ),
         (
             "sim-suborbital-crew.txt",
             vec!["sim", "examples/suborbital-crew.toml"],

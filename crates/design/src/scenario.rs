@@ -81,6 +81,26 @@ impl Scenario {
         self.motors.iter().flatten().next()
     }
 
+    /// The motor whose ejection charge opens the recovery: the highest stage's motor with a
+    /// delay and a device that deploys at ejection (a sustainer's, not its booster's); else
+    /// the first motor.
+    pub fn ejection_motor(&self) -> Option<&StageMotor> {
+        self.motors
+            .iter()
+            .zip(&self.stages)
+            .rev()
+            .find_map(|(motor, stage)| {
+                let motor = motor.as_ref()?;
+                let ejects = stage
+                    .airframe
+                    .recovery
+                    .iter()
+                    .any(|d| d.deploy == Deploy::Ejection);
+                (motor.delay_s.is_some() && ejects).then_some(motor)
+            })
+            .or_else(|| self.first_motor())
+    }
+
     /// The motor of a one-stage, one-motor rocket.
     pub fn single_propulsion(&self) -> Option<&Propulsion> {
         match self.stages.as_slice() {

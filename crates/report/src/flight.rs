@@ -208,7 +208,9 @@ impl FlightReport {
         let spec = &scenario.spec;
         let settings = &scenario.settings;
         let first = scenario.first_motor();
-        let delay_s = first.and_then(|m| m.delay_s);
+        // The delay that matters is the one whose charge opens the recovery (a sustainer's).
+        let ejecting = scenario.ejection_motor();
+        let delay_s = ejecting.and_then(|m| m.delay_s);
         let inputs = Inputs {
             motor: first.map(|m| MotorInput {
                 designation: m.loaded.parsed.value.designation.clone(),
@@ -216,7 +218,7 @@ impl FlightReport {
                 source: m.loaded.origin.clone(),
             }),
             delay_s,
-            delay_from: first.map(|m| m.delay_reason),
+            delay_from: ejecting.map(|m| m.delay_reason),
             thrust_model: spec
                 .single_motor()
                 .map(|m| m.thrust_model.name().to_string()),

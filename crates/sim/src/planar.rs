@@ -312,11 +312,7 @@ impl Dynamics<4> for Planar<'_> {
         for k in 0..self.stages[low].airframe.recovery.len() {
             happenings.mode().deployed &= !(1 << (first + k));
         }
-        // The next stage may light at the same instant.
-        let next = &self.timelines[self.stack.low];
-        if t == next.ignition_s && next.powered {
-            happenings.event(EventKind::Ignition, self.stage_label(self.stack.low));
-        }
+        // The next stage lighting at this instant was announced by the loop above.
         true
     }
 
