@@ -1,7 +1,9 @@
 //! The motor guide: a one-motor rocket flown on every motor that fits its mount, each
 //! judged by the rules below and ranked by apogee.
 
-use crate::checks::MIN_THRUST_TO_WEIGHT;
+use crate::checks::{
+    DANGER_RAIL_EXIT_SPEED_MPS, DANGER_THRUST_TO_WEIGHT, EJECTION_DANGER_S, MIN_THRUST_TO_WEIGHT,
+};
 use crate::{MIN_RAIL_EXIT_SPEED_MPS, Scenario, ScenarioError, fly_single};
 use rayon::prelude::*;
 use serde::Serialize;
@@ -249,11 +251,14 @@ pub fn assess(scenario: &Scenario, loaded: &LoadedMotor, kind: ModelKind) -> Gui
         }
     };
     let optimal = first.optimal_delay_s;
+    // A rocket that peaks before its motor burns out has no optimum delay: no delay can work.
+    let peaks_under_thrust = optimal < 0.0;
     let best = motor
         .delays
         .seconds
         .iter()
         .copied()
+        .filter(|_| !peaks_under_thrust)
         .min_by(|a, b| (a - optimal).abs().total_cmp(&(b - optimal).abs()));
     let at_ejection = vehicle
         .recovery
@@ -267,10 +272,10 @@ pub fn assess(scenario: &Scenario, loaded: &LoadedMotor, kind: ModelKind) -> Gui
     entry.max_speed_mps = Some(flight.max_speed_mps);
     entry.max_acceleration_mps2 = Some(flight.max_acceleration_mps2);
     entry.rail_exit_speed_mps = flight.rail_exit_speed_mps;
-    entry.optimal_delay_s = Some(optimal);
+    entry.optimal_delay_s = (!peaks_under_thrust).then_some(optimal);
     entry.best_delay_s = best;
     entry.delay_error_s = best.map(|d| d - optimal);
-    let (verdict, reasons) = judge(&Judged {
+    let (verdict, mut reasons) = judge(&Judged {
         rail_exit_speed_mps: flight.rail_exit_speed_mps,
         thrust_to_weight,
         optimal_delay_s: optimal,
@@ -278,7 +283,17 @@ pub fn assess(scenario: &Scenario, loaded: &LoadedMotor, kind: ModelKind) -> Gui
         opens_at_ejection: at_ejection,
         plugged: motor.delays.plugged,
     });
-    entry.verdict = verdict;
+    if peaks_under_thrust {
+        reasons.push(format!(
+            "it peaks {:.2} s before burnout: no delay can open the parachute near apogee",
+            -optimal
+        ));
+    }
+    entry.verdict = if peaks_under_thrust {
+        Verdict::Unsuitable
+    } else {
+        verdict
+    };
     entry.reasons = reasons;
     entry
 }
@@ -302,7 +317,9 @@ pub struct Judged {
 
 /// The guide's rules: rail exit below [`MIN_RAIL_EXIT_SPEED_MPS`], thrust-to-weight below
 /// [`MIN_THRUST_TO_WEIGHT`] and a best delay more than [`MAX_DELAY_ERROR_S`] from the optimum
-/// make a motor marginal; no usable delay with a device at ejection makes it unsuitable.
+/// make a motor marginal; what the flight checks call a danger makes it unsuitable: rail exit
+/// below 10 m/s (or none), thrust-to-weight below 3, the best delay more than 2 s from the
+/// optimum, or no usable delay with a device at ejection.
 ///
 /// ```
 /// use thrust_design::{Judged, Verdict, judge};
@@ -317,16 +334,31 @@ pub fn judge(judged: &Judged) -> (Verdict, Vec<String>) {
     let mut reasons = Vec::new();
     let mut unsuitable = false;
     match judged.rail_exit_speed_mps {
+        Some(speed) if speed < DANGER_RAIL_EXIT_SPEED_MPS => {
+            unsuitable = true;
+            reasons.push(format!(
+                "rail exit {speed:.2} m/s below {DANGER_RAIL_EXIT_SPEED_MPS} m/s"
+            ));
+        }
         Some(speed) if speed < MIN_RAIL_EXIT_SPEED_MPS => reasons.push(format!(
-            "rail exit {speed:.1} m/s below {MIN_RAIL_EXIT_SPEED_MPS} m/s"
+            "rail exit {speed:.2} m/s below {MIN_RAIL_EXIT_SPEED_MPS} m/s"
         )),
-        None => reasons.push("does not clear the rail".into()),
+        None => {
+            unsuitable = true;
+            reasons.push("does not clear the rail".into());
+        }
         _ => {}
     }
     let thrust_to_weight = judged.thrust_to_weight;
     if thrust_to_weight < MIN_THRUST_TO_WEIGHT {
+        unsuitable |= thrust_to_weight < DANGER_THRUST_TO_WEIGHT;
+        let limit = if thrust_to_weight < DANGER_THRUST_TO_WEIGHT {
+            DANGER_THRUST_TO_WEIGHT
+        } else {
+            MIN_THRUST_TO_WEIGHT
+        };
         reasons.push(format!(
-            "thrust-to-weight {thrust_to_weight:.1} below {MIN_THRUST_TO_WEIGHT}"
+            "thrust-to-weight {thrust_to_weight:.2} below {limit}"
         ));
     }
     let optimal = judged.optimal_delay_s;
@@ -340,6 +372,8 @@ pub fn judge(judged: &Judged) -> (Verdict, Vec<String>) {
             });
         }
         (Some(delay), true) if (delay - optimal).abs() > MAX_DELAY_ERROR_S => {
+            // As the ejection checks: more than 2 s from the optimum is a danger.
+            unsuitable |= (delay - optimal).abs() > EJECTION_DANGER_S;
             reasons.push(format!(
                 "best delay {delay} s opens {:.1} s {} apogee",
                 (delay - optimal).abs(),
@@ -388,7 +422,8 @@ mod tests {
             judge(&slow),
             (
                 Verdict::Marginal,
-                vec!["rail exit 15.0 m/s below 15 m/s".to_string()]
+                // Two decimals: a rounding that reads "15.0 below 15" contradicts itself.
+                vec!["rail exit 14.96 m/s below 15 m/s".to_string()]
             )
         );
         let stuck = Judged {
@@ -400,7 +435,37 @@ mod tests {
             thrust_to_weight: 4.99,
             ..FINE
         };
-        assert_eq!(judge(&sluggish).1, ["thrust-to-weight 5.0 below 5"]);
+        assert_eq!(judge(&sluggish).1, ["thrust-to-weight 4.99 below 5"]);
+        assert_eq!(judge(&sluggish).0, Verdict::Marginal);
+        // What the flight checks call a danger makes the motor unsuitable.
+        for danger in [
+            Judged {
+                thrust_to_weight: 2.9,
+                ..FINE
+            },
+            Judged {
+                rail_exit_speed_mps: Some(9.9),
+                ..FINE
+            },
+            Judged {
+                rail_exit_speed_mps: None,
+                ..FINE
+            },
+            Judged {
+                best_delay_s: Some(3.3),
+                ..FINE
+            },
+        ] {
+            assert_eq!(judge(&danger).0, Verdict::Unsuitable, "{danger:?}");
+        }
+        assert_eq!(
+            judge(&Judged {
+                thrust_to_weight: 2.9,
+                ..FINE
+            })
+            .1,
+            ["thrust-to-weight 2.90 below 3"]
+        );
         // A delay 1 s early is fine; 1.1 s early is not.
         let early = Judged {
             best_delay_s: Some(4.4),
