@@ -96,22 +96,35 @@ fn names_resolve_by_the_lookup_rules() {
         "{}",
         run.stderr
     );
-    // A second A8 in the user library makes the bare name ambiguous; the maker settles it.
+    // An A8 in the user library wins over the bundled one of that name.
     std::fs::create_dir_all(sandbox.library()).unwrap();
     std::fs::copy(
         corpus("eng/Quest_A8.eng"),
         sandbox.library().join("Quest_A8.eng"),
     )
     .unwrap();
+    let json = sandbox.json(&["info", "A8", "--format", "json"]);
+    assert_eq!(json[0]["manufacturer"], "QU");
+    let json = sandbox.json(&["info", "Quest A8", "--format", "json"]);
+    assert_eq!(json[0]["manufacturer"], "QU");
+    // Two user A8s: an error that lists both with their files and how to pick one.
+    std::fs::copy(
+        corpus("rse/Estes_A8.rse"),
+        sandbox.library().join("Estes_A8.rse"),
+    )
+    .unwrap();
     let run = sandbox.run(&["info", "A8"]);
     assert_eq!(run.code, Some(1));
     assert!(
-        run.stderr.contains("Estes A8") && run.stderr.contains("QU A8"),
+        run.stderr.contains("Estes A8 (")
+            && run.stderr.contains("QU A8 (")
+            && run.stderr.contains("--motor FILE"),
         "{}",
         run.stderr
     );
-    let json = sandbox.json(&["info", "Quest A8", "--format", "json"]);
-    assert_eq!(json[0]["manufacturer"], "QU");
+    // The README's own commands keep working: C6-5 is still the bundled one.
+    let json = sandbox.json(&["info", "C6-5", "--format", "json"]);
+    assert_eq!(json[0]["source"], "bundled:Estes_C6_1.eng");
 }
 
 #[test]
@@ -273,9 +286,10 @@ fn convert_never_overwrites_a_different_file_without_force() {
 fn import_adds_refuses_replaces_and_reports_bad_files() {
     let sandbox = Sandbox::new();
     let library = sandbox.library();
-    let a8 = corpus("eng/Estes_A8.eng");
+    // The RockSim A8 (its curve differs from the bundled .eng one) and a non-bundled C6.
+    let a8 = corpus("rse/Estes_A8.rse");
     let bad = corpus("eng/or_KBA_I280.eng");
-    let run = sandbox.run(&["import", &a8, &bad, &corpus("rse/Estes_B6.rse")]);
+    let run = sandbox.run(&["import", &a8, &bad, &corpus("eng/Estes_C6.eng")]);
     assert_eq!(run.code, Some(1), "one bad file");
     assert!(
         run.stdout.contains("Estes A8, class A (86%), 2.32 N·s"),
@@ -287,19 +301,32 @@ fn import_adds_refuses_replaces_and_reports_bad_files() {
         "{}",
         run.stderr
     );
-    assert_eq!(files_in(&library), ["Estes_A8.eng", "Estes_B6.rse"]);
+    assert_eq!(files_in(&library), ["Estes_A8.rse", "Estes_C6.eng"]);
     assert_eq!(
-        std::fs::read(library.join("Estes_A8.eng")).unwrap(),
+        std::fs::read(library.join("Estes_A8.rse")).unwrap(),
         std::fs::read(&a8).unwrap()
+    );
+    // A copy of a motor already in the library (the bundled A8) is refused, naming it.
+    let run = sandbox.run(&["import", &corpus("eng/Estes_A8.eng")]);
+    assert_eq!(run.code, Some(1));
+    assert!(
+        run.stderr
+            .contains("already in the library as bundled:Estes_A8.eng"),
+        "{}",
+        run.stderr
     );
     // The same file again is fine; a different file of that name is refused, then forced.
     assert_eq!(sandbox.run(&["import", &a8]).code, Some(0));
-    let other = sandbox.path("Estes_A8.eng");
-    std::fs::copy(corpus("eng/Quest_A8.eng"), &other).unwrap();
+    let other = sandbox.write(
+        "Estes_A8.rse",
+        &std::fs::read_to_string(&a8)
+            .unwrap()
+            .replace("initWt=\"16.35\"", "initWt=\"16.45\""),
+    );
     let run = sandbox.run(&["import", other.to_str().unwrap()]);
     assert_eq!(run.code, Some(1));
     assert_eq!(
-        std::fs::read(library.join("Estes_A8.eng")).unwrap(),
+        std::fs::read(library.join("Estes_A8.rse")).unwrap(),
         std::fs::read(&a8).unwrap()
     );
     assert_eq!(
@@ -309,12 +336,12 @@ fn import_adds_refuses_replaces_and_reports_bad_files() {
         Some(0)
     );
     assert_eq!(
-        std::fs::read(library.join("Estes_A8.eng")).unwrap(),
+        std::fs::read(library.join("Estes_A8.rse")).unwrap(),
         std::fs::read(&other).unwrap()
     );
     assert_eq!(
         files_in(&library),
-        ["Estes_A8.eng", "Estes_B6.rse"],
+        ["Estes_A8.rse", "Estes_C6.eng"],
         "no temporary file left behind"
     );
     // --dry-run writes nothing; --library overrides the environment.
@@ -385,7 +412,7 @@ fn import_into_a_folder_it_cannot_write_fails_cleanly_and_keeps_earlier_imports(
     let sandbox = Sandbox::new();
     let library = sandbox.library();
     std::fs::create_dir_all(&library).unwrap();
-    let a8 = corpus("eng/Estes_A8.eng");
+    let a8 = corpus("rse/Estes_A8.rse");
     assert_eq!(sandbox.run(&["import", &a8]).code, Some(0));
     std::fs::set_permissions(&library, std::fs::Permissions::from_mode(0o555)).unwrap();
     let writable = std::fs::File::create(library.join("probe")).is_ok();
@@ -420,9 +447,9 @@ fn import_into_a_folder_it_cannot_write_fails_cleanly_and_keeps_earlier_imports(
     );
     std::fs::set_permissions(&library, std::fs::Permissions::from_mode(0o755)).unwrap();
     // The earlier import is intact, nothing half-written is left.
-    assert_eq!(files_in(&library), ["Estes_A8.eng"]);
+    assert_eq!(files_in(&library), ["Estes_A8.rse"]);
     assert_eq!(
-        std::fs::read(library.join("Estes_A8.eng")).unwrap(),
+        std::fs::read(library.join("Estes_A8.rse")).unwrap(),
         std::fs::read(&a8).unwrap()
     );
 }

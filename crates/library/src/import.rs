@@ -116,6 +116,27 @@ pub fn import_file(
         (name.to_string_lossy().into_owned(), bytes)
     };
     let target = folder.join(&name);
+    // The same motors already in the library, under another name or bundled: refused, with
+    // where they are (the same file again is no duplicate: it is left unchanged).
+    let library = crate::library_motors(Some(folder));
+    let target_name = target.display().to_string();
+    let elsewhere = |motor: &thrust_parser::Motor| {
+        library
+            .iter()
+            .find(|known| known.origin != target_name && same_motor(&known.parsed.value, motor))
+            .map(|known| known.origin.clone())
+    };
+    let copies: Vec<String> = file
+        .motors
+        .iter()
+        .filter_map(|m| elsewhere(&m.parsed.value))
+        .collect();
+    if !file.motors.is_empty() && copies.len() == file.motors.len() {
+        return Err(LibraryError::NotImported(format!(
+            "{origin}: already in the library as {}; not imported",
+            copies.join(", ")
+        )));
+    }
     let outcome = if dry_run {
         None
     } else {
@@ -126,4 +147,21 @@ pub fn import_file(
         target,
         outcome,
     })
+}
+
+/// The same motor: name, maker, masses and every curve point.
+///
+/// ```
+/// let a8 = &thrust_parser::read_eng("A8 18 70 3-5 0.0033 0.01635 Estes\n0.1 5\n0.5 0\n")?[0].value;
+/// let mut heavier = a8.clone();
+/// heavier.total_mass_kg += 0.001;
+/// assert!(thrust_library::same_motor(a8, &a8.clone()) && !thrust_library::same_motor(a8, &heavier));
+/// # Ok::<(), thrust_parser::Error>(())
+/// ```
+pub fn same_motor(a: &thrust_parser::Motor, b: &thrust_parser::Motor) -> bool {
+    a.designation.eq_ignore_ascii_case(&b.designation)
+        && a.manufacturer.eq_ignore_ascii_case(&b.manufacturer)
+        && a.propellant_mass_kg == b.propellant_mass_kg
+        && a.total_mass_kg == b.total_mass_kg
+        && a.points == b.points
 }

@@ -19,7 +19,7 @@ use thrust_parser::{
 mod import;
 mod store;
 
-pub use import::{Imported, import_file, is_csv, read_csv_file, safe_file_name};
+pub use import::{Imported, import_file, is_csv, read_csv_file, safe_file_name, same_motor};
 pub use store::{Outcome, StoreError, write_atomically};
 
 mod bundled {
@@ -247,9 +247,40 @@ pub fn resolve(argument: &str, user_dir: Option<&Path>) -> Result<FileMotors, Li
         return Err(LibraryError::NoSuchFile(argument.to_string()));
     }
     let library = library_motors(user_dir);
-    let plain: Vec<Motor> = library.iter().map(|m| m.parsed.value.clone()).collect();
-    let found = find_motor(&plain, argument).map_err(|e| LibraryError::Lookup(e.to_string()))?;
-    let mut motor = library[found.index].clone();
+    // A name the user library holds resolves to it over the bundled files.
+    let (user, bundled): (Vec<&LoadedMotor>, Vec<&LoadedMotor>) = library
+        .iter()
+        .partition(|m| !m.origin.starts_with("bundled:"));
+    let plain = |motors: &[&LoadedMotor]| -> Vec<Motor> {
+        motors.iter().map(|m| m.parsed.value.clone()).collect()
+    };
+    let user_plain = plain(&user);
+    let (found, pool) = match find_motor(&user_plain, argument) {
+        Ok(found) => (found, &user),
+        Err(thrust_parser::LookupError::Ambiguous { .. }) => {
+            let candidates: Vec<String> = user
+                .iter()
+                .filter(|m| find_motor(std::slice::from_ref(&m.parsed.value), argument).is_ok())
+                .map(|m| {
+                    format!(
+                        "{} {} ({})",
+                        m.parsed.value.manufacturer, m.parsed.value.designation, m.origin
+                    )
+                })
+                .collect();
+            return Err(LibraryError::Lookup(format!(
+                "\"{argument}\" matches {} motors of the user library: {}; pick one by its file (--motor FILE, or [motor] file = \"FILE\")",
+                candidates.len(),
+                candidates.join(", ")
+            )));
+        }
+        Err(_) => {
+            let found = find_motor(&plain(&bundled), argument)
+                .map_err(|e| LibraryError::Lookup(e.to_string()))?;
+            (found, &bundled)
+        }
+    };
+    let mut motor = pool[found.index].clone();
     motor.delay = found.delay;
     Ok(FileMotors {
         motors: vec![motor],

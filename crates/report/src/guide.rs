@@ -53,7 +53,8 @@ pub fn guide_table(entries: &[GuideEntry]) -> Table {
                 number(e.max_acceleration_mps2, 1),
                 number(e.rail_exit_speed_mps, 1),
                 format!("{:.1}", e.thrust_to_weight),
-                e.optimal_delay_s.map_or("n/a".into(), |v| format!("{v:.2}")),
+                e.optimal_delay_s
+                    .map_or("n/a".into(), |v| format!("{v:.2}")),
                 number(e.best_delay_s, 0),
                 e.verdict.name().to_string(),
                 e.reasons.join("; "),
