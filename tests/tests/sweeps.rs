@@ -105,12 +105,17 @@ fn the_guide_filters_by_class_and_counts_bad_files() {
         let class = r["impulse_class"].as_str().unwrap();
         class == "C" || class == "D"
     }));
-    // The bundled C6 and its copy in a sub-folder of the library.
-    let c6 = rows
+    // The bundled C6 and its copy in a sub-folder of the library: one row, both sources.
+    let c6: Vec<&Value> = rows
         .iter()
         .filter(|r| r["motor"].as_str().unwrap().ends_with("C6"))
-        .count();
-    assert_eq!(c6, 2);
+        .collect();
+    assert_eq!(c6.len(), 1);
+    let sources = c6[0]["source"].as_str().unwrap();
+    assert!(
+        sources.starts_with("bundled:Estes_C6_1.eng, ") && sources.ends_with("copy_of_c6.eng"),
+        "{sources}"
+    );
     for format in ["text", "csv", "html"] {
         let run = sandbox.run(&["guide", &repo("examples/alpha_a8.toml"), "--format", format]);
         assert_eq!(run.code, Some(0));

@@ -42,7 +42,7 @@ impl Verdict {
 pub struct GuideEntry {
     /// `Manufacturer Designation`.
     pub motor: String,
-    /// The file it came from.
+    /// The file it came from (and, comma-separated, the other files holding the same curve).
     pub source: String,
     /// Impulse class letter.
     pub impulse_class: String,
@@ -113,8 +113,8 @@ pub struct Candidates<'a> {
     pub mount_length_mm: Option<f64>,
     /// The thrust model the rocket file asks for.
     pub kind: ModelKind,
-    /// The motors that fit.
-    pub motors: Vec<&'a LoadedMotor>,
+    /// The motors that fit, each distinct curve once, with the other files that hold it.
+    pub motors: Vec<(&'a LoadedMotor, Vec<String>)>,
 }
 
 /// The motors of `library` that fit `scenario`'s mount: `[motor] mount_diameter_mm`, else
@@ -135,17 +135,23 @@ pub fn guide_candidates<'a>(
         .mount_diameter_mm
         .unwrap_or(configured.loaded.parsed.value.diameter_m * 1000.0);
     let kind = spec_motor.thrust_model;
-    let motors = library
-        .iter()
-        .filter(|m| {
-            fits_mount(
-                &m.parsed.value,
-                mount_diameter_mm,
-                spec_motor.mount_length_mm,
-                classes,
-            )
-        })
-        .collect();
+    let mut motors: Vec<(&LoadedMotor, Vec<String>)> = Vec::new();
+    for candidate in library.iter().filter(|m| {
+        fits_mount(
+            &m.parsed.value,
+            mount_diameter_mm,
+            spec_motor.mount_length_mm,
+            classes,
+        )
+    }) {
+        let copy_of = motors.iter_mut().find(|(kept, _)| {
+            thrust_library::same_motor(&kept.parsed.value, &candidate.parsed.value)
+        });
+        match copy_of {
+            Some((_, copies)) => copies.push(candidate.origin.clone()),
+            None => motors.push((candidate, Vec::new())),
+        }
+    }
     Ok(Candidates {
         mount_diameter_mm,
         mount_length_mm: spec_motor.mount_length_mm,
@@ -160,8 +166,12 @@ pub fn guide(scenario: &Scenario, candidates: &Candidates<'_>, flown: &(dyn Fn()
     let mut entries: Vec<GuideEntry> = candidates
         .motors
         .par_iter()
-        .map(|loaded| {
-            let entry = assess(scenario, loaded, candidates.kind);
+        .map(|(loaded, copies)| {
+            let mut entry = assess(scenario, loaded, candidates.kind);
+            for copy in copies {
+                entry.source.push_str(", ");
+                entry.source.push_str(copy);
+            }
             flown();
             entry
         })

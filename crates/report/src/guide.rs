@@ -3,7 +3,7 @@
 use crate::{Align, Table, html_escape, html_page};
 use thrust_design::{Guide, GuideEntry};
 
-const HEADERS: [&str; 11] = [
+const HEADERS: [&str; 12] = [
     "motor",
     "class",
     "apogee (m)",
@@ -15,9 +15,10 @@ const HEADERS: [&str; 11] = [
     "best delay (s)",
     "verdict",
     "reasons",
+    "source",
 ];
 
-const CSV_HEADERS: [&str; 12] = [
+const CSV_HEADERS: [&str; 13] = [
     "motor",
     "impulse_class",
     "apogee_m",
@@ -30,6 +31,7 @@ const CSV_HEADERS: [&str; 12] = [
     "delay_error_s",
     "verdict",
     "reasons",
+    "source",
 ];
 
 fn number(value: Option<f64>, decimals: usize) -> String {
@@ -42,6 +44,7 @@ pub fn guide_table(entries: &[GuideEntry]) -> Table {
     align[0] = Align::Left;
     align[9] = Align::Left;
     align[10] = Align::Left;
+    align[11] = Align::Left;
     let mut table = Table::new(&HEADERS).aligned(&align);
     for e in entries {
         table.push_with_class(
@@ -58,6 +61,7 @@ pub fn guide_table(entries: &[GuideEntry]) -> Table {
                 number(e.best_delay_s, 0),
                 e.verdict.name().to_string(),
                 e.reasons.join("; "),
+                e.source.clone(),
             ],
             e.verdict.name().to_string(),
         );
@@ -83,6 +87,7 @@ pub fn guide_values(entries: &[GuideEntry]) -> Table {
             value(e.delay_error_s),
             e.verdict.name().to_string(),
             e.reasons.join("; "),
+            e.source.clone(),
         ]);
     }
     table

@@ -150,7 +150,7 @@ impl<'a> Summary<'a> {
 }
 
 /// Display headers of the comparison table.
-const HEADERS: [&str; 15] = [
+const HEADERS: [&str; 16] = [
     "motor",
     "diameter (mm)",
     "length (mm)",
@@ -166,10 +166,11 @@ const HEADERS: [&str; 15] = [
     "impulse ratio",
     "thrust ratio",
     "manufacturer",
+    "source",
 ];
 
 /// Columns of the comparison CSV (SI, units in the names).
-const CSV_HEADERS: [&str; 16] = [
+const CSV_HEADERS: [&str; 17] = [
     "designation",
     "manufacturer",
     "diameter_mm",
@@ -186,6 +187,7 @@ const CSV_HEADERS: [&str; 16] = [
     "delays_s",
     "total_impulse_ratio",
     "average_thrust_ratio",
+    "source",
 ];
 
 /// Each motor's total impulse and average thrust over the first motor's (NaN where the
@@ -238,6 +240,7 @@ pub fn comparison_table(summaries: &[Summary<'_>]) -> Table {
             format!("{impulse_ratio:.3}"),
             format!("{thrust_ratio:.3}"),
             motor.manufacturer.clone(),
+            s.loaded.origin.clone(),
         ]);
     }
     table
@@ -265,6 +268,7 @@ pub fn comparison_values(summaries: &[Summary<'_>]) -> Table {
             motor.delays.listed("P"),
             impulse_ratio.to_string(),
             thrust_ratio.to_string(),
+            s.loaded.origin.clone(),
         ]);
     }
     table
@@ -335,6 +339,7 @@ pub fn comparison_html(
 ) -> Result<String, ReportError> {
     let mut align = vec![Align::Right; HEADERS.len()];
     align[0] = Align::Left;
+    align[HEADERS.len() - 2] = Align::Left;
     align[HEADERS.len() - 1] = Align::Left;
     let table = comparison_table(summaries).aligned(&align);
     Ok(crate::html_page(
