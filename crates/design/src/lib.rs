@@ -26,6 +26,7 @@ pub use guide::{
 pub use monte_carlo::{BATCH, MonteCarlo, Outcome, Run, offset_drag, perturbed_vehicle};
 pub use rocket::{
     MotorSource, MotorSpec, PropulsionSpec, RocketFileError, RocketSpec, StageSpec,
-    load_rocket_file, read_rocket_file, read_rocket_file_in, read_rocket_file_with,
+    explain_toml_error, load_rocket_file, read_rocket_file, read_rocket_file_in,
+    read_rocket_file_with,
 };
 pub use scenario::{Overrides, Scenario, ScenarioError, StageMotor, fly_single, prepare};

@@ -177,6 +177,60 @@ pub fn load_rocket_file(path: &std::path::Path) -> Result<RocketSpec, RocketFile
     )
 }
 
+/// A TOML error made actionable: the nearest known key for a misspelt one, and a table of
+/// devices or stages written with single brackets.
+///
+/// ```
+/// # use thrust_design::explain_toml_error as explained;
+/// let misspelt = "unknown key `dry_mass`, expected one of `name`, `dry_mass_kg`, `diameter_m`";
+/// assert!(explained(misspelt, "dry_mass = 0.1").ends_with("did you mean `dry_mass_kg`?"));
+/// let single = explained("invalid type: map, expected a sequence", "[recovery]");
+/// assert!(single.contains("[[recovery]]"));
+/// ```
+pub fn explain_toml_error(message: &str, line_text: &str) -> String {
+    if let Some(rest) = message.strip_prefix("unknown key `")
+        && let Some((key, expected)) = rest.split_once("`, expected one of ")
+    {
+        let known: Vec<&str> = expected.split(", ").map(|k| k.trim_matches('`')).collect();
+        let nearest = known
+            .iter()
+            .map(|k| (edit_distance(key, k), *k))
+            .min()
+            .filter(|(distance, k)| *distance <= 3.max(k.len() / 3) || k.starts_with(key));
+        return match nearest {
+            Some((_, k)) => format!("{message}; did you mean `{k}`?"),
+            None => message.to_string(),
+        };
+    }
+    if message.starts_with("invalid type: map, expected a sequence")
+        && let Some(name) = line_text
+            .strip_prefix('[')
+            .and_then(|t| t.strip_suffix(']'))
+            .filter(|t| !t.starts_with('['))
+    {
+        return format!(
+            "[{name}] is a list of tables: write [[{name}]] (double brackets), once per item"
+        );
+    }
+    message.to_string()
+}
+
+/// Levenshtein distance between two short names.
+fn edit_distance(a: &str, b: &str) -> usize {
+    let b: Vec<char> = b.chars().collect();
+    let mut row: Vec<usize> = (0..=b.len()).collect();
+    for (i, ca) in a.chars().enumerate() {
+        let mut previous = row[0];
+        row[0] = i + 1;
+        for (j, cb) in b.iter().enumerate() {
+            let substitution = previous + usize::from(ca != *cb);
+            previous = row[j + 1];
+            row[j + 1] = substitution.min(row[j] + 1).min(row[j + 1] + 1);
+        }
+    }
+    row[b.len()]
+}
+
 /// Reads and checks a rocket file's text; data files are read from `folder`.
 pub fn read_rocket_file_in(
     text: &str,
@@ -228,9 +282,13 @@ fn read_rocket_text(
             .replace("missing field", "missing key")
             .replace("expected f64", "expected a number")
             .replace("expected i64", "expected a whole number");
+        let line_text = text
+            .lines()
+            .nth(line.saturating_sub(1) as usize)
+            .unwrap_or("");
         RocketFileError {
             span: Span::new(line, column),
-            message,
+            message: explain_toml_error(&message, line_text.trim()),
         }
     })?;
     let c = &checker;
