@@ -22,7 +22,7 @@ use thrust_report::Units;
 #[command(
     name = "thrust",
     version,
-    about = "Rocket-motor thrust curves: read, check, convert, import"
+    about = "Rocket-motor thrust curves and flight: read, check, convert and compare motors; fly rockets, rank motors, scatter landings"
 )]
 struct Cli {
     #[command(subcommand)]
@@ -33,7 +33,7 @@ struct Cli {
 enum Command {
     /// Summary of each motor (every motor of a multi-motor file).
     Info(InfoArgs),
-    /// Every problem of motor files, with its position; exit 1 if any error.
+    /// Every problem of motor and rocket files, with its position; exit 1 if any error.
     Lint(LintArgs),
     /// Convert a motor file to another format.
     Convert(ConvertArgs),
@@ -45,7 +45,7 @@ enum Command {
     Compare(CompareArgs),
     /// List and search the motor library (bundled and user).
     Motors(MotorsArgs),
-    /// Fly a rocket file.
+    /// Fly a rocket file: apogee, speeds, events, delays, drift, and what is unsafe.
     Sim(SimArgs),
     /// Parachute diameter for a descent speed (or the speed under a diameter).
     Chute(ChuteArgs),
@@ -279,12 +279,13 @@ pub struct CurveArgs {
     pub curve: CurveFlags,
 }
 
-/// Output format of `info`.
+/// Text for a person or JSON for a program.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum TextOrJson {
     /// Aligned text for a terminal.
     Text,
-    /// A JSON array, one object per motor (SI units).
+    /// JSON in SI units: `info` and `lint` an array (one object per motor or file); `sim`,
+    /// `mc` and `chute` one object.
     Json,
 }
 
