@@ -132,6 +132,19 @@ fn runs() -> Vec<(String, Vec<String>)> {
             "json",
         ]),
     ));
+    runs.push((
+        "mc-two_stage_c6.json".into(),
+        args(&[
+            "mc",
+            "examples/two_stage_c6.toml",
+            "--samples",
+            "200",
+            "--seed",
+            "3",
+            "--format",
+            "json",
+        ]),
+    ));
     for model in ["linear", "spline", "quartic"] {
         runs.push((
             format!("curve-c6-{model}.csv"),

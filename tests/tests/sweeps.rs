@@ -267,3 +267,21 @@ fn until_ci_stops_when_the_mean_apogee_is_known_well_enough() {
     assert!(svg.contains("apogee (m)") && svg.contains("crossrange"));
     assert_eq!(svg.matches("<circle").count() as u64, samples);
 }
+
+#[test]
+fn monte_carlo_flies_a_staged_rocket_the_same_on_any_thread_count() {
+    let sandbox = Sandbox::new();
+    let file = repo("examples/two_stage_c6.toml");
+    let (one, value) = mc_json(&sandbox, &file, &["--samples", "300", "--threads", "1"]);
+    let (two, _) = mc_json(&sandbox, &file, &["--samples", "300", "--threads", "2"]);
+    assert_eq!(one, two);
+    assert_eq!(value["failed"], 0);
+    // Each stage draws its own spreads: the apogee varies, about the nominal flight.
+    let apogee = &value["apogee_m"];
+    let nominal = value["nominal"]["apogee_m"].as_f64().unwrap();
+    let (mean, std) = (
+        apogee["mean"].as_f64().unwrap(),
+        apogee["std"].as_f64().unwrap(),
+    );
+    assert!(std > 5.0 && (mean - nominal).abs() < 3.0 * std, "{apogee}");
+}

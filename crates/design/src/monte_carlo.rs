@@ -91,14 +91,63 @@ pub fn perturbed_vehicle(nominal: &Vehicle, p: &Perturbation) -> Result<Vehicle,
     Ok(vehicle)
 }
 
+/// A motor with its curve scaled by the total-impulse offset of `p` (its propellant mass
+/// kept) and its delay offset; `None` when `p` changes neither.
+fn scaled_propulsion(
+    propulsion: &Propulsion,
+    kind: ModelKind,
+    p: &Perturbation,
+) -> Result<Option<Propulsion>, SimError> {
+    if p.total_impulse_percent == 0.0 && p.delay_s == 0.0 {
+        return Ok(None);
+    }
+    let factor: f64 = 1.0 + p.total_impulse_percent / 100.0;
+    let mut motor = propulsion.motor.clone();
+    for point in &mut motor.points {
+        point.thrust_n *= factor.max(0.0);
+    }
+    let model = if p.total_impulse_percent != 0.0 {
+        AnyThrust::new(&motor, kind).map_err(|e| SimError::Input(e.to_string()))?
+    } else {
+        propulsion.model.clone()
+    };
+    Ok(Some(Propulsion {
+        motor,
+        model,
+        delay_s: propulsion.delay_s.map(|d| (d + p.delay_s).max(0.0)),
+    }))
+}
+
+/// The wind and the rail of sample `p`, and whether the rail was tilted past the vertical
+/// (the flight then runs in the reversed plane).
+fn perturbed_conditions(scenario: &Scenario, p: &Perturbation) -> (Environment, Launch, bool) {
+    let mut environment: Environment = scenario.environment.clone();
+    environment.wind_mps = (environment.wind_mps + p.wind_mps).max(0.0);
+    environment.wind_from_deg += p.wind_from_deg;
+    let mut launch: Launch = scenario.launch;
+    let mut flipped = false;
+    if p.rail_angle_deg != 0.0 {
+        // Tilted past the vertical: the same angle on the other side of it.
+        let elevation = launch.elevation_deg - p.rail_angle_deg;
+        if elevation > 90.0 {
+            launch.elevation_deg = 180.0 - elevation;
+            launch.heading_deg += 180.0;
+            flipped = true;
+        } else {
+            launch.elevation_deg = elevation.max(1.0);
+        }
+    }
+    (environment, launch, flipped)
+}
+
 /// The nominal rocket, and everything a sample varies.
 pub struct MonteCarlo<'a> {
     /// The rocket as the file gives it.
     pub scenario: &'a Scenario,
     /// Its airframe.
     pub vehicle: Vehicle,
-    /// Its motor.
-    pub propulsion: &'a Propulsion,
+    /// Its motor, for a one-motor rocket; `None` for a staged one (each stage's own).
+    pub propulsion: Option<&'a Propulsion>,
     /// The thrust model a scaled curve is rebuilt with.
     pub kind: ModelKind,
 }
@@ -114,13 +163,9 @@ pub struct Run {
 }
 
 impl<'a> MonteCarlo<'a> {
-    /// The nominal rocket of a one-motor `scenario`.
+    /// The nominal rocket of `scenario`.
     pub fn new(scenario: &'a Scenario) -> Result<MonteCarlo<'a>, ScenarioError> {
-        let Some(propulsion) = scenario.single_propulsion() else {
-            return Err(ScenarioError::Invalid(
-                "thrust mc flies one-motor rockets ([rocket] and [motor]); this file has stages, an engine or a cluster".into(),
-            ));
-        };
+        let propulsion = scenario.single_propulsion();
         let kind = scenario
             .spec
             .single_motor()
@@ -141,53 +186,70 @@ impl<'a> MonteCarlo<'a> {
     /// Flies sample `p`: offsets added to the nominal inputs (a zero offset leaves an input
     /// exactly as it is, so spreads of zero give the nominal flight bit for bit).
     pub fn fly(&self, p: &Perturbation) -> Result<Outcome, SimError> {
+        self.fly_stages(std::slice::from_ref(p))
+    }
+
+    /// The delay the nominal rocket ejects with (the charge that opens its recovery), s.
+    pub fn delay_s(&self) -> Option<f64> {
+        self.scenario.ejection_motor().and_then(|m| m.delay_s)
+    }
+
+    /// The offsets of sample `index`: one draw per stage, each from its own generator (the
+    /// first stage's, and a one-stage rocket's, seeded by (seed, index) alone).
+    pub fn draws(&self, seed: u64, index: u64) -> Vec<Perturbation> {
+        let dispersion = self.dispersion();
+        (0..self.scenario.stages.len().max(1) as u64)
+            .map(|stage| {
+                let stage_seed = seed.wrapping_add(stage.wrapping_mul(0x9E37_79B9_7F4A_7C15));
+                dispersion.draw(stage_seed, index)
+            })
+            .collect()
+    }
+
+    /// Flies a sample with offsets `draws` (one per stage; the launch and the wind from the
+    /// first): dry mass, C_D, total impulse and delay per stage.
+    pub fn fly_stages(&self, draws: &[Perturbation]) -> Result<Outcome, SimError> {
         let scenario = self.scenario;
-        let vehicle = perturbed_vehicle(&self.vehicle, p)?;
-        let scaled;
-        let mut propulsion = self.propulsion;
-        if p.total_impulse_percent != 0.0 || p.delay_s != 0.0 {
-            let factor: f64 = 1.0 + p.total_impulse_percent / 100.0;
-            let mut motor = propulsion.motor.clone();
-            for point in &mut motor.points {
-                point.thrust_n *= factor.max(0.0);
+        let Some(p) = draws.first() else {
+            return Err(SimError::Input("no draw for the first stage".into()));
+        };
+        let (environment, launch, flipped) = perturbed_conditions(scenario, p);
+        let flight = match self.propulsion {
+            Some(propulsion) => {
+                let vehicle = perturbed_vehicle(&self.vehicle, p)?;
+                let scaled = scaled_propulsion(propulsion, self.kind, p)?;
+                fly_single(
+                    &vehicle,
+                    scaled.as_ref().unwrap_or(propulsion),
+                    &environment,
+                    &launch,
+                    &scenario.settings,
+                    scenario.planar(),
+                    scenario.spec.guidance,
+                )?
             }
-            let model = if p.total_impulse_percent != 0.0 {
-                AnyThrust::new(&motor, self.kind).map_err(|e| SimError::Input(e.to_string()))?
-            } else {
-                propulsion.model.clone()
-            };
-            scaled = Propulsion {
-                motor,
-                model,
-                delay_s: propulsion.delay_s.map(|d| (d + p.delay_s).max(0.0)),
-            };
-            propulsion = &scaled;
-        }
-        let mut environment: Environment = scenario.environment.clone();
-        environment.wind_mps = (environment.wind_mps + p.wind_mps).max(0.0);
-        environment.wind_from_deg += p.wind_from_deg;
-        let mut launch: Launch = scenario.launch;
-        let mut flipped = false;
-        if p.rail_angle_deg != 0.0 {
-            // Tilted past the vertical: the same angle on the other side of it.
-            let elevation = launch.elevation_deg - p.rail_angle_deg;
-            if elevation > 90.0 {
-                launch.elevation_deg = 180.0 - elevation;
-                launch.heading_deg += 180.0;
-                flipped = true;
-            } else {
-                launch.elevation_deg = elevation.max(1.0);
+            None => {
+                let mut stages = scenario.stages.clone();
+                for ((stage, spec), p) in stages.iter_mut().zip(&scenario.spec.stages).zip(draws) {
+                    stage.airframe = perturbed_vehicle(&stage.airframe, p)?;
+                    if let (
+                        thrust_sim::StagePropulsion::Motors { propulsion, .. },
+                        crate::PropulsionSpec::Motors { motor, .. },
+                    ) = (&mut stage.propulsion, &spec.propulsion)
+                        && let Some(scaled) = scaled_propulsion(propulsion, motor.thrust_model, p)?
+                    {
+                        *propulsion = scaled;
+                    }
+                }
+                thrust_sim::fly_planar(
+                    &stages,
+                    scenario.spec.guidance,
+                    &environment,
+                    &launch,
+                    &scenario.settings,
+                )?
             }
-        }
-        let flight = fly_single(
-            &vehicle,
-            propulsion,
-            &environment,
-            &launch,
-            &scenario.settings,
-            scenario.planar(),
-            scenario.spec.guidance,
-        )?;
+        };
         let mut outcome = Outcome::of(&flight);
         if flipped {
             // Flown in the reversed plane: back to the nominal heading's axes.
@@ -207,7 +269,6 @@ impl<'a> MonteCarlo<'a> {
         until_ci_m: Option<f64>,
         flown: &(dyn Fn(usize) + Sync),
     ) -> Run {
-        let dispersion = self.dispersion();
         let mut run = Run {
             draws: Vec::new(),
             outcomes: Vec::new(),
@@ -222,10 +283,10 @@ impl<'a> MonteCarlo<'a> {
             let batch: Vec<(Perturbation, Result<Outcome, SimError>)> = (start..end)
                 .into_par_iter()
                 .map(|index| {
-                    let draw = dispersion.draw(seed, index as u64);
-                    let outcome = self.fly(&draw);
+                    let draws = self.draws(seed, index as u64);
+                    let outcome = self.fly_stages(&draws);
                     flown(index);
-                    (draw, outcome)
+                    (draws.into_iter().next().unwrap_or_default(), outcome)
                 })
                 .collect();
             for (draw, outcome) in batch {

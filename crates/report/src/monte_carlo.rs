@@ -51,7 +51,7 @@ fn inputs_json(dispersion: &Dispersion, nominal: &MonteCarlo<'_>, draws: &[Pertu
         (
             "delay_s",
             dispersion.delay_s,
-            nominal.propulsion.delay_s.unwrap_or(0.0),
+            nominal.delay_s().unwrap_or(0.0),
             |p| p.delay_s,
         ),
         ("rail_angle_deg", dispersion.rail_angle_deg, 0.0, |p| {
