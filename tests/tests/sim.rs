@@ -295,7 +295,7 @@ fn chute_sizes_a_canopy_by_the_formula() {
 }
 
 #[test]
-fn a_plugged_motor_cannot_fire_an_ejection_parachute() {
+fn a_plugged_motor_with_an_ejection_parachute_is_a_no_recovery_danger() {
     let sandbox = Sandbox::new();
     sandbox.write(
         "plugged.eng",
@@ -303,14 +303,19 @@ fn a_plugged_motor_cannot_fire_an_ejection_parachute() {
     );
     let body = "[rocket]\ndry_mass_kg = 5\ndiameter_m = 0.1\ncd = 0.5\n[motor]\nfile = \"plugged.eng\"\n[[recovery]]\ncd = 0.8\ndiameter_m = 1.0\n";
     let path = sandbox.write("rocket.toml", body);
-    let run = sandbox.run(&["sim", path.to_str().unwrap()]);
+    // It flies; nothing opens, and that is said as the danger it is.
+    let flight = sandbox.json(&["sim", path.to_str().unwrap(), "--format", "json"]);
+    assert!(flight["ejection_time_s"].is_null());
+    assert_eq!(flight["inputs"]["delay_from"], "plugged");
+    let codes: Vec<&str> = flight["warnings"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|w| w["code"].as_str().unwrap())
+        .collect();
+    assert!(codes.contains(&"no_recovery"), "{codes:?}");
+    let run = sandbox.run(&["sim", path.to_str().unwrap(), "--deny-warnings"]);
     assert_eq!(run.code, Some(1));
-    assert!(
-        run.stderr
-            .contains("plugged (no ejection charge) but a recovery device deploys at ejection"),
-        "{}",
-        run.stderr
-    );
     // At apogee instead, it flies.
     let path = sandbox.write("rocket.toml", &format!("{body}deploy = \"apogee\"\n"));
     let flight = sandbox.json(&["sim", path.to_str().unwrap(), "--format", "json"]);

@@ -276,12 +276,7 @@ fn resolve_delay(
     }
     match loaded.delay {
         Some(SelectedDelay::Seconds(s)) => return Ok((Some(s), "the motor name")),
-        Some(SelectedDelay::Plugged) if at_ejection => {
-            return Err(invalid(format!(
-                "{} is plugged (no ejection charge) but a recovery device deploys at ejection; use deploy = \"apogee\"",
-                motor.designation
-            )));
-        }
+        // A plugged motor flies: that nothing opens is the flight's no_recovery danger.
         Some(SelectedDelay::Plugged) => return Ok((None, "plugged")),
         None => {}
     }
@@ -290,10 +285,7 @@ fn resolve_delay(
     }
     match (motor.delays.seconds.as_slice(), motor.delays.plugged) {
         ([only], _) => Ok((Some(*only), "the motor's only delay")),
-        ([], true) => Err(invalid(format!(
-            "{} is plugged (no ejection charge) but a recovery device deploys at ejection; use deploy = \"apogee\"",
-            motor.designation
-        ))),
+        ([], true) => Ok((None, "plugged")),
         ([], false) => Err(invalid(format!(
             "{} lists no delays; give [motor] delay_s",
             motor.designation
@@ -490,11 +482,17 @@ mod tests {
             resolve_delay(&spec(None), &device(Deploy::Apogee), &several),
             Ok((None, "no device deploys at ejection"))
         );
-        // A plugged motor cannot open a device at ejection.
+        // A plugged motor flies with no charge (the flight checks report no_recovery).
         let plugged = loaded("P", None);
-        assert!(resolve_delay(&spec(None), &ejection, &plugged).is_err());
+        assert_eq!(
+            resolve_delay(&spec(None), &ejection, &plugged),
+            Ok((None, "plugged"))
+        );
         let named_plugged = loaded("3-P", Some(SelectedDelay::Plugged));
-        assert!(resolve_delay(&spec(None), &ejection, &named_plugged).is_err());
+        assert_eq!(
+            resolve_delay(&spec(None), &ejection, &named_plugged),
+            Ok((None, "plugged"))
+        );
         assert_eq!(
             resolve_delay(&spec(None), &device(Deploy::Apogee), &named_plugged),
             Ok((None, "plugged"))
