@@ -23,6 +23,7 @@ pub enum GuideFormat {
 pub struct GuideOptions<'a> {
     pub library: Option<&'a Path>,
     pub class: Option<&'a str>,
+    pub verdicts: &'a [String],
     pub format: GuideFormat,
     pub output: Option<&'a Path>,
     pub force: bool,
@@ -56,7 +57,12 @@ pub fn guide(rocket_file: &Path, options: &GuideOptions<'_>) -> Result<bool> {
             bar.inc(1);
         }
     };
-    let guide = thrust_design::guide(&prepared, &candidates, &flown);
+    let mut guide = thrust_design::guide(&prepared, &candidates, &flown);
+    if !options.verdicts.is_empty() {
+        guide
+            .entries
+            .retain(|e| options.verdicts.iter().any(|v| v == e.verdict.name()));
+    }
     if let Some(bar) = bar {
         bar.finish_and_clear();
     }

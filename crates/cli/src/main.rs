@@ -66,6 +66,9 @@ struct GuideArgs {
     /// Impulse class (computed): a letter (C) or a range (C..G).
     #[arg(long)]
     class: Option<String>,
+    /// Only the motors with this verdict (good, marginal, unsuitable); repeat for several.
+    #[arg(long, value_parser = ["good", "marginal", "unsuitable"])]
+    verdict: Vec<String>,
     #[arg(long, value_enum, default_value = "text")]
     format: guide::GuideFormat,
     /// Write the ranking to this file instead of standard output.
@@ -503,6 +506,7 @@ fn main() -> ExitCode {
             let options = guide::GuideOptions {
                 library: library.as_deref(),
                 class: args.class.as_deref(),
+                verdicts: &args.verdict,
                 format: args.format,
                 output: args.output.as_deref(),
                 force: args.force,

@@ -102,6 +102,8 @@ pub struct Guide {
     pub title: String,
     /// Every motor flown, by apogee (highest first), then name.
     pub entries: Vec<GuideEntry>,
+    /// How many motors were flown (the entries may be filtered afterwards).
+    pub flown: usize,
 }
 
 /// A one-motor rocket's mount and the motors of `library` that fit it (and lie in
@@ -191,7 +193,12 @@ pub fn guide(scenario: &Scenario, candidates: &Candidates<'_>, flown: &(dyn Fn()
             .mount_length_mm
             .map_or(String::new(), |l| format!(", up to {l:.0} mm long"))
     );
-    Guide { title, entries }
+    let flown = entries.len();
+    Guide {
+        title,
+        entries,
+        flown,
+    }
 }
 
 /// The motor flown in the rocket, with its own delays: once without ejection for the

@@ -94,9 +94,14 @@ pub fn guide_values(entries: &[GuideEntry]) -> Table {
 }
 
 fn footer(guide: &Guide, skipped: usize) -> String {
+    let shown = if guide.entries.len() == guide.flown {
+        String::new()
+    } else {
+        format!(", {} shown", guide.entries.len())
+    };
     format!(
-        "{} motors flown; {skipped} files skipped (they do not parse)",
-        guide.entries.len()
+        "{} motors flown{shown}; {skipped} files skipped (they do not parse)",
+        guide.flown
     )
 }
 
