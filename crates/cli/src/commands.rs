@@ -159,7 +159,11 @@ fn file_report(origin: &str, problems: &[Problem]) -> Value {
 
 /// A rocket file's problems: its first error with its position, else the input checks of
 /// the rocket made ready to fly (its motors found), and how many motors it resolved.
-fn lint_rocket_file(path: &Path, origin: &str, library: Option<&Path>) -> (Vec<Problem>, usize) {
+fn lint_rocket_file(
+    path: &Path,
+    origin: &str,
+    library: Option<&Path>,
+) -> (Vec<Problem>, Vec<String>) {
     let problem = |severity, code, span, message: String, hint: Option<String>| Problem {
         severity,
         code,
@@ -178,7 +182,18 @@ fn lint_rocket_file(path: &Path, origin: &str, library: Option<&Path>) -> (Vec<P
     };
     match thrust_design::prepare(path, &overrides) {
         Ok(scenario) => {
-            let motors = scenario.motors.iter().flatten().count();
+            let motors = scenario
+                .motors
+                .iter()
+                .flatten()
+                .map(|m| {
+                    let motor = &m.loaded.parsed.value;
+                    format!(
+                        "{} {} ({})",
+                        motor.manufacturer, motor.designation, m.loaded.origin
+                    )
+                })
+                .collect();
             let found = thrust_design::input_checks(&scenario)
                 .into_iter()
                 .map(|d| problem(d.severity.name(), Some(d.code), d.span, d.message, None))
@@ -193,14 +208,17 @@ fn lint_rocket_file(path: &Path, origin: &str, library: Option<&Path>) -> (Vec<P
                 error.message,
                 Some("the rocket-file keys, units and defaults are listed in the README".into()),
             )],
-            0,
+            Vec::new(),
         ),
         Err(error) => {
             let message = error.to_string();
             let message = message
                 .strip_prefix(&format!("{origin}: "))
                 .map_or(message.clone(), str::to_string);
-            (vec![problem("error", None, None, message, None)], 0)
+            (
+                vec![problem("error", None, None, message, None)],
+                Vec::new(),
+            )
         }
     }
 }
@@ -225,6 +243,7 @@ pub fn lint(
 ) -> Result<bool> {
     let mut problems = Vec::new();
     let mut reports = Vec::new();
+    let mut resolved_motors: Vec<String> = Vec::new();
     let (mut errors, mut warnings, mut motors) = (0usize, 0usize, 0usize);
     for path in files {
         let origin = path.display().to_string();
@@ -232,8 +251,11 @@ pub fn lint(
         if origin.to_ascii_lowercase().ends_with(".toml") {
             let (found, resolved) = lint_rocket_file(path, &origin, library);
             problems.extend(found);
-            motors += resolved;
-            reports.push(file_report(&origin, &problems[start..]));
+            motors += resolved.len();
+            let mut report = file_report(&origin, &problems[start..]);
+            report["motors"] = json!(resolved);
+            reports.push(report);
+            resolved_motors.extend(resolved.into_iter().map(|m| format!("{origin}: motor {m}")));
             continue;
         }
         let loaded = if is_csv(&origin) {
@@ -305,6 +327,9 @@ pub fn lint(
         TextOrJson::Json => emit(&format!("{}\n", serde_json::to_string_pretty(&reports)?)),
         TextOrJson::Text => {
             let mut text = String::new();
+            for line in &resolved_motors {
+                text.push_str(&format!("{line}\n"));
+            }
             for p in &problems {
                 let place = match p.span {
                     Some(span) => format!("{}:{span}", p.origin),
