@@ -29,6 +29,15 @@ fn finding(code: &'static str, severity: Severity, message: String) -> Diagnosti
     Diagnostic::new(code, severity, message)
 }
 
+/// A danger when `dangerous`, else a warning (for a check with two limits).
+fn graded(dangerous: bool) -> Severity {
+    if dangerous {
+        Severity::Danger
+    } else {
+        Severity::Warning
+    }
+}
+
 /// Average thrust (over the 5 %-of-peak burn) of the first stage's motors over the lift-off
 /// weight; `None` without motors.
 pub fn thrust_to_weight(scenario: &Scenario) -> Option<f64> {
@@ -95,14 +104,9 @@ pub fn input_checks(scenario: &Scenario) -> Vec<Diagnostic> {
     if let Some(ratio) = thrust_to_weight(scenario)
         && ratio < MIN_THRUST_TO_WEIGHT
     {
-        let severity = if ratio < DANGER_THRUST_TO_WEIGHT {
-            Severity::Danger
-        } else {
-            Severity::Warning
-        };
         found.push(finding(
             "low_thrust_to_weight",
-            severity,
+            graded(ratio < DANGER_THRUST_TO_WEIGHT),
             format!(
                 "thrust-to-weight {ratio:.2}: below {MIN_THRUST_TO_WEIGHT} the rocket leaves the rail slowly and arcs (NAR/TRA rule of 5:1)"
             ),
@@ -223,14 +227,9 @@ pub fn flight_warnings(scenario: &Scenario, flight: &Flight) -> Vec<Diagnostic> 
     }
     match flight.rail_exit_speed_mps {
         Some(speed) if speed < MIN_RAIL_EXIT_SPEED_MPS => {
-            let severity = if speed < DANGER_RAIL_EXIT_SPEED_MPS {
-                Severity::Danger
-            } else {
-                Severity::Warning
-            };
             found.push(finding(
                 "low_rail_exit_speed",
-                severity,
+                graded(speed < DANGER_RAIL_EXIT_SPEED_MPS),
                 format!(
                     "rail exit speed {speed:.2} m/s is below {MIN_RAIL_EXIT_SPEED_MPS} m/s: the rocket may weathercock or tip (a longer rail or a stronger motor)"
                 ),
@@ -281,11 +280,7 @@ pub fn flight_warnings(scenario: &Scenario, flight: &Flight) -> Vec<Diagnostic> 
         let apogee_s = reference.map_or(flight.apogee_time_s, |f| f.apogee_time_s);
         let early_by = apogee_s - ejection_s;
         if early_by.abs() > EJECTION_WARNING_S {
-            let severity = if early_by.abs() > EJECTION_DANGER_S {
-                Severity::Danger
-            } else {
-                Severity::Warning
-            };
+            let severity = graded(early_by.abs() > EJECTION_DANGER_S);
             let (code, side) = if early_by > 0.0 {
                 ("early_ejection", "before")
             } else {
