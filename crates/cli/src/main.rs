@@ -547,7 +547,13 @@ fn main() -> ExitCode {
         Ok(true) => ExitCode::SUCCESS,
         Ok(false) => ExitCode::from(1),
         Err(error) => {
-            eprintln!("{error:#}");
+            match error.downcast_ref::<thrust_design::ScenarioError>() {
+                // A rocket file's error with its line and a caret under the column.
+                Some(thrust_design::ScenarioError::RocketFile { origin, error }) => {
+                    eprintln!("{}", thrust_report::rocket_file_error_text(origin, error));
+                }
+                _ => eprintln!("{error:#}"),
+            }
             ExitCode::from(1)
         }
     }

@@ -48,3 +48,39 @@ pub fn diagnostic_line(origin: Option<&str>, d: &Diagnostic) -> String {
     };
     format!("{place}{}: {}", d.severity, d.message)
 }
+
+/// A rocket-file error as a person reads it: `file:line:col: message`, then the line with a
+/// caret under the column (rendered by `annotate-snippets`).
+///
+/// ```
+/// let error = thrust_design::read_rocket_file("[rocket]\ndry_mass_kg = -1\n").unwrap_err();
+/// let text = thrust_report::rocket_file_error_text("rocket.toml", &error);
+/// assert!(text.starts_with("rocket.toml:2:15: "));
+/// assert!(text.contains("dry_mass_kg = -1") && text.contains('^'));
+/// ```
+pub fn rocket_file_error_text(origin: &str, error: &thrust_design::RocketFileError) -> String {
+    use annotate_snippets::{AnnotationKind, Group, Level, Renderer, Snippet};
+    let headline = format!("{origin}:{error}");
+    let line = error.line_text.trim_end();
+    if line.is_empty() {
+        return headline;
+    }
+    // The column counts characters; the snippet wants a byte range.
+    let start = line
+        .char_indices()
+        .nth(error.span.column.saturating_sub(1) as usize)
+        .map_or(line.len(), |(at, _)| at);
+    let end = line[start..]
+        .char_indices()
+        .nth(1)
+        .map_or(line.len(), |(at, _)| start + at)
+        .max(start + usize::from(start < line.len()));
+    // The headline says what; the snippet only shows where.
+    let report = &[Group::with_level(Level::ERROR).element(
+        Snippet::source(line)
+            .line_start(error.span.line as usize)
+            .path(origin)
+            .annotation(AnnotationKind::Primary.span(start..end.min(line.len()))),
+    )];
+    format!("{headline}\n{}", Renderer::plain().render(report))
+}

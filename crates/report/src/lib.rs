@@ -29,7 +29,9 @@ mod motors;
 mod table;
 
 pub use curve::{CurveReport, CurveSample, MAX_IMPULSE_ERROR_PERCENT};
-pub use diagnostics::{diagnostic_json, diagnostic_line, serialize_diagnostics};
+pub use diagnostics::{
+    diagnostic_json, diagnostic_line, rocket_file_error_text, serialize_diagnostics,
+};
 pub use flight::{
     ComparisonReport, FlightReport, GuidanceInput, Inputs, MotorInput, PropulsionInput, StageInput,
     Stats,

@@ -94,6 +94,12 @@ impl Checker<'_> {
         Err(RocketFileError {
             span: thrust_parser::Span::new(line, column),
             message: message.into(),
+            line_text: self
+                .text
+                .lines()
+                .nth(line.saturating_sub(1) as usize)
+                .unwrap_or("")
+                .to_string(),
         })
     }
 

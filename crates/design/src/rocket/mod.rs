@@ -17,6 +17,8 @@ pub struct RocketFileError {
     pub span: Span,
     /// What is wrong and how to fix it.
     pub message: String,
+    /// The text of the line it is on (empty where there is none), for a caret display.
+    pub line_text: String,
 }
 
 mod check;
@@ -170,6 +172,7 @@ pub fn load_rocket_file(path: &std::path::Path) -> Result<RocketSpec, RocketFile
     let text = std::fs::read_to_string(path).map_err(|error| RocketFileError {
         span: Span::new(1, 1),
         message: format!("cannot read: {error}"),
+        line_text: String::new(),
     })?;
     read_rocket_file_in(
         &text,
@@ -289,6 +292,7 @@ fn read_rocket_text(
         RocketFileError {
             span: Span::new(line, column),
             message: explain_toml_error(&message, line_text.trim()),
+            line_text: line_text.to_string(),
         }
     })?;
     let c = &checker;
