@@ -122,6 +122,15 @@ fn names_resolve_by_the_lookup_rules() {
         "{}",
         run.stderr
     );
+    // The bundled one is still reachable by its source, as info prints it.
+    let json = sandbox.json(&["info", "bundled:Estes_A8.eng", "--format", "json"]);
+    assert_eq!(
+        (&json[0]["manufacturer"], &json[0]["source"]),
+        (
+            &serde_json::json!("Estes"),
+            &serde_json::json!("bundled:Estes_A8.eng")
+        )
+    );
     // The README's own commands keep working: C6-5 is still the bundled one.
     let json = sandbox.json(&["info", "C6-5", "--format", "json"]);
     assert_eq!(json[0]["source"], "bundled:Estes_C6_1.eng");

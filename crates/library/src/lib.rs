@@ -239,6 +239,17 @@ fn looks_like_path(argument: &str) -> bool {
 /// Resolves a motor argument: a path gives every motor of that file; a name gives the one
 /// library motor it means (ambiguous names are an error listing the candidates).
 pub fn resolve(argument: &str, user_dir: Option<&Path>) -> Result<FileMotors, LibraryError> {
+    // A bundled file as `thrust info` names it: all its motors.
+    if let Some(name) = argument.strip_prefix("bundled:") {
+        let Some((_, bytes)) = bundled::BUNDLED.iter().find(|(file, _)| *file == name) else {
+            let names: Vec<&str> = bundled::BUNDLED.iter().map(|(file, _)| *file).collect();
+            return Err(LibraryError::Lookup(format!(
+                "no bundled file \"{name}\"; the bundled files are {}",
+                names.join(", ")
+            )));
+        };
+        return Ok(read_file_bytes(argument, bytes)?);
+    }
     let path = Path::new(argument);
     if path.is_file() {
         return read_file(path);

@@ -454,17 +454,31 @@ pub(crate) fn check_motor(
     table: &Spanned<RawMotor>,
 ) -> Result<PropulsionSpec, RocketFileError> {
     let motor = table.get_ref();
-    let source = match (&motor.file, &motor.name) {
-        (Some(file), None) => MotorSource::File(file.get_ref().clone()),
-        (None, Some(name)) => MotorSource::Name(name.get_ref().clone()),
-        (Some(file), Some(_)) => {
-            return c.error(file.span(), "[motor] takes file or name, not both");
+    let source = match (&motor.file, &motor.name, &motor.source) {
+        (Some(file), None, None) => MotorSource::File(file.get_ref().clone()),
+        (None, Some(name), None) => MotorSource::Name(name.get_ref().clone()),
+        // A library file as `thrust info` names it (`bundled:Estes_C6_1.eng`).
+        (None, None, Some(source)) => {
+            if !source.get_ref().starts_with("bundled:") {
+                return c.error(
+                    source.span(),
+                    "source names a bundled file as thrust info prints it (\"bundled:Estes_C6_1.eng\"); a user library file is given by file = \"path\"",
+                );
+            }
+            MotorSource::Name(source.get_ref().clone())
         }
-        (None, None) => {
+        (None, None, None) => {
             return c.error(
                 table.span(),
                 "[motor] needs file = \"path.eng\" or name = \"C6-5\"",
             );
+        }
+        (first, second, _) => {
+            let span = first
+                .as_ref()
+                .or(second.as_ref())
+                .map_or(table.span(), |v| v.span());
+            return c.error(span, "[motor] takes one of file, name and source");
         }
     };
     let delay_s = match &motor.delay_s {

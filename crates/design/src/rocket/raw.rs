@@ -92,6 +92,7 @@ pub(crate) struct RawGuidance {
 pub(crate) struct RawMotor {
     pub(crate) file: Option<Spanned<String>>,
     pub(crate) name: Option<Spanned<String>>,
+    pub(crate) source: Option<Spanned<String>>,
     pub(crate) designation: Option<String>,
     pub(crate) manufacturer: Option<String>,
     pub(crate) delay_s: Option<Spanned<f64>>,
