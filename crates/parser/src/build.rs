@@ -4,7 +4,8 @@
 
 use crate::error::{Error, ErrorKind, Result, Span, Warning, WarningKind};
 use crate::limits::{
-    MAX_DIMENSION_MM, MAX_MOTOR_MASS_KG, MAX_POINTS_PER_MOTOR, MAX_THRUST_N, MAX_TIME_S,
+    MAX_DIMENSION_MM, MAX_MOTOR_MASS_KG, MAX_NAME_CHARS, MAX_POINTS_PER_MOTOR, MAX_THRUST_N,
+    MAX_TIME_S,
 };
 use crate::motor::{CurvePoint, Delays, Motor, MotorType, SourceFormat};
 
@@ -47,6 +48,24 @@ const MAX_DENSITY_KG_M3: f64 = 20_000.0;
 impl RawMotor {
     /// Validates and normalises; fix-ups are appended to `warnings`.
     pub fn build(self, warnings: &mut Vec<Warning>) -> Result<Motor> {
+        // A name longer than this is no name, and would not fit a `.eng` header line.
+        for (what, text) in [
+            (
+                "characters in the designation",
+                self.designation.value.as_str(),
+            ),
+            ("characters in the manufacturer", self.manufacturer.as_str()),
+        ] {
+            if text.chars().count() > MAX_NAME_CHARS {
+                return Err(Error::new(
+                    ErrorKind::TooLarge {
+                        what,
+                        limit: MAX_NAME_CHARS,
+                    },
+                    self.designation.span,
+                ));
+            }
+        }
         check_range(
             "diameter",
             self.diameter_mm,

@@ -289,9 +289,28 @@ pub fn write_eng(motors: &[Motor]) -> Written {
     for motor in motors {
         let name = &motor.designation;
         for line in motor.comments.split(['\r', '\n']) {
-            written.text.push(';');
-            written.text.push_str(line);
-            written.text.push('\n');
+            // A comment line longer than a `.eng` line may be is wrapped over several.
+            let chars: Vec<char> = line.chars().collect();
+            let pieces: Vec<String> = if chars.is_empty() {
+                vec![String::new()]
+            } else {
+                chars
+                    .chunks(crate::limits::MAX_LINE_CHARS - 2)
+                    .map(|piece| piece.iter().collect())
+                    .collect()
+            };
+            if pieces.len() > 1 {
+                written.losses.push(format!(
+                    "{name}: a comment line of {} characters wrapped over {} lines",
+                    chars.len(),
+                    pieces.len()
+                ));
+            }
+            for piece in pieces {
+                written.text.push(';');
+                written.text.push_str(&piece);
+                written.text.push('\n');
+            }
         }
         let designation = one_token(&motor.designation, "designation", name, &mut written.losses);
         let manufacturer = one_token(

@@ -7,6 +7,9 @@
 pub const MAX_FILE_BYTES: usize = 64 * 1024 * 1024;
 /// Longest accepted line of a `.eng` or CSV file, characters.
 pub const MAX_LINE_CHARS: usize = 4096;
+/// Longest designation or manufacturer, in characters (two of them and the numbers of a
+/// header stay well inside a `.eng` line).
+pub const MAX_NAME_CHARS: usize = 256;
 /// Most curve points accepted for one motor.
 pub const MAX_POINTS_PER_MOTOR: usize = 100_000;
 /// Most motors accepted in one file.

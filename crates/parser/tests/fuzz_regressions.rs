@@ -42,3 +42,41 @@ fn carriage_return_inside_a_comment() {
         "fuzz_regressions/round_trip_cr_in_comment.rse"
     ));
 }
+
+/// round_trip fuzzer: an .rse `mfg` attribute of some 40,000 characters (whole .eng files
+/// pasted in) read as a manufacturer, and its .eng header line was longer than a line may be.
+/// Names are now limited: the file is refused with a position.
+#[test]
+fn a_manufacturer_longer_than_any_name() {
+    let bytes = include_bytes!("fuzz_regressions/round_trip_long_manufacturer.rse");
+    round_trips(bytes);
+    let error = read_motors(bytes, SourceFormat::Rse).unwrap_err();
+    assert!(
+        error
+            .to_string()
+            .contains("more than 256 characters in the manufacturer"),
+        "{error}"
+    );
+    assert!(error.span().is_some());
+}
+
+/// Found beside the long manufacturer: an .rse comment line of 5,000 characters became an
+/// .eng comment line longer than a line may be. The writer now wraps it.
+#[test]
+fn a_comment_line_longer_than_a_line() {
+    round_trips(include_bytes!(
+        "fuzz_regressions/round_trip_long_comment_line.rse"
+    ));
+    let motors = read_motors(
+        include_bytes!("fuzz_regressions/round_trip_long_comment_line.rse"),
+        SourceFormat::Rse,
+    )
+    .unwrap();
+    let written = thrust_parser::write_eng(&[motors[0].value.clone()]);
+    assert!(
+        written
+            .losses
+            .iter()
+            .any(|l| l.contains("wrapped over 2 lines"))
+    );
+}
