@@ -23,7 +23,9 @@ pub use guide::{
     Candidates, Guide, GuideEntry, Judged, MAX_DELAY_ERROR_S, Verdict, assess, fits_mount, guide,
     guide_candidates, judge,
 };
-pub use monte_carlo::{BATCH, MonteCarlo, Outcome, Run, offset_drag, perturbed_vehicle};
+pub use monte_carlo::{
+    BATCH, MonteCarlo, Outcome, Run, StageLanding, offset_drag, perturbed_vehicle,
+};
 pub use rocket::{
     MotorSource, MotorSpec, PropulsionSpec, RocketFileError, RocketSpec, StageSpec,
     explain_toml_error, load_rocket_file, read_rocket_file, read_rocket_file_in,

@@ -9,8 +9,19 @@ use thrust_sim::{Drag, Environment, Flight, Launch, Propulsion, SimError, Vehicl
 /// Samples flown between two checks of a confidence target.
 pub const BATCH: usize = 1000;
 
+/// Where a dropped stage of a sample came down.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StageLanding {
+    /// The stage's name.
+    pub name: String,
+    /// Distance from the pad; `None` if it had not landed by the time guard, m.
+    pub landing_distance_m: Option<f64>,
+    /// Its speed at landing, m/s.
+    pub landing_speed_mps: Option<f64>,
+}
+
 /// What one sample gives.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct Outcome {
     /// Apogee, m.
     pub apogee_m: f64,
@@ -24,6 +35,8 @@ pub struct Outcome {
     pub downrange_m: f64,
     /// Across it, to the right, m.
     pub crossrange_m: f64,
+    /// Each dropped stage's landing (staged rockets), in the order they dropped.
+    pub stage_landings: Vec<StageLanding>,
 }
 
 impl Outcome {
@@ -36,6 +49,17 @@ impl Outcome {
             landing_speed_mps: flight.landing_speed_mps,
             downrange_m: flight.downrange_m,
             crossrange_m: flight.crossrange_m,
+            stage_landings: flight
+                .stages
+                .iter()
+                .map(|stage| StageLanding {
+                    name: stage.name.clone(),
+                    landing_distance_m: stage
+                        .landing_time_s
+                        .map(|_| stage.downrange_m.hypot(stage.crossrange_m)),
+                    landing_speed_mps: stage.landing_speed_mps,
+                })
+                .collect(),
         }
     }
 }
@@ -314,7 +338,7 @@ impl Run {
     pub fn flown(&self) -> Vec<Outcome> {
         self.outcomes
             .iter()
-            .filter_map(|o| o.as_ref().ok().copied())
+            .filter_map(|o| o.as_ref().ok().cloned())
             .collect()
     }
 }

@@ -95,7 +95,7 @@ pub fn monte_carlo_json(mc: &MonteCarlo<'_>, run: &Run, nominal: &Outcome, seed:
         |f: fn(&Outcome) -> Option<f64>| -> Vec<f64> { flown.iter().filter_map(f).collect() };
     let apogees = column(|o| Some(o.apogee_m));
     let apogee_stats = Statistics::of(&apogees);
-    json!({
+    let mut report = json!({
         "name": mc.scenario.spec.name,
         "samples": run.outcomes.len(),
         "seed": seed,
@@ -115,7 +115,33 @@ pub fn monte_carlo_json(mc: &MonteCarlo<'_>, run: &Run, nominal: &Outcome, seed:
             "landing_speed_mps": nominal.landing_speed_mps,
         },
         "inputs": inputs_json(mc.dispersion(), mc, &run.draws),
-    })
+    });
+    // A staged rocket: where each dropped stage came down, beside the top stage's figures.
+    let dropped = flown.first().map_or(0, |o| o.stage_landings.len());
+    if dropped > 0
+        && let Some(map) = report.as_object_mut()
+    {
+        let stages: Vec<Value> = (0..dropped)
+            .map(|j| {
+                let of = |f: fn(&thrust_design::StageLanding) -> Option<f64>| -> Vec<f64> {
+                    flown
+                        .iter()
+                        .filter_map(|o| o.stage_landings.get(j).and_then(f))
+                        .collect()
+                };
+                json!({
+                    "name": flown
+                        .first()
+                        .and_then(|o| o.stage_landings.get(j))
+                        .map(|s| s.name.clone()),
+                    "landing_distance_m": statistics_json(&of(|s| s.landing_distance_m)),
+                    "landing_speed_mps": statistics_json(&of(|s| s.landing_speed_mps)),
+                })
+            })
+            .collect();
+        map.insert("stages".into(), Value::Array(stages));
+    }
+    report
 }
 
 /// The four histograms (apogee, max speed, landing distance and speed) and the landing
@@ -183,6 +209,16 @@ pub fn monte_carlo_text(report: &Value) -> String {
             v("p50"),
             v("p95"),
             v("max")
+        ));
+    }
+    for stage in report["stages"].as_array().into_iter().flatten() {
+        let distance = &stage["landing_distance_m"];
+        let v = |field: &str| distance[field].as_f64().unwrap_or(f64::NAN);
+        text.push_str(&format!(
+            "  {} (dropped) lands {:.1} m from the pad on average (p95 {:.1} m)\n",
+            stage["name"].as_str().unwrap_or("stage"),
+            v("mean"),
+            v("p95")
         ));
     }
     if let Some(half) = report["apogee_ci95_half_width_m"].as_f64() {
