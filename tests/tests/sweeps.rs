@@ -286,5 +286,10 @@ fn monte_carlo_flies_a_staged_rocket_the_same_on_any_thread_count() {
     assert!(std > 5.0 && (mean - nominal).abs() < 3.0 * std, "{apogee}");
     // The booster's landings are reported beside the sustainer's.
     assert_eq!(value["stages"][0]["name"], "booster");
-    assert!(value["stages"][0]["landing_speed_mps"]["mean"].as_f64().unwrap() > 0.0);
+    assert!(
+        value["stages"][0]["landing_speed_mps"]["mean"]
+            .as_f64()
+            .unwrap()
+            > 0.0
+    );
 }
