@@ -41,14 +41,21 @@ fn graded(dangerous: bool) -> Severity {
 /// Average thrust (over the 5 %-of-peak burn) of the first stage's motors over the lift-off
 /// weight; `None` without motors.
 pub fn thrust_to_weight(scenario: &Scenario) -> Option<f64> {
-    let first = scenario.motors.first()?.as_ref()?;
-    let count = match scenario.spec.stages.first().map(|s| &s.propulsion) {
+    stage_thrust_to_weight(scenario, 0)
+}
+
+/// Average thrust of stage `j`'s motors over the weight of the stack it lifts at its
+/// ignition (that stage and those above it, loaded); `None` for a stage without motors.
+pub fn stage_thrust_to_weight(scenario: &Scenario, j: usize) -> Option<f64> {
+    let motor = scenario.motors.get(j)?.as_ref()?;
+    let count = match scenario.spec.stages.get(j).map(|s| &s.propulsion) {
         Some(crate::PropulsionSpec::Motors { count, .. }) => f64::from(*count),
         _ => 1.0,
     };
-    let stats = MotorStatistics::of(&first.loaded.parsed.value);
+    let stats = MotorStatistics::of(&motor.loaded.parsed.value);
     let mass_kg: f64 = scenario
         .stages
+        .get(j..)?
         .iter()
         .map(|stage| {
             stage.airframe.dry_mass_kg
@@ -101,14 +108,22 @@ pub fn input_checks(scenario: &Scenario) -> Vec<Diagnostic> {
         }
     }
     found.extend(descent_checks(scenario));
-    if let Some(ratio) = thrust_to_weight(scenario)
-        && ratio < MIN_THRUST_TO_WEIGHT
-    {
+    for (j, stage) in scenario.spec.stages.iter().enumerate() {
+        let Some(ratio) = stage_thrust_to_weight(scenario, j).filter(|r| *r < MIN_THRUST_TO_WEIGHT)
+        else {
+            continue;
+        };
+        // An upper stage is judged on the stack it lifts, at its own ignition.
+        let which = if scenario.spec.stages.len() > 1 {
+            format!("{}: ", stage.name)
+        } else {
+            String::new()
+        };
         found.push(finding(
             "low_thrust_to_weight",
             graded(ratio < DANGER_THRUST_TO_WEIGHT),
             format!(
-                "thrust-to-weight {ratio:.2}: below {MIN_THRUST_TO_WEIGHT} the rocket leaves the rail slowly and arcs (NAR/TRA rule of 5:1)"
+                "{which}thrust-to-weight {ratio:.2}: below {MIN_THRUST_TO_WEIGHT} the rocket leaves the rail slowly and arcs (NAR/TRA rule of 5:1)"
             ),
         ));
     }
