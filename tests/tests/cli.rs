@@ -480,3 +480,21 @@ fn written_files_are_readable_by_others_like_any_new_file() {
         & 0o777;
     assert_eq!(mode, 0o644);
 }
+
+#[test]
+fn import_refuses_a_copy_of_a_file_imported_earlier_in_the_same_run() {
+    let sandbox = Sandbox::new();
+    let first = sandbox.path("first.eng");
+    let second = sandbox.path("second.eng");
+    std::fs::copy(corpus("eng/Quest_A8.eng"), &first).unwrap();
+    std::fs::copy(corpus("eng/Quest_A8.eng"), &second).unwrap();
+    let run = sandbox.run(&["import", first.to_str().unwrap(), second.to_str().unwrap()]);
+    assert_eq!(run.code, Some(1), "{}", run.stderr);
+    assert!(
+        run.stderr.contains("second.eng: already in the library as")
+            && run.stderr.contains("first.eng"),
+        "{}",
+        run.stderr
+    );
+    assert_eq!(files_in(&sandbox.library()), ["first.eng"]);
+}

@@ -6,7 +6,7 @@ use anyhow::{Context, Result, bail};
 use serde_json::{Value, json};
 use std::path::{Path, PathBuf};
 use thrust_library::{
-    FileMotors, LoadedMotor, PositionedError, import_file, is_csv, read_file, resolve,
+    FileMotors, Importer, LoadedMotor, PositionedError, is_csv, read_file, resolve,
     user_library_dir,
 };
 use thrust_library::{Outcome, write_atomically};
@@ -439,12 +439,13 @@ pub fn import(
     }
     let progress = crate::output::progress(files.len(), 10, "");
     let (mut imported, mut bad) = (0usize, Vec::new());
+    let mut importer = Importer::new(&folder);
     for path in files {
         if let Some(bar) = &progress {
             bar.set_message(path.display().to_string());
             bar.inc(1);
         }
-        match import_one(path, &folder, force, dry_run, flags) {
+        match import_one(&mut importer, path, force, dry_run, flags) {
             Ok(lines) => {
                 imported += 1;
                 let text = lines.join("\n") + "\n";
@@ -486,8 +487,8 @@ pub fn import(
 
 /// Checks one file and writes it into the library; returns the lines to print.
 fn import_one(
+    importer: &mut Importer,
     path: &Path,
-    folder: &Path,
     force: bool,
     dry_run: bool,
     flags: &CurveFlags,
@@ -496,7 +497,7 @@ fn import_one(
     let metadata = is_csv(&origin)
         .then(|| flags.metadata(&origin))
         .transpose()?;
-    let imported = import_file(path, folder, force, dry_run, metadata.as_ref())?;
+    let imported = importer.import(path, force, dry_run, metadata.as_ref())?;
     let mut lines = Vec::new();
     for loaded in &imported.motors {
         let summary = Summary::new(loaded);

@@ -57,18 +57,27 @@ pub fn stage_thrust_to_weight(scenario: &Scenario, j: usize) -> Option<f64> {
         .stages
         .get(j..)?
         .iter()
-        .map(|stage| {
-            stage.airframe.dry_mass_kg
-                + match &stage.propulsion {
-                    thrust_sim::StagePropulsion::Motors { propulsion, count } => {
-                        f64::from(*count) * propulsion.motor.total_mass_kg
-                    }
-                    thrust_sim::StagePropulsion::Liquid { propellant_kg, .. } => *propellant_kg,
-                    thrust_sim::StagePropulsion::Unpowered => 0.0,
-                }
-        })
+        .map(|stage| stage_mass_kg(stage, true))
         .sum();
     Some(count * stats.average_thrust_n / (mass_kg * G0_MPS2))
+}
+
+/// A stage's mass with its propellant `loaded`, else burnt (a liquid stage taken empty).
+fn stage_mass_kg(stage: &thrust_sim::Stage, loaded: bool) -> f64 {
+    stage.airframe.dry_mass_kg
+        + match &stage.propulsion {
+            thrust_sim::StagePropulsion::Motors { propulsion, count } => {
+                let motor = &propulsion.motor;
+                f64::from(*count)
+                    * if loaded {
+                        motor.total_mass_kg
+                    } else {
+                        motor.burnout_mass_kg()
+                    }
+            }
+            thrust_sim::StagePropulsion::Liquid { propellant_kg, .. } if loaded => *propellant_kg,
+            _ => 0.0,
+        }
 }
 
 /// The checks that need no flight: the motor fits its mount, thrust-to-weight.
@@ -135,16 +144,6 @@ pub fn input_checks(scenario: &Scenario) -> Vec<Diagnostic> {
 /// likely (a diameter in inches typed as metres); above 15 m/s under a stage's only canopy too
 /// (a drogue of a dual deployment is meant to fall fast).
 fn descent_checks(scenario: &Scenario) -> Vec<Diagnostic> {
-    // The mass under a stage's devices: that stage and every one above it, motors burnt out.
-    let stage_mass_kg = |stage: &thrust_sim::Stage| {
-        stage.airframe.dry_mass_kg
-            + match &stage.propulsion {
-                thrust_sim::StagePropulsion::Motors { propulsion, count } => {
-                    f64::from(*count) * propulsion.motor.burnout_mass_kg()
-                }
-                _ => 0.0,
-            }
-    };
     let environment = &scenario.environment;
     let density = environment
         .atmosphere
@@ -165,7 +164,11 @@ fn descent_checks(scenario: &Scenario) -> Vec<Diagnostic> {
         .zip(&scenario.spec.stages)
         .enumerate()
     {
-        let burnout_mass_kg: f64 = scenario.stages[j..].iter().map(stage_mass_kg).sum();
+        // The mass under a stage's devices: that stage and every one above it, burnt out.
+        let burnout_mass_kg: f64 = scenario.stages[j..]
+            .iter()
+            .map(|stage| stage_mass_kg(stage, false))
+            .sum();
         let lone = stage.airframe.recovery.len() == 1;
         for (device, span) in stage.airframe.recovery.iter().zip(&spec.recovery_spans) {
             // The device alone: a body's drag (itself perhaps a unit slip) left out.

@@ -65,88 +65,111 @@ pub struct Imported {
     pub outcome: Option<Outcome>,
 }
 
-/// Checks `path` and writes it into the library `folder` (a CSV curve, with `metadata`, as
-/// `MANUFACTURER_DESIGNATION.eng`; any other file as it is). A different file of the same
-/// name is replaced only with `force`; `dry_run` writes nothing.
-pub fn import_file(
-    path: &Path,
-    folder: &Path,
-    force: bool,
-    dry_run: bool,
-    metadata: Option<&CurveMetadata>,
-) -> Result<Imported, LibraryError> {
-    let origin = path.display().to_string();
-    let file = match (is_csv(&origin), metadata) {
-        (true, Some(metadata)) => read_csv_file(path, metadata)?,
-        (true, None) => {
+/// Imports files into one user library folder, knowing what the library holds: it is read
+/// once, and each file written is added to what it knows.
+pub struct Importer {
+    folder: PathBuf,
+    /// The bundled motors and the folder's, as they stand.
+    known: Vec<LoadedMotor>,
+}
+
+impl Importer {
+    /// An importer into `folder` (read once, with the bundled files).
+    pub fn new(folder: &Path) -> Importer {
+        Importer {
+            folder: folder.to_path_buf(),
+            known: crate::library_motors(Some(folder)),
+        }
+    }
+
+    /// Checks `path` and writes it into the library (a CSV curve, with `metadata`, as
+    /// `MANUFACTURER_DESIGNATION.eng`; any other file as it is). A different file of the same
+    /// name is replaced only with `force`; `dry_run` writes nothing.
+    pub fn import(
+        &mut self,
+        path: &Path,
+        force: bool,
+        dry_run: bool,
+        metadata: Option<&CurveMetadata>,
+    ) -> Result<Imported, LibraryError> {
+        let origin = path.display().to_string();
+        let file = match (is_csv(&origin), metadata) {
+            (true, Some(metadata)) => read_csv_file(path, metadata)?,
+            (true, None) => {
+                return Err(LibraryError::NotImported(format!(
+                    "{origin}: a CSV curve needs its metadata"
+                )));
+            }
+            (false, _) => read_file(path)?,
+        };
+        if let Some(first) = file.errors.first() {
+            let more = file.errors.len() - 1;
+            let others = if more > 0 {
+                format!(" (and {more} more bad entries)")
+            } else {
+                String::new()
+            };
             return Err(LibraryError::NotImported(format!(
-                "{origin}: a CSV curve needs its metadata"
+                "{first}{others}; not imported"
             )));
         }
-        (false, _) => read_file(path)?,
-    };
-    if let Some(first) = file.errors.first() {
-        let more = file.errors.len() - 1;
-        let others = if more > 0 {
-            format!(" (and {more} more bad entries)")
+        let (name, bytes) = if is_csv(&origin) {
+            let motors: Vec<_> = file.motors.iter().map(|m| m.parsed.value.clone()).collect();
+            let Some(motor) = motors.first() else {
+                return Err(LibraryError::NotImported(format!("{origin}: no motor")));
+            };
+            let stem = safe_file_name(&format!("{}_{}", motor.manufacturer, motor.designation));
+            (format!("{stem}.eng"), write_eng(&motors).text.into_bytes())
         } else {
-            String::new()
+            let Some(name) = path.file_name() else {
+                return Err(LibraryError::NotImported(format!(
+                    "{origin}: not a file name"
+                )));
+            };
+            let bytes = std::fs::read(path).map_err(|source| LibraryError::Read {
+                path: origin.clone(),
+                source,
+            })?;
+            (name.to_string_lossy().into_owned(), bytes)
         };
-        return Err(LibraryError::NotImported(format!(
-            "{first}{others}; not imported"
-        )));
-    }
-    let (name, bytes) = if is_csv(&origin) {
-        let motors: Vec<_> = file.motors.iter().map(|m| m.parsed.value.clone()).collect();
-        let Some(motor) = motors.first() else {
-            return Err(LibraryError::NotImported(format!("{origin}: no motor")));
+        let target = self.folder.join(&name);
+        // The same motors already in the library, under another name or bundled: refused, with
+        // where they are (the same file again is no duplicate: it is left unchanged).
+        let target_name = target.display().to_string();
+        let elsewhere = |motor: &thrust_parser::Motor| {
+            self.known
+                .iter()
+                .find(|known| known.origin != target_name && same_motor(&known.parsed.value, motor))
+                .map(|known| known.origin.clone())
         };
-        let stem = safe_file_name(&format!("{}_{}", motor.manufacturer, motor.designation));
-        (format!("{stem}.eng"), write_eng(&motors).text.into_bytes())
-    } else {
-        let Some(name) = path.file_name() else {
-            return Err(LibraryError::NotImported(format!(
-                "{origin}: not a file name"
-            )));
-        };
-        let bytes = std::fs::read(path).map_err(|source| LibraryError::Read {
-            path: origin.clone(),
-            source,
-        })?;
-        (name.to_string_lossy().into_owned(), bytes)
-    };
-    let target = folder.join(&name);
-    // The same motors already in the library, under another name or bundled: refused, with
-    // where they are (the same file again is no duplicate: it is left unchanged).
-    let library = crate::library_motors(Some(folder));
-    let target_name = target.display().to_string();
-    let elsewhere = |motor: &thrust_parser::Motor| {
-        library
+        let copies: Vec<String> = file
+            .motors
             .iter()
-            .find(|known| known.origin != target_name && same_motor(&known.parsed.value, motor))
-            .map(|known| known.origin.clone())
-    };
-    let copies: Vec<String> = file
-        .motors
-        .iter()
-        .filter_map(|m| elsewhere(&m.parsed.value))
-        .collect();
-    if !file.motors.is_empty() && copies.len() == file.motors.len() {
-        return Err(LibraryError::NotImported(format!(
-            "{origin}: already in the library as {}; not imported",
-            copies.join(", ")
-        )));
+            .filter_map(|m| elsewhere(&m.parsed.value))
+            .collect();
+        if !file.motors.is_empty() && copies.len() == file.motors.len() {
+            return Err(LibraryError::NotImported(format!(
+                "{origin}: already in the library as {}; not imported",
+                copies.join(", ")
+            )));
+        }
+        let outcome = if dry_run {
+            None
+        } else {
+            let outcome = crate::write_atomically(&target, &bytes, force)?;
+            // What the library now holds at the target, as a scan would read it.
+            self.known.retain(|known| known.origin != target_name);
+            if let Ok(written) = read_file(&target) {
+                self.known.extend(written.motors);
+            }
+            Some(outcome)
+        };
+        Ok(Imported {
+            motors: file.motors,
+            target,
+            outcome,
+        })
     }
-    let outcome = if dry_run {
-        None
-    } else {
-        Some(crate::write_atomically(&target, &bytes, force)?)
-    };
-    Ok(Imported {
-        motors: file.motors,
-        target,
-        outcome,
-    })
 }
 
 /// The same motor: name, maker, masses and every curve point.

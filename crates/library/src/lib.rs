@@ -19,7 +19,7 @@ use thrust_parser::{
 mod import;
 mod store;
 
-pub use import::{Imported, import_file, is_csv, read_csv_file, safe_file_name, same_motor};
+pub use import::{Imported, Importer, is_csv, read_csv_file, safe_file_name, same_motor};
 pub use store::{Outcome, StoreError, write_atomically};
 
 mod bundled {

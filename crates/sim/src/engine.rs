@@ -307,8 +307,6 @@ pub struct Track {
     pub ejection_time_s: Option<f64>,
     /// The state at the final burnout.
     pub burnout: Option<Kinematics>,
-    /// The mode at the end.
-    pub mode: Mode,
 }
 
 /// What every flight is flown in and with.
@@ -514,7 +512,6 @@ pub fn run<const N: usize, D: Dynamics<N>>(
     }
     track.end = (t, model.kinematics(&y));
     track.stats = stepper.stats;
-    track.mode = mode;
     (track.max_speed, track.max_q) = (max_speed, max_q);
     track.max_acceleration_mps2 = max_acceleration;
     (track.max_mach, track.max_descent_mps) = (max_mach, max_descent);
