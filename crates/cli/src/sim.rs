@@ -57,10 +57,9 @@ pub fn sim(rocket_file: &Path, options: &Overrides<'_>, outputs: &SimOutputs<'_>
         eprintln!("{}: {what} written", path.display());
         Ok(())
     };
-    if let (Some(path), Some(svg)) = (
-        outputs.compare.as_ref().and_then(|c| c.plot),
-        report.comparison_plot().transpose()?,
-    ) {
+    if let Some(path) = outputs.compare.as_ref().and_then(|c| c.plot)
+        && let Some(svg) = report.comparison_plot().transpose()?
+    {
         write(path, svg, "comparison plot")?;
     }
     if let Some(path) = outputs.csv {
