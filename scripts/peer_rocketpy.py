@@ -13,7 +13,7 @@ import time
 import tomllib
 from pathlib import Path
 
-from rocketpy import Environment, Flight, PointMassMotor, PointMassRocket
+from rocketpy import Environment, Flight, PointMassMotor, PointMassRocket, Rocket, SolidMotor
 
 ROOT = Path(__file__).resolve().parent.parent
 G0 = 9.80665
@@ -59,9 +59,87 @@ def rocketpy_flight(spec, flight_json, with_recovery):
     return flight, elapsed
 
 
+def criterion_seconds(bench):
+    """The middle estimate of one criterion benchmark of crates/design/benches/flight_models.rs, s."""
+    out = subprocess.run(["cargo", "bench", "--quiet", "-p", "thrust-design", "--bench", "flight_models", "--", bench],
+                         check=True, capture_output=True, text=True, cwd=ROOT).stdout
+    line = next(l for l in out.splitlines() if "time:" in l)
+    value, unit = line.split("[")[1].split()[2:4]
+    return float(value) * {"ns": 1e-9, "µs": 1e-6, "us": 1e-6, "ms": 1e-3, "s": 1.0}[unit]
+
+
 def row(name, ours, theirs, unit):
     difference = 100.0 * (ours - theirs) / theirs if theirs else float("nan")
     return f"| {name} | {ours:.3f} {unit} | {theirs:.3f} {unit} | {difference:+.3f} % |"
+
+
+def calisto_rocketpy():
+    """RocketPy's getting-started Calisto in its 6-DOF model, with the inputs of
+    examples/calisto/calisto.toml: its published motor, mass, inertia and parts (fins without an
+    airfoil file, so both sides use the flat-plate fin lift), the drag table both sides read,
+    a rail at 84°, the standard atmosphere, no wind and constant gravity."""
+    folder = ROOT / "examples" / "calisto"
+    table = [line.split(",") for line in (folder / "calisto_drag.csv").read_text().splitlines()[1:]]
+    drag = {}
+    for column, name in [(1, "off"), (2, "on")]:
+        path = ROOT / "target" / f"peer-calisto-drag-{name}.csv"
+        path.write_text("".join(f"{row[0]},{row[column]}\n" for row in table))
+        drag[name] = str(path)
+    motor = SolidMotor(
+        thrust_source=str(folder / "Cesaroni_M1670.eng"), dry_mass=1.815, dry_inertia=(0.125, 0.125, 0.002),
+        nozzle_radius=33 / 1000, grain_number=5, grain_density=1815, grain_outer_radius=33 / 1000,
+        grain_initial_inner_radius=15 / 1000, grain_initial_height=120 / 1000, grain_separation=5 / 1000,
+        grains_center_of_mass_position=0.397, center_of_dry_mass_position=0.317, nozzle_position=0,
+        burn_time=3.9, throat_radius=11 / 1000, coordinate_system_orientation="nozzle_to_combustion_chamber")
+    rocket = Rocket(radius=127 / 2000, mass=14.426, inertia=(6.321, 6.321, 0.034), power_off_drag=drag["off"],
+                    power_on_drag=drag["on"], center_of_mass_without_motor=0,
+                    coordinate_system_orientation="tail_to_nose")
+    rocket.set_rail_buttons(upper_button_position=0.0818, lower_button_position=-0.6182, angular_position=45)
+    rocket.add_motor(motor, position=-1.255)
+    rocket.add_nose(length=0.55829, kind="vonKarman", position=1.278)
+    rocket.add_trapezoidal_fins(n=4, root_chord=0.120, tip_chord=0.060, span=0.110, position=-1.04956,
+                                cant_angle=0.5)
+    rocket.add_tail(top_radius=0.0635, bottom_radius=0.0435, length=0.060, position=-1.194656)
+    env = Environment(gravity=G0, elevation=1400)
+    env.set_atmospheric_model(type="standard_atmosphere")
+    started = time.perf_counter()
+    flight = Flight(rocket=rocket, environment=env, rail_length=5.2, inclination=84, heading=0,
+                    terminate_on_apogee=True, rtol=1e-8)
+    elapsed = time.perf_counter() - started
+    return rocket, flight, elapsed
+
+
+def calisto(binary):
+    """Calisto in both; RocketPy's numbers are also written to examples/calisto/rocketpy.json,
+    which the test suite compares `thrust sim` with."""
+    rocket_file = ROOT / "examples" / "calisto" / "calisto.toml"
+    run = lambda *args: json.loads(subprocess.run([binary, *args, "--format", "json"], check=True,
+                                                  capture_output=True, text=True).stdout)
+    ours = run("sim", str(rocket_file))
+    aero = run("aero", str(rocket_file), "--mach", "0")
+    rocket, flight, elapsed = calisto_rocketpy()
+    theirs = {
+        "source": "scripts/peer-rocketpy.sh: RocketPy 1.13.0, 6 DOF, rtol 1e-8, inputs of calisto.toml",
+        "apogee_m": flight.apogee - flight.env.elevation,
+        "apogee_time_s": flight.apogee_time,
+        "max_speed_mps": max(abs(v) for v in flight.speed.y_array),
+        "rail_exit_speed_mps": flight.out_of_rail_velocity,
+        "apogee_north_m": flight.y(flight.apogee_time),
+        "apogee_east_m": flight.x(flight.apogee_time),
+        "static_margin_liftoff_cal": rocket.static_margin(0),
+        "run_time_s": elapsed,
+    }
+    (rocket_file.parent / "rocketpy.json").write_text(json.dumps(theirs, indent=2) + "\n")
+    for key, label, unit in [("apogee_m", "apogee", "m"), ("apogee_time_s", "apogee time", "s"),
+                             ("max_speed_mps", "max speed", "m/s"), ("rail_exit_speed_mps", "rail exit speed", "m/s"),
+                             ("apogee_north_m", "apogee north of the pad", "m")]:
+        print(row(f"Calisto {label}", ours[key], theirs[key], unit))
+    print(f"| Calisto apogee east of the pad (canted fins' roll) | {ours['apogee_east_m']:.3f} m | "
+          f"{theirs['apogee_east_m']:.3f} m | |")
+    margin = theirs["static_margin_liftoff_cal"]
+    print(f"| Calisto static margin at lift-off (Mach 0) | {aero['static_margin_cal']:.3f} cal | {margin:.3f} cal "
+          f"| {aero['static_margin_cal'] - margin:+.3f} cal |")
+    return elapsed
 
 
 def main():
@@ -84,6 +162,10 @@ def main():
             flight_down, _ = rocketpy_flight(spec, ours_down, with_recovery=True)
             print(row(f"{name} landing time", ours_down["landing_time_s"], flight_down.t_final, "s"))
             print(row(f"{name} landing speed", ours_down["landing_speed_mps"], abs(flight_down.vz(flight_down.t_final)), "m/s"))
+    elapsed = calisto(binary)
+    ours_s = criterion_seconds("calisto to apogee, 6dof")
+    print(f"| Calisto run time to apogee, 6 DOF (RocketPy: one flight; thrust: criterion) | {ours_s * 1e6:.1f} µs "
+          f"| {elapsed * 1e3:.1f} ms | {elapsed / ours_s:.0f}× |")
 
 
 if __name__ == "__main__":

@@ -305,3 +305,71 @@ fn flights_by_parts_have_rocketpys_barrowman_cp_and_margin() {
         );
     }
 }
+
+/// RocketPy's getting-started Calisto, flown by RocketPy 1.13's 6-DOF model on the inputs of
+/// `examples/calisto/calisto.toml` (its numbers written by `scripts/peer-rocketpy.sh` into
+/// `examples/calisto/rocketpy.json`).
+#[test]
+fn calisto_flies_as_rocketpy_6dof_flies_it() {
+    let sandbox = Sandbox::new();
+    let rocket = repo("examples/calisto/calisto.toml");
+    let peer: Value = serde_json::from_str(
+        &std::fs::read_to_string(repo("examples/calisto/rocketpy.json")).unwrap(),
+    )
+    .unwrap();
+    let flight = sandbox.json(&["sim", &rocket, "--format", "json"]);
+    assert_eq!(flight["inputs"]["flight_model"], "6dof");
+    for (field, tolerance) in [
+        ("apogee_m", 0.01),
+        ("apogee_time_s", 0.02),
+        ("max_speed_mps", 0.02),
+        ("rail_exit_speed_mps", 0.02),
+    ] {
+        let (ours, theirs) = (number(&flight, field), number(&peer, field));
+        assert!(
+            (ours - theirs).abs() <= tolerance * theirs,
+            "{field}: thrust {ours}, RocketPy {theirs}"
+        );
+    }
+    let aero = sandbox.json(&["aero", &rocket, "--mach", "0", "--format", "json"]);
+    let margin = number(&aero, "static_margin_cal");
+    let theirs = number(&peer, "static_margin_liftoff_cal");
+    assert!(
+        (margin - theirs).abs() <= 0.1,
+        "margin {margin} cal, RocketPy {theirs} cal"
+    );
+}
+
+/// The four real flights flown as rigid bodies with their airframes and the teams' drag,
+/// against the measured apogees of `../shared/flights/README.md`.
+#[test]
+fn real_flights_in_6dof_land_near_their_measured_apogees() {
+    let sandbox = Sandbox::new();
+    let mut errors = Vec::new();
+    for (file, measured_m) in [
+        ("bella-lui-2020/bella-lui-6dof.toml", 458.97),
+        ("cavour-2023/cavour-6dof.toml", 2789.0),
+        ("ndrt-2020/ndrt-6dof.toml", 1316.74),
+        ("valetudo-2019/valetudo-6dof.toml", 860.0),
+    ] {
+        let flight = sandbox.json(&[
+            "sim",
+            &repo(&format!("examples/flights/{file}")),
+            "--format",
+            "json",
+        ]);
+        assert_eq!(flight["inputs"]["flight_model"], "6dof", "{file}");
+        let error = (number(&flight, "apogee_m") - measured_m) / measured_m;
+        if file.starts_with("ndrt") {
+            // The flight whose wind a point mass cannot fly (it comes out 23 % low in 3-DOF).
+            assert!(error.abs() <= 0.03, "NDRT: {:+.2} %", 100.0 * error);
+        }
+        errors.push(error.abs());
+    }
+    let mean = errors.iter().sum::<f64>() / errors.len() as f64;
+    assert!(
+        mean <= 0.03,
+        "mean absolute error {:.2} % ({errors:?})",
+        100.0 * mean
+    );
+}

@@ -182,6 +182,9 @@ pub struct FinGeometry {
 /// A launch guide's drag geometry.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct Guide {
+    /// Where the guide stops holding the rocket on the rail, from the nose tip: a lug's aft
+    /// end, a button's centre, m.
+    pub(crate) release_m: f64,
     pub(crate) length_m: f64,
     pub(crate) outer_radius_m: f64,
     pub(crate) inner_radius_m: f64,
@@ -647,6 +650,7 @@ impl Airframe {
                         ));
                     }
                     guides.push(Guide {
+                        release_m: *position_m + length,
                         length_m: length,
                         outer_radius_m: outer,
                         inner_radius_m: inner,
@@ -686,6 +690,7 @@ impl Airframe {
                             ));
                         }
                         guides.push(Guide {
+                            release_m: x,
                             length_m: 2.0 * radius,
                             outer_radius_m: radius,
                             inner_radius_m: 0.0,
@@ -758,6 +763,13 @@ impl Airframe {
     /// Each part's mass properties.
     pub fn part_masses(&self) -> &[PartMass] {
         &self.masses
+    }
+
+    /// The foremost point where a launch guide (lug or rail button) holds the rocket, from
+    /// the nose tip, m; `None` without guides. The rocket is guided until it passes the rail's
+    /// end.
+    pub fn forward_guide_m(&self) -> Option<f64> {
+        self.guides.iter().map(|g| g.release_m).reduce(f64::min)
     }
 
     /// Nose tip to the aft end of the last external part, m.

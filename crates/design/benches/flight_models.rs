@@ -1,4 +1,5 @@
-//! One flight of the Alpha described by parts to apogee in each model, the airframe's tables
+//! One flight of the Alpha described by parts to apogee in each model, and of RocketPy's Calisto
+//! in 6-DOF (scripts/peer-rocketpy.sh sets this beside RocketPy's time), the airframe's tables
 //! built once beforehand (as `thrust sim` builds them when it reads the file).
 
 use criterion::{Criterion, criterion_group, criterion_main};
@@ -29,6 +30,14 @@ fn bench(c: &mut Criterion) {
             &format!("alpha by parts to apogee, {name}, rtol 1e-8"),
             |b| b.iter(|| black_box(scenario.fly().map(|f| f.apogee_m).unwrap_or(0.0))),
         );
+    }
+    let calisto = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../examples/calisto/calisto.toml");
+    if let Ok(mut calisto) = prepare(&calisto, &options) {
+        calisto.settings.record = false;
+        c.bench_function("calisto to apogee, 6dof, rtol 1e-8", |b| {
+            b.iter(|| black_box(calisto.fly().map(|f| f.apogee_m).unwrap_or(0.0)))
+        });
     }
     c.bench_function(
         "6dof rigid body built from the airframe (tables once per rocket)",

@@ -217,6 +217,8 @@ pub fn rigid_rocket(
                 .filter_map(|a| a.parts.get(k).map(|p| (a.mach, p.cn_alpha_per_rad, p.cp_m)))
                 .collect(),
         })
+        // A body tube or a button carries no normal force: no need to ask it each step.
+        .filter(|force: &thrust_sim::NormalForce| force.rows.iter().any(|row| row.1 != 0.0))
         .collect();
     Some(thrust_sim::RigidRocket {
         reference_area_m2: stage.airframe.reference_area_m2,

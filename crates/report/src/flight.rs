@@ -523,32 +523,36 @@ impl FlightReport {
     /// The recorded flight at `step_s` intervals (and every event) as CSV: `t_s`,
     /// `altitude_m`, `speed_mps`, `acceleration_mps2` (vertical in 3-DOF, where
     /// `max_acceleration_mps2` is along the path), mass, thrust, drag, Mach, q, downrange and
-    /// the two velocity components. Empty but for the header unless flown with `record`.
+    /// the two velocity components; a 6-DOF flight adds the angle of attack, the axis' pitch
+    /// (elevation) and yaw (azimuth from north), and the roll, pitch and yaw rates (empty
+    /// under a canopy). Empty but for the header unless flown with `record`.
     pub fn csv(&self, step_s: f64) -> String {
         let flight = &self.flight;
-        let six_dof = flight
-            .samples
-            .iter()
-            .any(|s| s.angle_of_attack_deg.is_some());
+        let six_dof = flight.samples.iter().any(|s| s.attitude.is_some());
         let mut text = String::from(
             "t_s,altitude_m,speed_mps,acceleration_mps2,mass_kg,thrust_n,drag_n,mach,dynamic_pressure_pa,downrange_m,horizontal_velocity_mps,vertical_velocity_mps",
         );
         text.push_str(if six_dof {
-            ",angle_of_attack_deg\n"
+            ",angle_of_attack_deg,pitch_deg,yaw_deg,roll_rate_degps,pitch_rate_degps,yaw_rate_degps\n"
         } else {
             "\n"
         });
         for s in flight.resample(step_s) {
             let mach = s.mach.map(|m| m.to_string()).unwrap_or_default();
-            let angle = if six_dof {
-                format!(
-                    ",{}",
-                    s.angle_of_attack_deg
-                        .map(|a| a.to_string())
-                        .unwrap_or_default()
-                )
-            } else {
-                String::new()
+            let angle = match (six_dof, s.attitude) {
+                (false, _) => String::new(),
+                (true, None) => ",,,,,".into(),
+                (true, Some(a)) => format!(
+                    ",{},{},{},{},{},{}",
+                    a.angle_of_attack_deg()
+                        .map(|angle| angle.to_string())
+                        .unwrap_or_default(),
+                    a.pitch_deg(),
+                    a.yaw_deg(),
+                    a.roll_rate_degps(),
+                    a.pitch_rate_degps(),
+                    a.yaw_rate_degps()
+                ),
             };
             text.push_str(&format!(
                 "{},{},{},{},{},{},{},{mach},{},{},{},{}{angle}\n",

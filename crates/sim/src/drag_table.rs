@@ -32,9 +32,9 @@ pub fn read_drag_table(text: &str, power_on: bool) -> Result<DragTable, DataErro
             .column(&["mach"])
             .ok_or("the header has no Mach column (name it mach)")?;
         let preferred: &[&str] = if power_on {
-            &["cd power-on", "cd power on", "power-on", "power on"]
+            &["power-on", "power on", "power_on"]
         } else {
-            &["cd power-off", "cd power off", "power-off", "power off"]
+            &["power-off", "power off", "power_off"]
         };
         let cd = table
             .column(preferred)
@@ -149,6 +149,17 @@ mod tests {
         let on = read_drag_table(text, true).unwrap();
         assert_eq!(on.points, vec![(0.1, 0.45), (0.5, 0.44)]);
         assert!(off.warnings.is_empty());
+    }
+
+    #[test]
+    fn thrust_aero_csv_gives_each_file_key_its_column() {
+        // The header `thrust aero --csv` writes (DESIGN §7).
+        let text =
+            "mach,cd_power_off,cd_power_on\n0.05,0.509721,0.467758\n0.10,0.510587,0.468284\n";
+        let off = read_drag_table(text, false).unwrap();
+        assert_eq!(off.points, vec![(0.05, 0.509721), (0.10, 0.510587)]);
+        let on = read_drag_table(text, true).unwrap();
+        assert_eq!(on.points, vec![(0.05, 0.467758), (0.10, 0.468284)]);
     }
 
     #[test]

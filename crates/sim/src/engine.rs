@@ -480,7 +480,7 @@ pub fn run<const N: usize, D: Dynamics<N>>(
                     0.0
                 }
             };
-            if let Some(angle) = now.sample.angle_of_attack_deg
+            if let Some(angle) = now.sample.attitude.and_then(|a| a.angle_of_attack_deg())
                 && !mode.on_rail
                 && air_speed() > 10.0
             {
@@ -814,7 +814,7 @@ mod tests {
                     dynamic_pressure_pa: 0.0,
                     downrange_m: 0.0,
                     horizontal_velocity_mps: 0.0,
-                    angle_of_attack_deg: None,
+                    attitude: None,
                 },
             }
         }

@@ -245,8 +245,92 @@ pub struct Sample {
     pub downrange_m: f64,
     /// Horizontal velocity in the launch plane (3-DOF; 0 in 1-DOF), m/s.
     pub horizontal_velocity_mps: f64,
-    /// Angle between the rocket's axis and the air it meets (6-DOF only), degrees.
-    pub angle_of_attack_deg: Option<f64>,
+    /// Where the rocket points and how it turns (6-DOF only, off a canopy).
+    pub attitude: Option<Attitude>,
+}
+
+/// A rigid rocket's attitude and turning at one instant (6-DOF), as vectors: the angles the
+/// methods give cost trigonometry, which a step does not need.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Attitude {
+    /// The rocket's axis toward the nose (east, north, up), unit.
+    pub axis: [f64; 3],
+    /// The air's velocity relative to the rocket (east, north, up), m/s.
+    pub air_velocity_mps: [f64; 3],
+    /// The axis' turning rate (east, north, up), rad/s: the body's angular velocity without
+    /// its spin.
+    pub turn_rate_radps: [f64; 3],
+    /// The body's spin about its axis, rad/s.
+    pub roll_rate_radps: f64,
+}
+
+impl Attitude {
+    /// The angle between the axis and the air the rocket meets, degrees; `None` in still air.
+    ///
+    /// ```
+    /// let a = thrust_sim::Attitude { axis: [0.0, 0.0, 1.0], air_velocity_mps: [1.0, 0.0, 1.0], ..Default::default() };
+    /// assert!((a.angle_of_attack_deg().unwrap() - 45.0).abs() < 1e-12);
+    /// ```
+    pub fn angle_of_attack_deg(&self) -> Option<f64> {
+        let [x, y, z] = self.air_velocity_mps;
+        let speed = (x * x + y * y + z * z).sqrt();
+        let along = self.axis[0] * x + self.axis[1] * y + self.axis[2] * z;
+        (speed > 0.0).then(|| (along / speed).clamp(-1.0, 1.0).acos().to_degrees())
+    }
+
+    /// The axis' elevation above the horizon, degrees (90: straight up).
+    pub fn pitch_deg(&self) -> f64 {
+        self.axis[2].clamp(-1.0, 1.0).asin().to_degrees()
+    }
+
+    /// The axis' azimuth, clockwise from north, degrees in [0, 360).
+    ///
+    /// ```
+    /// let east = thrust_sim::Attitude { axis: [1.0, 0.0, 0.0], ..Default::default() };
+    /// assert!((east.yaw_deg() - 90.0).abs() < 1e-12);
+    /// ```
+    pub fn yaw_deg(&self) -> f64 {
+        self.axis[0]
+            .atan2(self.axis[1])
+            .to_degrees()
+            .rem_euclid(360.0)
+    }
+
+    /// How fast the elevation changes, degrees per second.
+    pub fn pitch_rate_degps(&self) -> f64 {
+        let [e, n, _] = self.axis;
+        let horizontal = e.hypot(n);
+        let rate = cross3(self.turn_rate_radps, self.axis);
+        if horizontal == 0.0 {
+            // Straight up, any turn lowers the nose.
+            return -rate[0].hypot(rate[1]).to_degrees();
+        }
+        (rate[2] / horizontal).to_degrees()
+    }
+
+    /// How fast the azimuth changes, degrees per second (0 while the axis is vertical).
+    pub fn yaw_rate_degps(&self) -> f64 {
+        let [e, n, _] = self.axis;
+        let horizontal_sq = e * e + n * n;
+        if horizontal_sq == 0.0 {
+            return 0.0;
+        }
+        let rate = cross3(self.turn_rate_radps, self.axis);
+        ((n * rate[0] - e * rate[1]) / horizontal_sq).to_degrees()
+    }
+
+    /// The spin about the axis, degrees per second.
+    pub fn roll_rate_degps(&self) -> f64 {
+        self.roll_rate_radps.to_degrees()
+    }
+}
+
+fn cross3(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+    [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ]
 }
 
 /// Why a flight could not be simulated.
@@ -494,10 +578,23 @@ impl Flight {
             dynamic_pressure_pa: lerp(a.dynamic_pressure_pa, b.dynamic_pressure_pa),
             downrange_m: lerp(a.downrange_m, b.downrange_m),
             horizontal_velocity_mps: lerp(a.horizontal_velocity_mps, b.horizontal_velocity_mps),
-            angle_of_attack_deg: a
-                .angle_of_attack_deg
-                .zip(b.angle_of_attack_deg)
-                .map(|(x, y)| lerp(x, y)),
+            attitude: a.attitude.zip(b.attitude).map(|(x, y)| {
+                let lerp3 = |p: [f64; 3], q: [f64; 3]| {
+                    [lerp(p[0], q[0]), lerp(p[1], q[1]), lerp(p[2], q[2])]
+                };
+                let axis = lerp3(x.axis, y.axis);
+                let length = (axis[0] * axis[0] + axis[1] * axis[1] + axis[2] * axis[2]).sqrt();
+                Attitude {
+                    axis: if length > 0.0 {
+                        [axis[0] / length, axis[1] / length, axis[2] / length]
+                    } else {
+                        x.axis
+                    },
+                    air_velocity_mps: lerp3(x.air_velocity_mps, y.air_velocity_mps),
+                    turn_rate_radps: lerp3(x.turn_rate_radps, y.turn_rate_radps),
+                    roll_rate_radps: lerp(x.roll_rate_radps, y.roll_rate_radps),
+                }
+            }),
         })
     }
 }

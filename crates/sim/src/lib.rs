@@ -31,8 +31,8 @@ mod vertical;
 pub use drag_table::{DragTable, read_drag_table};
 pub use environment::{Air, Atmosphere, Body, G0_MPS2, GravityModel, gravity_mps2};
 pub use flight::{
-    Environment, Event, EventKind, Flight, FlightModel, Launch, Sample, Settings, SimError,
-    StageFlight, Stop, specific_energy_jpkg,
+    Attitude, Environment, Event, EventKind, Flight, FlightModel, Launch, Sample, Settings,
+    SimError, StageFlight, Stop, specific_energy_jpkg,
 };
 pub use flight_log::{Comparison, FlightLog, LogOptions, compare_flight, read_flight_log};
 pub use integrator::{Method, StepStats};

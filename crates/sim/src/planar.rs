@@ -225,7 +225,7 @@ impl Dynamics<4> for Planar<'_> {
                 dynamic_pressure_pa: q,
                 downrange_m: x,
                 horizontal_velocity_mps: u,
-                angle_of_attack_deg: None,
+                attitude: None,
             },
         }
     }

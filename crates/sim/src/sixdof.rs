@@ -7,7 +7,7 @@
 
 use crate::engine::{self, Dynamics, Evaluation, Happenings, Kinematics, Mode};
 use crate::environment::gravity_mps2;
-use crate::flight::{Environment, Flight, Launch, Sample, Settings, SimError};
+use crate::flight::{Attitude, Environment, Flight, Launch, Sample, Settings, SimError};
 use crate::vehicle::{Drag, Propulsion, RecoveryDevice};
 use thrust_aero::MassProperties;
 
@@ -54,35 +54,46 @@ pub struct RigidRocket {
 }
 
 /// The 6-DOF state.
+///
+/// The attitude follows the rocket's axis in a frame that does not spin with the body (an
+/// axisymmetric rocket's forces do not depend on how far it has rolled), so a spinning rocket
+/// does not force the integrator to resolve every turn; the roll rate is kept, and the roll
+/// angle only where a misaligned thrust makes it matter.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct RigidState {
     /// East, north, up of the CG from the pad, m.
     pub position_m: [f64; 3],
     /// Velocity (east, north, up), m/s.
     pub velocity_mps: [f64; 3],
-    /// Attitude: the unit quaternion (w, x, y, z) taking body vectors to the world; body x is
-    /// the rocket's axis, toward the nose.
+    /// Attitude: the unit quaternion (w, x, y, z) taking the non-rolling frame's vectors to
+    /// the world; its x is the rocket's axis, toward the nose.
     pub attitude: [f64; 4],
-    /// Body rates about body x (roll), y and z, rad/s.
+    /// The body's angular velocity in that frame: roll rate about x, pitch and yaw rates
+    /// about y and z, rad/s.
     pub rate_radps: [f64; 3],
+    /// How far the body has rolled from that frame, rad (tracked with a misaligned thrust
+    /// only; else 0).
+    pub roll_rad: f64,
 }
 
-impl From<[f64; 13]> for RigidState {
-    fn from(a: [f64; 13]) -> RigidState {
+impl From<[f64; 14]> for RigidState {
+    fn from(a: [f64; 14]) -> RigidState {
         RigidState {
             position_m: [a[0], a[1], a[2]],
             velocity_mps: [a[3], a[4], a[5]],
             attitude: [a[6], a[7], a[8], a[9]],
             rate_radps: [a[10], a[11], a[12]],
+            roll_rad: a[13],
         }
     }
 }
 
-impl From<RigidState> for [f64; 13] {
-    fn from(y: RigidState) -> [f64; 13] {
+impl From<RigidState> for [f64; 14] {
+    fn from(y: RigidState) -> [f64; 14] {
         let (p, v, q, w) = (y.position_m, y.velocity_mps, y.attitude, y.rate_radps);
         [
             p[0], p[1], p[2], v[0], v[1], v[2], q[0], q[1], q[2], q[3], w[0], w[1], w[2],
+            y.roll_rad,
         ]
     }
 }
@@ -167,8 +178,15 @@ struct SixDof<'a> {
     rocket: &'a RigidRocket,
     propulsion: &'a Propulsion,
     environment: &'a Environment,
-    heading_deg: f64,
+    /// Sine and cosine of the launch heading.
+    heading: (f64, f64),
     rail: V3,
+    /// Cosine and sine of the thrust's tilt off the axis, and the body direction it leans
+    /// to, rad; `None` when it is aligned.
+    misalignment: Option<(f64, f64, f64)>,
+    /// Rescale the quaternion to unit length after each accepted step (always, but in the
+    /// test that measures the drift without it).
+    keep_unit: bool,
 }
 
 impl<'a> SixDof<'a> {
@@ -179,12 +197,15 @@ impl<'a> SixDof<'a> {
         environment: &'a Environment,
         launch: &Launch,
     ) -> SixDof<'a> {
+        let (tilt, toward) = rocket.thrust_misalignment_rad;
         SixDof {
             rocket,
             propulsion,
             environment,
-            heading_deg: launch.heading_deg,
+            heading: launch.heading_deg.to_radians().sin_cos(),
             rail: rail_direction(launch),
+            misalignment: (tilt != 0.0).then(|| (tilt.cos(), tilt.sin(), toward)),
+            keep_unit: true,
         }
     }
 
@@ -217,15 +238,12 @@ impl<'a> SixDof<'a> {
     }
 
     fn plane(&self, east: f64, north: f64) -> (f64, f64) {
-        let h = self.heading_deg.to_radians();
-        (
-            east * h.sin() + north * h.cos(),
-            east * h.cos() - north * h.sin(),
-        )
+        let (sin, cos) = self.heading;
+        (east * sin + north * cos, east * cos - north * sin)
     }
 }
 
-impl Dynamics<13> for SixDof<'_> {
+impl Dynamics<14> for SixDof<'_> {
     type State = RigidState;
 
     fn kinematics(&self, y: &RigidState) -> Kinematics {
@@ -283,20 +301,22 @@ impl Dynamics<13> for SixDof<'_> {
         let axis = rotate(q, [1.0, 0.0, 0.0]);
         let mut force = scale(air_velocity, -0.5 * rho * air_speed * drag_area);
         let mut torque_world = [0.0; 3];
-        let (mut dq, mut dw) = ([0.0; 4], [0.0; 3]);
+        let (mut dq, mut dw, mut droll) = ([0.0; 4], [0.0; 3], 0.0);
         let on_rail = mode.on_rail;
         if !on_rail && !canopy {
-            let (tilt, toward) = self.rocket.thrust_misalignment_rad;
-            let push_body = [
-                tilt.cos(),
-                tilt.sin() * toward.cos(),
-                tilt.sin() * toward.sin(),
-            ];
-            let push = scale(rotate(q, push_body), thrust);
-            force = add(force, push);
-            if tilt != 0.0 {
+            if let Some((cos_tilt, sin_tilt, toward)) = self.misalignment {
+                // The lean turns with the body.
+                let (sin, cos) = (toward + y.roll_rad).sin_cos();
+                let push = scale(
+                    rotate(q, [cos_tilt, sin_tilt * cos, sin_tilt * sin]),
+                    thrust,
+                );
+                force = add(force, push);
                 let nozzle = scale(axis, -(self.rocket.nozzle_m - body.cg_m));
                 torque_world = add(torque_world, cross(nozzle, push));
+                droll = w[0];
+            } else {
+                force = add(force, scale(axis, thrust));
             }
             let omega_world = rotate(q, w);
             let mach_now = mach.unwrap_or(0.0);
@@ -322,18 +342,21 @@ impl Dynamics<13> for SixDof<'_> {
                 body.inertia_roll_kgm2.max(1e-12),
                 body.inertia_longitudinal_kgm2.max(1e-12),
             );
+            // Euler's equations in the frame, which turns at (0, w1, w2): the body's
+            // angular momentum I·w changes by the torque less frame × momentum.
             let iw = [ix * w[0], it * w[1], it * w[2]];
-            let gyro = cross(w, iw);
+            let frame = [0.0, w[1], w[2]];
+            let gyro = cross(frame, iw);
             dw = [
                 (torque[0] - gyro[0]) / ix,
                 (torque[1] - gyro[1]) / it,
                 (torque[2] - gyro[2]) / it,
             ];
             dq = [
-                0.5 * (-q[1] * w[0] - q[2] * w[1] - q[3] * w[2]),
-                0.5 * (q[0] * w[0] + q[2] * w[2] - q[3] * w[1]),
-                0.5 * (q[0] * w[1] + q[3] * w[0] - q[1] * w[2]),
-                0.5 * (q[0] * w[2] + q[1] * w[1] - q[2] * w[0]),
+                0.5 * (-q[2] * w[1] - q[3] * w[2]),
+                0.5 * (q[2] * w[2] - q[3] * w[1]),
+                0.5 * (q[0] * w[1] - q[1] * w[2]),
+                0.5 * (q[0] * w[2] + q[1] * w[1]),
             ];
         } else if on_rail {
             force = add(force, scale(self.rail, thrust));
@@ -365,6 +388,7 @@ impl Dynamics<13> for SixDof<'_> {
                 velocity_mps: acceleration,
                 attitude: dq,
                 rate_radps: dw,
+                roll_rad: droll,
             },
             sample: Sample {
                 t_s: t,
@@ -378,11 +402,18 @@ impl Dynamics<13> for SixDof<'_> {
                 dynamic_pressure_pa: dynamic,
                 downrange_m: down,
                 horizontal_velocity_mps: down_v,
-                angle_of_attack_deg: (air_speed > 0.0).then(|| {
-                    (dot(axis, air_velocity) / air_speed)
-                        .clamp(-1.0, 1.0)
-                        .acos()
-                        .to_degrees()
+                attitude: (!canopy).then(|| {
+                    let turn = if on_rail {
+                        [0.0; 3]
+                    } else {
+                        rotate(q, [0.0, w[1], w[2]])
+                    };
+                    Attitude {
+                        axis,
+                        air_velocity_mps: air_velocity,
+                        turn_rate_radps: turn,
+                        roll_rate_radps: if on_rail { 0.0 } else { w[0] },
+                    }
                 }),
             },
         }
@@ -449,6 +480,9 @@ impl Dynamics<13> for SixDof<'_> {
     }
 
     fn project(&self, y: &mut RigidState) {
+        if !self.keep_unit {
+            return;
+        }
         let q = y.attitude;
         let n = (q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]).sqrt();
         if n > 0.0 {
@@ -567,16 +601,16 @@ mod tests {
             on_rail: false,
             apogee: Some((0.0, 0.0)),
         };
-        let f = |t: f64, y: &RigidState| -> [f64; 13] {
+        let f = |t: f64, y: &RigidState| -> [f64; 14] {
             model.evaluate(&mode, t, y, t).derivative.into()
         };
         let mut t = t0;
         for _ in 0..steps {
-            let a: [f64; 13] = y.into();
+            let a: [f64; 14] = y.into();
             let k1 = f(t, &y);
-            let at = |k: &[f64; 13], h: f64| -> RigidState {
+            let at = |k: &[f64; 14], h: f64| -> RigidState {
                 let mut out = a;
-                for i in 0..13 {
+                for i in 0..14 {
                     out[i] += h * k[i];
                 }
                 RigidState::from(out)
@@ -585,7 +619,7 @@ mod tests {
             let k3 = f(t + dt / 2.0, &at(&k2, dt / 2.0));
             let k4 = f(t + dt, &at(&k3, dt));
             let mut next = a;
-            for i in 0..13 {
+            for i in 0..14 {
                 next[i] += dt / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
             }
             y = RigidState::from(next);
@@ -669,6 +703,7 @@ mod tests {
             velocity_mps: [speed, 0.0, 0.0],
             attitude: attitude_along([tilt.cos(), 0.0, tilt.sin()]),
             rate_radps: [0.0; 3],
+            roll_rad: 0.0,
         };
         let air = environment.atmosphere.air(0.0);
         let q = 0.5 * air.density_kgpm3 * speed * speed;
@@ -691,6 +726,62 @@ mod tests {
             (period - expected).abs() < 0.01 * expected,
             "period {period} vs {expected}"
         );
+    }
+
+    #[test]
+    fn the_quaternion_drifts_within_the_tolerance_unprojected_and_not_at_all_projected() {
+        // A spinning, weathercocking flight to apogee under DP45: the recorded axis is
+        // q·x·q*, whose length is |q|² for any quaternion.
+        let environment = environment(
+            Atmosphere::Us1976 {
+                temperature_offset_k: 0.0,
+            },
+            9.80665,
+        );
+        let propulsion = propulsion();
+        let part = NormalForce {
+            rows: vec![(0.0, 8.0, 1.15), (2.0, 8.0, 1.15)],
+        };
+        let mut body = rocket(vec![part], 0.05, 2e-3, 2e-5);
+        body.drag = Drag::Constant(0.5);
+        body.roll = vec![(0.0, 2e-6, 2e-6), (2.0, 2e-6, 2e-6)];
+        body.thrust_misalignment_rad = (0.01, 0.3);
+        let launch = Launch {
+            guided_length_m: 0.5,
+            elevation_deg: 80.0,
+            heading_deg: 30.0,
+        };
+        let rtol = 1e-8;
+        let settings = Settings {
+            method: crate::integrator::Method::Dp45,
+            dt_s: 1e-3,
+            rtol,
+            atol: rtol,
+            stop: crate::flight::Stop::Apogee,
+            max_time_s: 100.0,
+            record: true,
+        };
+        let drift = |keep_unit: bool| {
+            let mut model = SixDof::new(&body, &propulsion, &environment, &launch);
+            model.keep_unit = keep_unit;
+            let (track, _, _) =
+                engine::fly_from_pad(&mut model, &environment, &launch, &settings).unwrap();
+            let attitudes: Vec<_> = track.samples.iter().filter_map(|s| s.attitude).collect();
+            assert!(attitudes.len() > 50, "{}", attitudes.len());
+            let spin = attitudes
+                .iter()
+                .map(|a| a.roll_rate_radps.abs())
+                .fold(0.0, f64::max);
+            assert!(spin > 1.0, "the fins spin it: {spin} rad/s");
+            attitudes
+                .iter()
+                .map(|a| (norm(a.axis).sqrt() - 1.0).abs())
+                .fold(0.0, f64::max)
+        };
+        let (free, kept) = (drift(false), drift(true));
+        assert!(free < 100.0 * rtol, "unprojected |q| drifts by {free}");
+        assert!(kept < 1e-12, "projected |q| drifts by {kept}");
+        assert!(free > kept, "{free} vs {kept}");
     }
 
     #[test]

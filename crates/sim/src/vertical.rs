@@ -110,7 +110,7 @@ impl Dynamics<2> for Vertical<'_> {
                 dynamic_pressure_pa: q,
                 downrange_m: 0.0,
                 horizontal_velocity_mps: 0.0,
-                angle_of_attack_deg: None,
+                attitude: None,
             },
         }
     }

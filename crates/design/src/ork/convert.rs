@@ -1044,10 +1044,10 @@ impl OrkDesign {
         });
         let c = |k: &str| conditions.and_then(|c| value(c, k));
         let rod_angle = c("launchrodangle").unwrap_or(0.0).clamp(0.0, 89.0);
+        let length = c("launchrodlength").unwrap_or(1.0).clamp(0.0, 1e4);
         let _ = write!(
             toml,
-            "\n[launch]\nrail_length_m = {:?}\nelevation_deg = {:?}\nheading_deg = {:?}\nsite_altitude_m = {:?}\n",
-            c("launchrodlength").unwrap_or(1.0).clamp(0.0, 1e4),
+            "\n[launch]\nrail_length_m = {length:?}\nrail_effective_length_m = {length:?}  # OpenRocket: the whole rod length is guided\nelevation_deg = {:?}\nheading_deg = {:?}\nsite_altitude_m = {:?}\n",
             90.0 - rod_angle,
             c("launchroddirection").unwrap_or(0.0).rem_euclid(360.0),
             c("launchaltitude").unwrap_or(0.0).clamp(-1000.0, 1e5)

@@ -876,10 +876,33 @@ impl RocketSpec {
     /// The launch rail of this file.
     pub fn launch(&self) -> Launch {
         Launch {
-            guided_length_m: self.rail_effective_length_m.unwrap_or(self.rail_length_m),
+            guided_length_m: self.guided_length_m(),
             elevation_deg: self.elevation_deg,
             heading_deg: self.heading_deg,
         }
+    }
+
+    /// How far the rocket slides along the rail before it flies free, m: `rail_effective_length_m`
+    /// when given; else, for a rocket described by parts with lugs or rail buttons, until the
+    /// foremost guide passes the rail's end, the rocket starting with its aft end (or the
+    /// nozzle, if it stands out) at the rail's foot, as RocketPy takes it; else the rail's
+    /// length.
+    pub fn guided_length_m(&self) -> f64 {
+        if let Some(given) = self.rail_effective_length_m {
+            return given;
+        }
+        let Some(Some(stack)) = self.stacks.first() else {
+            return self.rail_length_m;
+        };
+        let Some(forward_m) = stack.forward_guide_m() else {
+            return self.rail_length_m;
+        };
+        let nozzle_m = match self.stages.first().map(|s| &s.propulsion) {
+            Some(PropulsionSpec::Motors { motor, .. }) => motor.placement.position_m,
+            _ => None,
+        };
+        let aft_m = nozzle_m.map_or(stack.length_m(), |n| n.max(stack.length_m()));
+        (self.rail_length_m - (aft_m - forward_m)).max(0.0)
     }
 
     /// The integration settings of this file (no recording).
@@ -901,6 +924,41 @@ mod tests {
     use super::*;
 
     const GOOD: &str = "name = \"Alpha\"\n[rocket]\ndry_mass_kg = 0.034\ndiameter_m = 0.0248\ncd = 0.75\n[motor]\nname = \"C6-5\"\n";
+
+    #[test]
+    fn rail_buttons_end_the_guided_travel_when_the_forward_one_leaves_the_rail() {
+        let parts = "[rocket]\ndry_mass_kg = 1.0\ncd = 0.5\n[motor]\nname = \"C6-5\"\n\
+                     [[part]]\nkind = \"nose\"\nlength_m = 0.2\ndiameter_m = 0.05\n\
+                     [[part]]\nkind = \"body\"\nlength_m = 0.8\ndiameter_m = 0.05\n\
+                     [[part]]\nkind = \"fins\"\ncount = 3\nroot_chord_m = 0.1\ntip_chord_m = 0.05\nspan_m = 0.05\nposition_m = 0.9\n";
+        let with = |extra: &str| {
+            read_rocket_file(&format!("{parts}{extra}"))
+                .unwrap()
+                .guided_length_m()
+        };
+        // Aft end at 1.0 m from the tip, the forward button at 0.55 m: 2.0 - 0.45 of travel.
+        let buttons = "[[part]]\nkind = \"rail_button\"\npositions_m = [0.9, 0.55]\n[launch]\nrail_length_m = 2.0\n";
+        assert!((with(buttons) - 1.55).abs() < 1e-12);
+        // A motor standing 0.03 m out of the airframe starts at the rail's foot.
+        let stand_out = read_rocket_file(
+            &format!("{parts}{buttons}").replace("\"C6-5\"\n", "\"C6-5\"\nposition_m = 1.03\n"),
+        )
+        .unwrap()
+        .guided_length_m();
+        assert!((stand_out - 1.52).abs() < 1e-12);
+        // A lug holds until its aft end passes: fore end 0.5 m, 0.1 m long.
+        let lug = "[[part]]\nkind = \"lug\"\nlength_m = 0.1\ndiameter_m = 0.005\nposition_m = 0.5\n[launch]\nrail_length_m = 2.0\n";
+        assert!((with(lug) - 1.6).abs() < 1e-12);
+        // Without guides, or with the effective length given, as before.
+        assert_eq!(with("[launch]\nrail_length_m = 2.0\n"), 2.0);
+        let given = buttons.replace(
+            "rail_length_m = 2.0\n",
+            "rail_length_m = 2.0\nrail_effective_length_m = 1.9\n",
+        );
+        assert_eq!(with(&given), 1.9);
+        // A rail shorter than the buttons' reach guides nothing.
+        assert_eq!(with(&buttons.replace("2.0", "0.3")), 0.0);
+    }
 
     #[test]
     fn unknown_keys_name_the_key_and_line() {
