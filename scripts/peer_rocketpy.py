@@ -77,7 +77,8 @@ def calisto_rocketpy():
     """RocketPy's getting-started Calisto in its 6-DOF model, with the inputs of
     examples/calisto/calisto.toml: its published motor, mass, inertia and parts (fins without an
     airfoil file, so both sides use the flat-plate fin lift), the drag table both sides read,
-    a rail at 84°, the standard atmosphere, no wind and constant gravity."""
+    a rail at 84°, the standard atmosphere, no wind and constant gravity; RocketPy's default
+    tolerances (rtol 1e-6), as calisto.toml sets for thrust."""
     folder = ROOT / "examples" / "calisto"
     table = [line.split(",") for line in (folder / "calisto_drag.csv").read_text().splitlines()[1:]]
     drag = {}
@@ -104,7 +105,7 @@ def calisto_rocketpy():
     env.set_atmospheric_model(type="standard_atmosphere")
     started = time.perf_counter()
     flight = Flight(rocket=rocket, environment=env, rail_length=5.2, inclination=84, heading=0,
-                    terminate_on_apogee=True, rtol=1e-8)
+                    terminate_on_apogee=True)
     elapsed = time.perf_counter() - started
     return rocket, flight, elapsed
 
@@ -119,7 +120,7 @@ def calisto(binary):
     aero = run("aero", str(rocket_file), "--mach", "0")
     rocket, flight, elapsed = calisto_rocketpy()
     theirs = {
-        "source": "scripts/peer-rocketpy.sh: RocketPy 1.13.0, 6 DOF, rtol 1e-8, inputs of calisto.toml",
+        "source": "scripts/peer-rocketpy.sh: RocketPy 1.13.0, 6 DOF, its default tolerances (rtol 1e-6), inputs of calisto.toml",
         "apogee_m": flight.apogee - flight.env.elevation,
         "apogee_time_s": flight.apogee_time,
         "max_speed_mps": max(abs(v) for v in flight.speed.y_array),
@@ -134,7 +135,7 @@ def calisto(binary):
                              ("max_speed_mps", "max speed", "m/s"), ("rail_exit_speed_mps", "rail exit speed", "m/s"),
                              ("apogee_north_m", "apogee north of the pad", "m")]:
         print(row(f"Calisto {label}", ours[key], theirs[key], unit))
-    print(f"| Calisto apogee east of the pad (canted fins' roll) | {ours['apogee_east_m']:.3f} m | "
+    print(f"| Calisto apogee east of the pad (RocketPy adds the Coriolis acceleration, at latitude 0) | {ours['apogee_east_m']:.3f} m | "
           f"{theirs['apogee_east_m']:.3f} m | |")
     margin = theirs["static_margin_liftoff_cal"]
     print(f"| Calisto static margin at lift-off (Mach 0) | {aero['static_margin_cal']:.3f} cal | {margin:.3f} cal "

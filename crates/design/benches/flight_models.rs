@@ -35,8 +35,15 @@ fn bench(c: &mut Criterion) {
         .join("../../examples/calisto/calisto.toml");
     if let Ok(mut calisto) = prepare(&calisto, &options) {
         calisto.settings.record = false;
-        c.bench_function("calisto to apogee, 6dof, rtol 1e-8", |b| {
+        c.bench_function("calisto to apogee, 6dof, its file's rtol", |b| {
             b.iter(|| black_box(calisto.fly().map(|f| f.apogee_m).unwrap_or(0.0)))
+        });
+        c.bench_function("calisto rigid body built from the airframe", |b| {
+            b.iter(|| {
+                black_box(
+                    thrust_design::rigid_rocket(&calisto, &calisto.stages).map(|r| r.parts.len()),
+                )
+            })
         });
     }
     c.bench_function(

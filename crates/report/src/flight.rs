@@ -574,7 +574,9 @@ impl FlightReport {
 
     /// Stacked panels against time with the events marked: altitude, speed and acceleration
     /// for a vertical flight; altitude, speed, Mach, downrange, flight-path angle, mass, q and
-    /// specific energy in 3-DOF.
+    /// specific energy in 3-DOF; in 6-DOF altitude, speed, the angle of attack, the axis'
+    /// pitch beside the flight path's, and the roll rate when the rocket spins (the attitude
+    /// panels end where a canopy opens).
     pub fn plot(&self) -> Result<String, ReportError> {
         let flight = &self.flight;
         // About 2,000 points per curve: 10 ms for a model rocket, coarser for a long flight.
@@ -585,7 +587,68 @@ impl FlightReport {
             points: samples.iter().map(|s| (s.t_s, f(s))).collect(),
             style: SeriesStyle::Line,
         };
-        let panels = if self.inputs.flight_model == FlightModel::ThreeDof {
+        // Only the instants that have an attitude (a 6-DOF flight off its canopies).
+        let attitude_series =
+            |label: &str, f: &dyn Fn(&thrust_sim::Attitude) -> Option<f64>| Series {
+                label: label.into(),
+                points: samples
+                    .iter()
+                    .filter_map(|s| s.attitude.and_then(|a| f(&a)).map(|y| (s.t_s, y)))
+                    .collect(),
+                style: SeriesStyle::Line,
+            };
+        let path_deg = |s: &thrust_sim::Sample| {
+            if s.horizontal_velocity_mps == 0.0 && s.vertical_velocity_mps == 0.0 {
+                90.0
+            } else {
+                s.vertical_velocity_mps
+                    .atan2(s.horizontal_velocity_mps)
+                    .to_degrees()
+            }
+        };
+        let panels = if self.inputs.flight_model == FlightModel::SixDof {
+            let mut panels = vec![
+                Panel {
+                    y_label: "altitude (m)".into(),
+                    series: vec![series("altitude", &|s| s.altitude_m)],
+                },
+                Panel {
+                    y_label: "speed (m/s)".into(),
+                    series: vec![series("speed", &|s| {
+                        s.horizontal_velocity_mps.hypot(s.vertical_velocity_mps)
+                    })],
+                },
+                Panel {
+                    y_label: "angle of attack (deg)".into(),
+                    series: vec![attitude_series("angle of attack", &|a| {
+                        a.angle_of_attack_deg()
+                    })],
+                },
+                Panel {
+                    y_label: "pitch (deg)".into(),
+                    series: vec![
+                        attitude_series("axis", &|a| Some(a.pitch_deg())),
+                        Series {
+                            label: "flight path".into(),
+                            points: samples
+                                .iter()
+                                .filter(|s| s.attitude.is_some())
+                                .map(|s| (s.t_s, path_deg(s)))
+                                .collect(),
+                            style: SeriesStyle::Line,
+                        },
+                    ],
+                },
+            ];
+            let roll = attitude_series("roll rate", &|a| Some(a.roll_rate_degps()));
+            if roll.points.iter().any(|p| p.1.abs() > 1e-3) {
+                panels.push(Panel {
+                    y_label: "roll rate (deg/s)".into(),
+                    series: vec![roll],
+                });
+            }
+            panels
+        } else if self.inputs.flight_model == FlightModel::ThreeDof {
             let (body, site) = (self.body, self.inputs.site_altitude_m);
             vec![
                 Panel {
@@ -608,15 +671,7 @@ impl FlightReport {
                 },
                 Panel {
                     y_label: "flight path (deg)".into(),
-                    series: vec![series("flight-path angle", &|s| {
-                        if s.horizontal_velocity_mps == 0.0 && s.vertical_velocity_mps == 0.0 {
-                            90.0
-                        } else {
-                            s.vertical_velocity_mps
-                                .atan2(s.horizontal_velocity_mps)
-                                .to_degrees()
-                        }
-                    })],
+                    series: vec![series("flight-path angle", &path_deg)],
                 },
                 Panel {
                     y_label: "mass (t)".into(),

@@ -286,6 +286,19 @@ pub fn plot_panels(
                 let points = one.points.iter().map(|&(x, y)| (finite(x), finite(y)));
                 chart
                     .draw_series(LineSeries::new(points, colour.stroke_width(2)))
+                    .map_err(plot_error)?
+                    .label(one.label.clone())
+                    .legend(move |(x, y)| {
+                        PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2))
+                    });
+            }
+            if panel.series.len() > 1 {
+                chart
+                    .configure_series_labels()
+                    .position(SeriesLabelPosition::UpperRight)
+                    .background_style(WHITE.mix(0.85))
+                    .border_style(BLACK)
+                    .draw()
                     .map_err(plot_error)?;
             }
         }

@@ -155,7 +155,7 @@ fn interpolated(rows: &[(f64, f64, f64)], mach: f64) -> Option<(f64, f64)> {
     if mach <= first.0 {
         return Some((first.1, first.2));
     }
-    let i = rows.partition_point(|r| r.0 < mach);
+    let i = crate::table::partition_point_near(rows, |r| r.0, mach, |r| r.0 < mach);
     match (rows.get(i.wrapping_sub(1)), rows.get(i)) {
         (Some(a), Some(b)) if b.0 > a.0 => {
             let f = (mach - a.0) / (b.0 - a.0);
@@ -187,6 +187,10 @@ struct SixDof<'a> {
     /// Rescale the quaternion to unit length after each accepted step (always, but in the
     /// test that measures the drift without it).
     keep_unit: bool,
+    /// The wind (east, north, up) when it does not change with height, m/s.
+    steady_wind: Option<V3>,
+    /// The rocket once its propellant is gone, and from when.
+    burnt_out: (f64, MassProperties),
 }
 
 impl<'a> SixDof<'a> {
@@ -206,6 +210,14 @@ impl<'a> SixDof<'a> {
             rail: rail_direction(launch),
             misalignment: (tilt != 0.0).then(|| (tilt.cos(), tilt.sin(), toward)),
             keep_unit: true,
+            steady_wind: (!environment.wind_varies()).then(|| {
+                let (east, north) = environment.wind_east_north_mps(environment.site_altitude_m);
+                [east, north, 0.0]
+            }),
+            burnt_out: (
+                propulsion.burnout_s(),
+                MassProperties::combine(&[rocket.dry, rocket.propellant.scaled(0.0)]),
+            ),
         }
     }
 
@@ -218,6 +230,9 @@ impl<'a> SixDof<'a> {
     }
 
     fn mass_at(&self, t: f64) -> MassProperties {
+        if t >= self.burnt_out.0 {
+            return self.burnt_out.1;
+        }
         let motor = &self.propulsion.motor;
         let hardware = motor.total_mass_kg - motor.propellant_mass_kg;
         let left = (self.propulsion.mass_kg(t) - hardware).max(0.0) * self.count();
@@ -231,6 +246,9 @@ impl<'a> SixDof<'a> {
     }
 
     fn wind(&self, up_m: f64) -> V3 {
+        if let Some(wind) = self.steady_wind {
+            return wind;
+        }
         let (e, n) = self
             .environment
             .wind_east_north_mps(self.environment.site_altitude_m + up_m);

@@ -131,3 +131,57 @@ impl Table {
             .find_map(|name| self.header.iter().position(|h| h.contains(name)))
     }
 }
+
+/// `rows.partition_point(pred)` for rows sorted by `key` (what `pred` tests), first trying
+/// the index an evenly spaced table would give for `x`: the tables flown against Mach are
+/// mostly evenly spaced, and a step asks them many times.
+pub(crate) fn partition_point_near<T>(
+    rows: &[T],
+    key: impl Fn(&T) -> f64,
+    x: f64,
+    pred: impl Fn(&T) -> bool,
+) -> usize {
+    if let (Some(first), Some(last)) = (rows.first(), rows.last()) {
+        let span = key(last) - key(first);
+        if span > 0.0 {
+            let guess = (x - key(first)) / span * (rows.len() - 1) as f64;
+            if guess.is_finite() && guess >= 0.0 {
+                // The cell's upper row, or (x on a row) the next; `as` truncates.
+                let below = guess as usize;
+                for i in [below + 1, below] {
+                    let i = i.min(rows.len());
+                    let before = i == 0 || rows.get(i - 1).is_some_and(&pred);
+                    let after = rows.get(i).is_none_or(|r| !pred(r));
+                    if before && after {
+                        return i;
+                    }
+                }
+            }
+        }
+    }
+    rows.partition_point(pred)
+}
+
+#[cfg(test)]
+mod near_tests {
+    use super::partition_point_near;
+
+    #[test]
+    fn it_finds_what_partition_point_finds() {
+        let even: Vec<f64> = (0..=40).map(|i| f64::from(i) * 0.05).collect();
+        let uneven = [0.0, 0.1, 0.1, 0.35, 0.9, 2.0];
+        for rows in [&even[..], &uneven[..]] {
+            for k in -10..=250 {
+                let x = f64::from(k) * 0.01;
+                for strict in [true, false] {
+                    let pred = |r: &f64| if strict { *r < x } else { *r <= x };
+                    assert_eq!(
+                        partition_point_near(rows, |r| *r, x, pred),
+                        rows.partition_point(pred),
+                        "{x} in {rows:?}"
+                    );
+                }
+            }
+        }
+    }
+}

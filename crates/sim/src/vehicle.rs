@@ -44,7 +44,8 @@ impl Drag {
                 if mach >= last.0 {
                     return last.1;
                 }
-                let i = table.partition_point(|p| p.0 <= mach).saturating_sub(1);
+                let i = crate::table::partition_point_near(table, |p| p.0, mach, |p| p.0 <= mach)
+                    .saturating_sub(1);
                 let ((m0, c0), (m1, c1)) = (table[i], table[i + 1]);
                 if m1 == m0 {
                     c1
