@@ -6,7 +6,9 @@ velocity, as `thrust` does), constant C_D, the standard atmosphere (RocketPy: IS
 to US 1976 below 32 km), no wind, a vertical rail and constant gravity 9.80665 m/s².
 """
 
+import csv
 import json
+import math
 import subprocess
 import sys
 import time
@@ -143,6 +145,114 @@ def calisto(binary):
     return elapsed
 
 
+FLIGHTS = [("bella-lui-2020", "bella-lui", 458.97), ("cavour-2023", "cavour", 2789.0),
+           ("ndrt-2020", "ndrt", 1316.74), ("valetudo-2019", "valetudo", 860.0)]
+
+
+def two_columns(path):
+    """A drag table as RocketPy reads it: Mach and C_D, no header."""
+    rows = [r for r in csv.reader(path.read_text().splitlines()) if r]
+    if rows and not rows[0][0].replace(".", "", 1).strip().isdigit():
+        rows = rows[1:]
+    # Repeated Mach numbers averaged, as `thrust` reads them (RocketPy's interpolation divides
+    # by their zero spacing).
+    by_mach = {}
+    for r in rows:
+        by_mach.setdefault(float(r[0]), []).append(float(r[1]))
+    out = ROOT / "target" / f"peer-{path.parent.name}-{path.stem}.csv"
+    out.write_text("".join(f"{m},{sum(c) / len(c)}\n" for m, c in sorted(by_mach.items())))
+    return str(out)
+
+
+def curve_points(path):
+    """A .eng file's (time, thrust) points, with (0, 0) put first only when the curve starts
+    later, as `thrust` reads it (RocketPy's .eng reader always puts it first, which repeats
+    t = 0 for a curve that starts there)."""
+    lines = [l.split(";")[0].split() for l in path.read_text(encoding="latin-1").splitlines()]
+    rows = [l for l in lines if l][1:]
+    points = [(float(t), float(f)) for t, f in rows]
+    return ([(0.0, 0.0)] if points[0][0] > 0 else []) + points
+
+
+def us1976(height_m):
+    """US 1976 troposphere: temperature, K, and pressure, Pa."""
+    temperature = 288.15 - 0.0065 * height_m
+    return temperature, 101325.0 * (temperature / 288.15) ** 5.25588
+
+
+def sounding_environment(env, path, site_m):
+    """The ERA5 profile as RocketPy's custom atmosphere, with a level at the pad continued
+    from the lowest one in the US 1976 shape (as `thrust` continues a sounding)."""
+    rows = sorted((float(r["height_m_ASL"]), float(r["pressure_hPa"]) * 100.0, float(r["temperature_K"]),
+                   float(r["wind_u_east_m_s"]), float(r["wind_v_north_m_s"]))
+                  for r in csv.DictReader(path.read_text().splitlines()))
+    h0, p0, t0, u0, v0 = rows[0]
+    if site_m < h0:
+        (ts, ps), (tl, pl) = us1976(site_m), us1976(h0)
+        rows.insert(0, (site_m, p0 * ps / pl, t0 + ts - tl, u0, v0))
+    env.set_atmospheric_model(type="custom_atmosphere", pressure=[(r[0], r[1]) for r in rows],
+                              temperature=[(r[0], r[2]) for r in rows], wind_u=[(r[0], r[3]) for r in rows],
+                              wind_v=[(r[0], r[4]) for r in rows])
+
+
+def real_flight_rocketpy(folder, name):
+    """Replays the RocketPy calls of ../shared/flights/*/spec.json "airframe" (motor, rocket,
+    buttons, nose, fins, tail), with the motor file, drag, launch and weather of the
+    examples/flights/*-6dof.toml file that `thrust` flies."""
+    ours = tomllib.loads((folder / f"{name}-6dof.toml").read_text())
+    spec = json.loads((ROOT.parent / "shared" / "flights" / folder.name / "spec.json").read_text())
+    motor = rocket = None
+    for call in spec["airframe"]["rocketpy"]["calls"]:
+        args = {k: (tuple(v.get("value")) if isinstance(v.get("value"), list) else v.get("value"))
+                for k, v in call["args"].items()}
+        if call["call"] == "SolidMotor":
+            args["thrust_source"] = curve_points(folder / ours["motor"]["file"])
+            motor = SolidMotor(**args)
+        elif call["call"] == "Rocket":
+            drag = ours["rocket"]
+            if "cd" in drag:
+                args["power_off_drag"] = args["power_on_drag"] = drag["cd"]
+            else:
+                args["power_off_drag"] = two_columns(folder / drag["cd_mach_file"])
+                args["power_on_drag"] = two_columns(folder / drag.get("cd_mach_power_on_file", drag["cd_mach_file"]))
+            rocket = Rocket(**args)
+        elif call["call"] == "add_motor":
+            rocket.add_motor(motor, position=args["position"])
+        else:
+            getattr(rocket, call["call"])(**args)
+    launch = ours["launch"]
+    env = Environment(gravity=G0, elevation=launch["site_altitude_m"])
+    sounding = ours.get("environment", {}).get("sounding")
+    if sounding:
+        sounding_environment(env, folder / sounding, launch["site_altitude_m"])
+    else:
+        env.set_atmospheric_model(type="standard_atmosphere")
+    started = time.perf_counter()
+    flight = Flight(rocket=rocket, environment=env, rail_length=launch["rail_length_m"],
+                    inclination=launch["elevation_deg"], heading=launch["heading_deg"], terminate_on_apogee=True)
+    return flight, time.perf_counter() - started
+
+
+def real_flights(binary):
+    print()
+    print("| flight (6-DOF, airframe and the team's drag) | measured apogee | thrust sim | RocketPy 1.13 | thrust's error | RocketPy's error | RocketPy run time |")
+    print("|---|---|---|---|---|---|---|")
+    errors = {"thrust": [], "rocketpy": []}
+    for directory, name, measured in FLIGHTS:
+        folder = ROOT / "examples" / "flights" / directory
+        ours = json.loads(subprocess.run([binary, "sim", str(folder / f"{name}-6dof.toml"), "--format", "json"],
+                                         check=True, capture_output=True, text=True).stdout)
+        flight, elapsed = real_flight_rocketpy(folder, name)
+        theirs = flight.apogee - flight.env.elevation
+        ours_error, their_error = (100 * (x - measured) / measured for x in (ours["apogee_m"], theirs))
+        errors["thrust"].append(abs(ours_error))
+        errors["rocketpy"].append(abs(their_error))
+        print(f"| {directory} | {measured:.1f} m | {ours['apogee_m']:.1f} m | {theirs:.1f} m | {ours_error:+.2f} % "
+              f"| {their_error:+.2f} % | {elapsed * 1e3:.0f} ms |")
+    mean = {k: sum(v) / len(v) for k, v in errors.items()}
+    print(f"| mean absolute error | | | | {mean['thrust']:.2f} % | {mean['rocketpy']:.2f} % | |")
+
+
 def main():
     binary = sys.argv[1]
     print("| example, quantity | thrust sim | RocketPy 1.13 (3 DOF point mass) | difference |")
@@ -167,6 +277,10 @@ def main():
     ours_s = criterion_seconds("calisto to apogee, 6dof")
     print(f"| Calisto run time to apogee, 6 DOF (RocketPy: one flight; thrust: criterion) | {ours_s * 1e6:.1f} µs "
           f"| {elapsed * 1e3:.1f} ms | {elapsed / ours_s:.0f}× |")
+    if (ROOT.parent / "shared" / "flights").is_dir():
+        real_flights(binary)
+    else:
+        print("\n(../shared/flights not found: the real flights in RocketPy are skipped)")
 
 
 if __name__ == "__main__":

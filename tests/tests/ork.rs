@@ -235,6 +235,10 @@ fn one_stage_designs_flown_in_six_dof_come_within_openrockets_results() {
     differences.sort_by(f64::total_cmp);
     assert!(differences.len() >= 20, "{}", differences.len());
     let median = differences[differences.len() / 2];
+    eprintln!(
+        "6-DOF median |apogee difference| {median:.2} % over {}",
+        differences.len()
+    );
     assert!(
         median <= 1.5,
         "6-DOF median |apogee difference| {median:.2} %"

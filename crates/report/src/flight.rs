@@ -606,18 +606,19 @@ impl FlightReport {
                     .to_degrees()
             }
         };
+        let speed = Panel {
+            y_label: "speed (m/s)".into(),
+            series: vec![series("speed", &|s| {
+                s.horizontal_velocity_mps.hypot(s.vertical_velocity_mps)
+            })],
+        };
         let panels = if self.inputs.flight_model == FlightModel::SixDof {
             let mut panels = vec![
                 Panel {
                     y_label: "altitude (m)".into(),
                     series: vec![series("altitude", &|s| s.altitude_m)],
                 },
-                Panel {
-                    y_label: "speed (m/s)".into(),
-                    series: vec![series("speed", &|s| {
-                        s.horizontal_velocity_mps.hypot(s.vertical_velocity_mps)
-                    })],
-                },
+                speed,
                 Panel {
                     y_label: "angle of attack (deg)".into(),
                     series: vec![attitude_series("angle of attack", &|a| {
@@ -655,12 +656,7 @@ impl FlightReport {
                     y_label: "altitude (km)".into(),
                     series: vec![series("altitude", &|s| s.altitude_m / 1e3)],
                 },
-                Panel {
-                    y_label: "speed (m/s)".into(),
-                    series: vec![series("speed", &|s| {
-                        s.horizontal_velocity_mps.hypot(s.vertical_velocity_mps)
-                    })],
-                },
+                speed,
                 Panel {
                     y_label: "Mach".into(),
                     series: vec![series("Mach", &|s| s.mach.unwrap_or(0.0))],
