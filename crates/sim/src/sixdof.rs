@@ -123,16 +123,30 @@ fn norm(a: V3) -> f64 {
     dot(a, a).sqrt()
 }
 
-/// `v` (body) in the world, by the unit quaternion `q`.
-fn rotate(q: [f64; 4], v: V3) -> V3 {
-    let u = [q[1], q[2], q[3]];
-    let t = scale(cross(u, v), 2.0);
-    add(add(v, scale(t, q[0])), cross(u, t))
+/// The rotation matrix of the quaternion `q` (rows: world east, north, up), which turns
+/// several vectors an evaluation needs more cheaply than the quaternion itself. For a
+/// quaternion off unit length it scales by |q|², as [`rotate`] does.
+fn matrix(q: [f64; 4]) -> [V3; 3] {
+    let [w, x, y, z] = q;
+    let (xx, yy, zz, ww) = (x * x, y * y, z * z, w * w);
+    let (xy, xz, yz, wx, wy, wz) = (x * y, x * z, y * z, w * x, w * y, w * z);
+    [
+        [ww + xx - yy - zz, 2.0 * (xy - wz), 2.0 * (xz + wy)],
+        [2.0 * (xy + wz), ww - xx + yy - zz, 2.0 * (yz - wx)],
+        [2.0 * (xz - wy), 2.0 * (yz + wx), ww - xx - yy + zz],
+    ]
 }
 
-/// `v` (world) in the body, by the unit quaternion `q`.
-fn unrotate(q: [f64; 4], v: V3) -> V3 {
-    rotate([q[0], -q[1], -q[2], -q[3]], v)
+fn times(m: &[V3; 3], v: V3) -> V3 {
+    [dot(m[0], v), dot(m[1], v), dot(m[2], v)]
+}
+
+fn transpose_times(m: &[V3; 3], v: V3) -> V3 {
+    [
+        m[0][0] * v[0] + m[1][0] * v[1] + m[2][0] * v[2],
+        m[0][1] * v[0] + m[1][1] * v[1] + m[2][1] * v[2],
+        m[0][2] * v[0] + m[1][2] * v[1] + m[2][2] * v[2],
+    ]
 }
 
 /// The attitude whose body x points along `d` (unit), turning by the shortest arc from east.
@@ -316,7 +330,8 @@ impl Dynamics<14> for SixDof<'_> {
             }
         }
         let drag = dynamic * drag_area;
-        let axis = rotate(q, [1.0, 0.0, 0.0]);
+        let turn_matrix = matrix(q);
+        let axis = [turn_matrix[0][0], turn_matrix[1][0], turn_matrix[2][0]];
         let mut force = scale(air_velocity, -0.5 * rho * air_speed * drag_area);
         let mut torque_world = [0.0; 3];
         let (mut dq, mut dw, mut droll) = ([0.0; 4], [0.0; 3], 0.0);
@@ -326,7 +341,7 @@ impl Dynamics<14> for SixDof<'_> {
                 // The lean turns with the body.
                 let (sin, cos) = (toward + y.roll_rad).sin_cos();
                 let push = scale(
-                    rotate(q, [cos_tilt, sin_tilt * cos, sin_tilt * sin]),
+                    times(&turn_matrix, [cos_tilt, sin_tilt * cos, sin_tilt * sin]),
                     thrust,
                 );
                 force = add(force, push);
@@ -336,7 +351,7 @@ impl Dynamics<14> for SixDof<'_> {
             } else {
                 force = add(force, scale(axis, thrust));
             }
-            let omega_world = rotate(q, w);
+            let omega_world = times(&turn_matrix, w);
             let mach_now = mach.unwrap_or(0.0);
             for part in &self.rocket.parts {
                 let (cna, cp) = part.at(mach_now);
@@ -350,7 +365,7 @@ impl Dynamics<14> for SixDof<'_> {
                 force = add(force, n);
                 torque_world = add(torque_world, cross(r, n));
             }
-            let mut torque = unrotate(q, torque_world);
+            let mut torque = transpose_times(&turn_matrix, torque_world);
             // Canted fins: a roll forcing against the damping of the spin itself.
             if let Some((forcing, damping)) = interpolated(&self.rocket.roll, mach_now) {
                 let v_along = dot(air_velocity, axis).abs();
@@ -424,7 +439,7 @@ impl Dynamics<14> for SixDof<'_> {
                     let turn = if on_rail {
                         [0.0; 3]
                     } else {
-                        rotate(q, [0.0, w[1], w[2]])
+                        times(&turn_matrix, [0.0, w[1], w[2]])
                     };
                     Attitude {
                         axis,
@@ -545,6 +560,32 @@ pub fn fly_six_dof(
 mod tests {
     use super::*;
     use crate::environment::{Atmosphere, Body, GravityModel};
+
+    // The quaternion's own rotation, to check the matrix against.
+    /// `v` (body) in the world, by the unit quaternion `q`.
+    fn rotate(q: [f64; 4], v: V3) -> V3 {
+        let u = [q[1], q[2], q[3]];
+        let t = scale(cross(u, v), 2.0);
+        add(add(v, scale(t, q[0])), cross(u, t))
+    }
+
+    /// `v` (world) in the body, by the unit quaternion `q`.
+    fn unrotate(q: [f64; 4], v: V3) -> V3 {
+        rotate([q[0], -q[1], -q[2], -q[3]], v)
+    }
+
+    #[test]
+    fn the_matrix_turns_vectors_as_the_quaternion_does() {
+        let n = (0.3f64 * 0.3 + 0.5 * 0.5 + 0.7 * 0.7 + 0.2 * 0.2).sqrt();
+        let q = [0.3 / n, -0.5 / n, 0.7 / n, 0.2 / n];
+        let m = matrix(q);
+        for v in [[1.0, 0.0, 0.0], [0.2, -1.3, 0.7]] {
+            let (a, b) = (rotate(q, v), times(&m, v));
+            assert!(norm(sub(a, b)) < 1e-14, "{a:?} {b:?}");
+            let (c, d) = (unrotate(q, v), transpose_times(&m, v));
+            assert!(norm(sub(c, d)) < 1e-14, "{c:?} {d:?}");
+        }
+    }
 
     #[test]
     fn quaternions_turn_vectors_as_rotations_do() {
