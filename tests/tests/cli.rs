@@ -443,8 +443,9 @@ fn import_of_a_csv_curve_takes_metadata_from_flags_and_stores_eng() {
     ]);
     assert_eq!(run.code, Some(1));
     assert!(
+        // The casing is optional (it enters no flight); the masses are not.
         run.stderr
-            .contains("missing: --diameter-mm, --length-mm, --propellant-mass-kg, --total-mass-kg"),
+            .contains("--propellant-mass-kg and --total-mass-kg on the command line"),
         "{}",
         run.stderr
     );

@@ -84,8 +84,7 @@ fn every_catalogued_flight_gives_its_findings() {
 
 /// The codes of DESIGN §10 that exist today, each of which some catalogued rocket file must
 /// give. Left out: `unsupported_component` comes with OpenRocket designs; `propellant_mass_mismatch`,
-/// the `log_*` codes and `curve_modified` with the real-data rules; `unit_converted` comes from
-/// a CSV curve, which a rocket file cannot name yet, and is checked on its own below.
+/// the `log_*` codes with the real-data rules.
 const CATALOGUED_CODES: &[&str] = &[
     "no_recovery",
     "deploy_above_apogee",
@@ -102,6 +101,8 @@ const CATALOGUED_CODES: &[&str] = &[
     "overstable",
     "beyond_drag_table",
     "curve_starts_late",
+    "curve_modified",
+    "unit_converted",
     "sounding_extended",
     "times_sorted",
     "duplicate_point",

@@ -373,3 +373,129 @@ fn real_flights_in_6dof_land_near_their_measured_apogees() {
         100.0 * mean
     );
 }
+
+/// A rocket on a motor given by `motor_table` (the `[motor]` lines), as JSON.
+fn fly_on(sandbox: &Sandbox, name: &str, motor_table: &str) -> Value {
+    let rocket = sandbox.write(
+        name,
+        &format!(
+            "[rocket]\ndry_mass_kg = 0.05\ndiameter_m = 0.025\ncd = 0.6\n[motor]\n{motor_table}"
+        ),
+    );
+    sandbox.json(&["sim", rocket.to_str().unwrap(), "--format", "json"])
+}
+
+#[test]
+fn a_csv_curve_flies_by_its_content_with_masses_from_the_rocket_file() {
+    let sandbox = Sandbox::new();
+    // The same curve as a RASP file and as a CSV file misnamed .eng.
+    sandbox.write(
+        "curve.eng",
+        "T10 18 70 P 0.0108 0.0231 Test\n0.1 12\n0.5 6\n1.6 4.5\n1.7 0\n",
+    );
+    sandbox.write("static_fire.eng", "0.1,12\n0.5,6\n1.6,4.5\n1.7,0\n");
+    sandbox.write("bare.txt", "0.1 12\n0.5 6\n1.6 4.5\n1.7 0\n");
+    let reference = fly_on(&sandbox, "eng.toml", "file = \"curve.eng\"\n");
+    let masses = "propellant_mass_kg = 0.0108\ntotal_mass_kg = 0.0231\n";
+    for motor in [
+        format!("file = \"static_fire.eng\"\n{masses}"),
+        format!("file = \"bare.txt\"\nformat = \"csv\"\n{masses}"),
+    ] {
+        let flight = fly_on(&sandbox, "csv.toml", &motor);
+        for field in ["apogee_m", "max_speed_mps", "burnout_time_s"] {
+            let (ours, theirs) = (number(&flight, field), number(&reference, field));
+            assert!(
+                (ours - theirs).abs() <= 1e-9 * theirs,
+                "{field}: {ours} vs {theirs}"
+            );
+        }
+        // The file's name stands in for the designation it does not carry.
+        assert!(
+            flight["inputs"]["motor"]["designation"]
+                .as_str()
+                .is_some_and(|d| d == "static_fire" || d == "bare"),
+            "{}",
+            flight["inputs"]["motor"]
+        );
+    }
+    // Without its masses: said, with the keys to give.
+    let rocket = sandbox.write(
+        "no_masses.toml",
+        "[rocket]\ndry_mass_kg = 0.05\ndiameter_m = 0.025\ncd = 0.6\n[motor]\nfile = \"static_fire.eng\"\n",
+    );
+    let run = sandbox.run(&["sim", rocket.to_str().unwrap()]);
+    assert_eq!(run.code, Some(1));
+    assert!(
+        run.stderr.contains("a CSV curve") && run.stderr.contains("propellant_mass_kg"),
+        "{}",
+        run.stderr
+    );
+    // On the command line: info reads it without flags, --input-format forces a reader.
+    let path = |name: &str| sandbox.path(name).display().to_string();
+    let info = sandbox.json(&["info", &path("static_fire.eng"), "--format", "json"]);
+    let eng = sandbox.json(&["info", &path("curve.eng"), "--format", "json"]);
+    // ½·0.1·12 (the ramp from (0, 0)) + ½·0.4·18 + ½·1.1·10.5 + ½·0.1·4.5 = 10.2 N·s.
+    assert!((number(&info[0], "total_impulse_ns") - 10.2).abs() < 1e-9);
+    assert!((number(&eng[0], "total_impulse_ns") - 10.2).abs() < 1e-9);
+    let forced = sandbox.json(&[
+        "info",
+        &path("bare.txt"),
+        "--input-format",
+        "csv",
+        "--designation",
+        "T10",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(forced[0]["designation"], "T10");
+    assert!(
+        (number(&forced[0], "total_impulse_ns") - number(&info[0], "total_impulse_ns")).abs()
+            < 1e-12
+    );
+}
+
+#[test]
+fn curve_edits_fly_as_the_curves_they_describe_written_by_hand() {
+    let sandbox = Sandbox::new();
+    sandbox.write(
+        "late.eng",
+        "T10 18 70 P 0.0108 0.0231 Test\n0.1 12\n0.5 6\n1.6 4.5\n1.7 0\n",
+    );
+    // clip_time_s = 1.0: 6 + (4.5 - 6)·0.5/1.1 = 5.318181… N at 1.0 s, then nothing.
+    let at_clip = 6.0 + (4.5 - 6.0) * 0.5 / 1.1;
+    sandbox.write(
+        "clipped.eng",
+        &format!("T10 18 70 P 0.0108 0.0231 Test\n0.1 12\n0.5 6\n1.0 {at_clip}\n1.0 0\n"),
+    );
+    // hold_until_first_point: no thrust until 0.1 s, then a step.
+    sandbox.write(
+        "held.eng",
+        "T10 18 70 P 0.0108 0.0231 Test\n0 0\n0.1 0\n0.1 12\n0.5 6\n1.6 4.5\n1.7 0\n",
+    );
+    for (edit, by_hand) in [
+        ("clip_time_s = 1.0\n", "clipped.eng"),
+        ("hold_until_first_point = true\n", "held.eng"),
+    ] {
+        let edited = fly_on(
+            &sandbox,
+            "edited.toml",
+            &format!("file = \"late.eng\"\n{edit}"),
+        );
+        let reference = fly_on(&sandbox, "hand.toml", &format!("file = \"{by_hand}\"\n"));
+        for field in ["apogee_m", "max_speed_mps", "apogee_time_s"] {
+            let (ours, theirs) = (number(&edited, field), number(&reference, field));
+            assert!(
+                (ours - theirs).abs() <= 1e-9 * theirs,
+                "{edit}{field}: {ours} vs {theirs}"
+            );
+        }
+        let notes: Vec<&Value> = edited["warnings"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .filter(|w| w["code"] == "curve_modified")
+            .collect();
+        assert_eq!(notes.len(), 1, "{edit}: {:?}", edited["warnings"]);
+        assert!(notes[0]["message"].as_str().unwrap().contains("impulse"));
+    }
+}

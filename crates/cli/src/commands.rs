@@ -1,7 +1,7 @@
 //! The subcommands: each returns `Ok(true)` when all input was good, `Ok(false)` when some
 //! input was bad (already reported on stderr), `Err` when it could not run at all.
 
-use crate::{CurveFlags, Target, TextOrJson, emit};
+use crate::{CurveFlags, InputFormat, Target, TextOrJson, emit};
 use anyhow::{Context, Result, bail};
 use serde_json::{Value, json};
 use std::path::{Path, PathBuf};
@@ -14,57 +14,61 @@ use thrust_parser::{CurveMetadata, Motor, write_csv_curve, write_eng, write_rse}
 use thrust_report::{Summary, Units, diagnostic_line};
 
 impl CurveFlags {
-    /// The metadata of a CSV curve; every missing flag is named.
-    fn metadata(&self, file: &str) -> Result<CurveMetadata> {
-        let mut missing = Vec::new();
-        let text = |value: &Option<String>, flag: &'static str, missing: &mut Vec<&str>| {
-            value.clone().unwrap_or_else(|| {
-                missing.push(flag);
-                String::new()
-            })
-        };
-        let number = |value: Option<f64>, flag: &'static str, missing: &mut Vec<&str>| {
-            value.unwrap_or_else(|| {
-                missing.push(flag);
-                0.0
-            })
-        };
-        let metadata = CurveMetadata {
-            designation: text(&self.designation, "--designation", &mut missing),
-            manufacturer: text(&self.manufacturer, "--manufacturer", &mut missing),
-            diameter_mm: number(self.diameter_mm, "--diameter-mm", &mut missing),
-            length_mm: number(self.length_mm, "--length-mm", &mut missing),
-            propellant_mass_kg: number(
-                self.propellant_mass_kg,
-                "--propellant-mass-kg",
-                &mut missing,
-            ),
-            total_mass_kg: number(self.total_mass_kg, "--total-mass-kg", &mut missing),
-            delays: self.delays.clone().unwrap_or_default(),
-        };
-        if !missing.is_empty() {
-            bail!(
-                "{file}: a CSV curve carries only time and thrust; give {} (missing: {})",
-                "--designation --manufacturer --diameter-mm --length-mm --propellant-mass-kg --total-mass-kg",
-                missing.join(", ")
-            );
+    /// The metadata of a CSV curve from the flags (the masses required when `flown`: a
+    /// converted or imported file).
+    fn metadata(&self, file: &str, flown: bool) -> Result<CurveMetadata> {
+        Ok(thrust_library::CurveInfo {
+            designation: self.designation.clone(),
+            manufacturer: self.manufacturer.clone(),
+            diameter_mm: self.diameter_mm,
+            length_mm: self.length_mm,
+            propellant_mass_kg: self.propellant_mass_kg,
+            total_mass_kg: self.total_mass_kg,
+            delays: self.delays.clone(),
         }
-        Ok(metadata)
+        .metadata(file, flown)?)
+    }
+
+    /// True when `argument` is to be read as a CSV curve: forced, named `.csv`, or a file
+    /// whose content is one.
+    fn reads_csv(&self, argument: &str) -> bool {
+        match self.input_format {
+            Some(format) => format == InputFormat::Csv,
+            None => {
+                is_csv(argument)
+                    || std::fs::read(argument).is_ok_and(|bytes| {
+                        thrust_library::content_format(&bytes) == thrust_parser::SourceFormat::Csv
+                    })
+            }
+        }
     }
 }
 
 /// Reads a CSV curve file into a motor, metadata from the flags.
-fn read_csv_file(path: &Path, flags: &CurveFlags) -> Result<FileMotors> {
-    let metadata = flags.metadata(&path.display().to_string())?;
+fn read_csv_file(path: &Path, flags: &CurveFlags, flown: bool) -> Result<FileMotors> {
+    let metadata = flags.metadata(&path.display().to_string(), flown)?;
     Ok(thrust_library::read_csv_file(path, &metadata)?)
 }
 
 /// A path (any format) or a library name, with `--designation` picking motors of a file.
-fn load(argument: &str, flags: &CurveFlags, library: Option<&Path>) -> Result<FileMotors> {
-    if is_csv(argument) {
-        return read_csv_file(Path::new(argument), flags);
+fn load(
+    argument: &str,
+    flags: &CurveFlags,
+    library: Option<&Path>,
+    flown: bool,
+) -> Result<FileMotors> {
+    if flags.reads_csv(argument) {
+        return read_csv_file(Path::new(argument), flags, flown);
     }
-    let mut file = resolve(argument, library)?;
+    let mut file = match flags.input_format {
+        Some(InputFormat::Eng) => {
+            thrust_library::read_file_as(Path::new(argument), thrust_parser::SourceFormat::Eng)?
+        }
+        Some(InputFormat::Rse) => {
+            thrust_library::read_file_as(Path::new(argument), thrust_parser::SourceFormat::Rse)?
+        }
+        _ => resolve(argument, library)?,
+    };
     if let Some(wanted) = &flags.designation {
         let available: Vec<String> = file
             .motors
@@ -97,11 +101,25 @@ fn library_dir_if_any(flag: Option<&Path>) -> Option<PathBuf> {
 }
 
 /// Every motor of every argument; bad ones are reported on stderr (the flag says if any).
-fn load_all(arguments: &[String], library: Option<&Path>) -> (Vec<LoadedMotor>, bool) {
+fn load_all(
+    arguments: &[String],
+    library: Option<&Path>,
+    flags: &CurveFlags,
+) -> (Vec<LoadedMotor>, bool) {
     let mut all_good = true;
     let mut motors = Vec::new();
+    // The flags give a CSV curve's metadata; they pick nothing from the other files.
+    let picking = CurveFlags {
+        designation: None,
+        ..flags.clone()
+    };
     for argument in arguments {
-        match load(argument, &CurveFlags::default(), library) {
+        let flags = if flags.reads_csv(argument) {
+            flags
+        } else {
+            &picking
+        };
+        match load(argument, flags, library, false) {
             Ok(file) => {
                 all_good &= file.errors.is_empty();
                 report_errors(&file.errors);
@@ -121,9 +139,10 @@ pub fn info(
     format: TextOrJson,
     units: Units,
     library: Option<&Path>,
+    flags: &CurveFlags,
 ) -> Result<bool> {
     let library = library_dir_if_any(library);
-    let (motors, all_good) = load_all(arguments, library.as_deref());
+    let (motors, all_good) = load_all(arguments, library.as_deref(), flags);
     let summaries: Vec<Summary<'_>> = motors.iter().map(Summary::new).collect();
     match format {
         TextOrJson::Json => {
@@ -259,8 +278,8 @@ pub fn lint(
             resolved_motors.extend(resolved.into_iter().map(|m| format!("{origin}: motor {m}")));
             continue;
         }
-        let loaded = if is_csv(&origin) {
-            read_csv_file(path, flags)
+        let loaded = if flags.reads_csv(&origin) {
+            read_csv_file(path, flags, false)
         } else {
             read_file(path).map_err(anyhow::Error::from)
         };
@@ -397,7 +416,7 @@ pub fn convert(
     flags: &CurveFlags,
 ) -> Result<bool> {
     let library = library_dir_if_any(library);
-    let file = load(input, flags, library.as_deref())?;
+    let file = load(input, flags, library.as_deref(), true)?;
     report_errors(&file.errors);
     if file.motors.is_empty() {
         return Ok(false);
@@ -496,8 +515,9 @@ fn import_one(
     flags: &CurveFlags,
 ) -> Result<Vec<String>> {
     let origin = path.display().to_string();
-    let metadata = is_csv(&origin)
-        .then(|| flags.metadata(&origin))
+    let metadata = flags
+        .reads_csv(&origin)
+        .then(|| flags.metadata(&origin, true))
         .transpose()?;
     let imported = importer.import(path, force, dry_run, metadata.as_ref())?;
     let mut lines = Vec::new();
@@ -534,7 +554,7 @@ fn import_one(
 
 pub fn curve(args: &crate::CurveArgs) -> Result<bool> {
     let library = library_dir_if_any(args.library.as_deref());
-    let file = load(&args.motor, &args.curve, library.as_deref())?;
+    let file = load(&args.motor, &args.curve, library.as_deref(), false)?;
     report_errors(&file.errors);
     let loaded = match file.motors.as_slice() {
         [one] => one,
@@ -568,11 +588,12 @@ pub fn curve(args: &crate::CurveArgs) -> Result<bool> {
 pub fn compare(
     arguments: &[String],
     library: Option<&Path>,
+    flags: &CurveFlags,
     _model: &str,
     out: &crate::compare::CompareOutput<'_>,
 ) -> Result<bool> {
     let library = library_dir_if_any(library);
-    let (motors, all_good) = load_all(arguments, library.as_deref());
+    let (motors, all_good) = load_all(arguments, library.as_deref(), flags);
     crate::compare::compare(&motors, out)?;
     Ok(all_good)
 }

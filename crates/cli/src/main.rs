@@ -144,6 +144,8 @@ struct CompareArgs {
     /// User library folder for names.
     #[arg(long)]
     library: Option<PathBuf>,
+    #[command(flatten)]
+    curve: CurveFlags,
 }
 
 #[derive(Args)]
@@ -371,6 +373,8 @@ struct InfoArgs {
     /// User library folder (default: $THRUST_LIBRARY, else the platform data directory).
     #[arg(long)]
     library: Option<PathBuf>,
+    #[command(flatten)]
+    curve: CurveFlags,
 }
 
 #[derive(Args)]
@@ -435,6 +439,10 @@ struct ImportArgs {
 /// `--designation` picks one motor of the file instead.
 #[derive(Args, Clone, Default)]
 pub struct CurveFlags {
+    /// Read the motor files as this format, whatever their names and content say (default:
+    /// by content: XML is .rse, a first line with a comma or of two numbers is a CSV curve).
+    #[arg(long, value_enum)]
+    input_format: Option<InputFormat>,
     /// Designation (`G80`); for .eng/.rse input, picks the motor of that designation.
     #[arg(long)]
     designation: Option<String>,
@@ -456,6 +464,17 @@ pub struct CurveFlags {
     /// Delays as in .eng (`3-5-7`, `P`; CSV input).
     #[arg(long)]
     delays: Option<String>,
+}
+
+/// A motor file format to force.
+#[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum InputFormat {
+    /// RASP `.eng`.
+    Eng,
+    /// RockSim `.rse`.
+    Rse,
+    /// A CSV curve (time, thrust) with the metadata flags.
+    Csv,
 }
 
 /// Prints to standard output; a closed pipe (`thrust info ... | head`) ends quietly.
@@ -481,6 +500,7 @@ fn main() -> ExitCode {
             args.format,
             args.units,
             args.library.as_deref(),
+            &args.curve,
         ),
         Command::Lint(args) => commands::lint(
             &args.files,
@@ -544,6 +564,7 @@ fn main() -> ExitCode {
         Command::Compare(args) => commands::compare(
             &args.motors,
             args.library.as_deref(),
+            &args.curve,
             &args.model,
             &compare::CompareOutput {
                 format: args.format,

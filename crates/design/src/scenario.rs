@@ -306,10 +306,40 @@ fn pick_motor(
             _ => name.clone(),
         },
     };
-    let file = options
-        .resolver
-        .resolve(&argument)
-        .map_err(|e| invalid(format!("[motor]: {e}")))?;
+    let from_file = options.motor.is_none() && matches!(spec.source, MotorSource::File(_));
+    // What a CSV curve does not carry, from the `[motor]` table.
+    let csv_metadata = |spec: &MotorSpec, argument: &str| {
+        thrust_library::CurveInfo {
+            designation: spec.designation.clone(),
+            manufacturer: spec.manufacturer.clone(),
+            diameter_mm: spec.diameter_mm,
+            length_mm: spec.placement.length_m.map(|m| m * 1000.0),
+            propellant_mass_kg: spec.propellant_mass_kg,
+            total_mass_kg: spec.total_mass_kg,
+            delays: None,
+        }
+        .metadata(argument, true)
+        .map_err(|e| invalid(format!("[motor]: {e}")))
+    };
+    let read_csv = || {
+        options
+            .resolver
+            .resolve_csv(&argument, &csv_metadata(spec, &argument)?)
+            .map_err(|e| invalid(format!("[motor]: {e}")))
+    };
+    let named_csv =
+        thrust_parser::SourceFormat::from_path(&argument) == Some(thrust_parser::SourceFormat::Csv);
+    let file = match spec.format {
+        Some(thrust_parser::SourceFormat::Csv) if from_file => read_csv()?,
+        None if from_file && named_csv => read_csv()?,
+        format => match options.resolver.resolve(&argument) {
+            // A CSV curve by its content, whatever its name says.
+            Err(thrust_library::LibraryError::CsvCurve { .. }) if from_file && format.is_none() => {
+                read_csv()?
+            }
+            other => other.map_err(|e| invalid(format!("[motor]: {e}")))?,
+        },
+    };
     if let Some(error) = file.errors.first() {
         return Err(invalid(error.to_string()));
     }
@@ -428,6 +458,7 @@ pub fn prepare(rocket_file: &Path, options: &Overrides<'_>) -> Result<Scenario, 
     }
     let mut motors = Vec::new();
     let mut stages = Vec::new();
+    let mut edit_notes = Vec::new();
     for stage in &spec.stages {
         let (propulsion, motor) = match &stage.propulsion {
             PropulsionSpec::Unpowered => (StagePropulsion::Unpowered, None),
@@ -460,6 +491,20 @@ pub fn prepare(rocket_file: &Path, options: &Overrides<'_>) -> Result<Scenario, 
                 }
                 if let Some(total) = motor.total_mass_kg.filter(|_| as_weighed) {
                     weighed.total_mass_kg = total;
+                }
+                if !motor.curve_edit.is_empty() {
+                    let (edited, notes) = motor
+                        .curve_edit
+                        .apply(weighed)
+                        .map_err(|e| invalid(format!("{origin}: [motor] {e}")))?;
+                    *weighed = edited;
+                    edit_notes.extend(notes.into_iter().map(|note| {
+                        thrust_parser::Diagnostic::new(
+                            "curve_modified",
+                            thrust_parser::Severity::Note,
+                            format!("{}: {} {note}", stage.name, weighed.designation),
+                        )
+                    }));
                 }
                 if weighed.total_mass_kg < weighed.propellant_mass_kg {
                     return Err(invalid(format!(
@@ -499,6 +544,7 @@ pub fn prepare(rocket_file: &Path, options: &Overrides<'_>) -> Result<Scenario, 
             separation_delay_s: stage.separation_delay_s,
         });
     }
+    spec.warnings.extend(edit_notes);
     let (environment, launch) = (spec.environment(), spec.launch());
     let method = match options.integrator {
         Some(name) => name.parse::<Method>().map_err(invalid)?,
@@ -574,6 +620,9 @@ mod tests {
             propellant_mass_kg: None,
             total_mass_kg: None,
             placement: crate::MotorPlacement::default(),
+            format: None,
+            diameter_mm: None,
+            curve_edit: thrust_interp::CurveEdit::default(),
         }
     }
 

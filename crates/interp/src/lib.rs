@@ -24,6 +24,7 @@
 #![deny(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
 mod class;
+mod edit;
 mod linear;
 mod model;
 mod polyfit;
@@ -31,6 +32,7 @@ mod spline;
 mod stats;
 
 pub use class::{ImpulseClass, designation_class};
+pub use edit::CurveEdit;
 pub use linear::LinearThrust;
 pub use model::{AnyThrust, FitReport, MassModel, MassSource, ModelKind, point_mass_difference_kg};
 pub use polyfit::{DEGREES, FitError, PolynomialFit};

@@ -10,6 +10,67 @@ pub fn is_csv(path: &str) -> bool {
     SourceFormat::from_path(path) == Some(SourceFormat::Csv)
 }
 
+/// What a CSV curve does not carry, as a rocket file or the command line gives it.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct CurveInfo {
+    /// Designation; default: the file's name.
+    pub designation: Option<String>,
+    /// Maker; default `unknown`.
+    pub manufacturer: Option<String>,
+    /// Casing diameter, mm; default 0 (unknown: it enters no flight, only the guide's fit).
+    pub diameter_mm: Option<f64>,
+    /// Casing length, mm; default 0 (unknown).
+    pub length_mm: Option<f64>,
+    /// Propellant mass, kg.
+    pub propellant_mass_kg: Option<f64>,
+    /// Loaded mass, kg.
+    pub total_mass_kg: Option<f64>,
+    /// Delays as in `.eng`; default none.
+    pub delays: Option<String>,
+}
+
+impl CurveInfo {
+    /// The metadata of the CSV curve at `path`: the masses are required when `flown` (a
+    /// flight, a converted or imported file), 0 otherwise (`info`, `compare`).
+    ///
+    /// ```
+    /// let info = thrust_library::CurveInfo { propellant_mass_kg: Some(0.01), total_mass_kg: Some(0.02), ..Default::default() };
+    /// let metadata = info.metadata("tests/static_fire.csv", true)?;
+    /// assert_eq!((metadata.designation.as_str(), metadata.manufacturer.as_str()), ("static_fire", "unknown"));
+    /// assert!(thrust_library::CurveInfo::default().metadata("a.csv", true).is_err());
+    /// # Ok::<(), thrust_library::LibraryError>(())
+    /// ```
+    ///
+    /// # Errors
+    /// [`LibraryError::CsvCurve`] when `flown` and a mass is missing.
+    pub fn metadata(&self, path: &str, flown: bool) -> Result<CurveMetadata, LibraryError> {
+        let masses = match (self.propellant_mass_kg, self.total_mass_kg) {
+            (Some(propellant), Some(total)) => (propellant, total),
+            _ if flown => {
+                return Err(LibraryError::CsvCurve {
+                    path: path.to_string(),
+                });
+            }
+            (propellant, total) => (propellant.unwrap_or(0.0), total.unwrap_or(0.0)),
+        };
+        let stem = Path::new(path)
+            .file_stem()
+            .map_or_else(|| "curve".to_string(), |s| s.to_string_lossy().into_owned());
+        Ok(CurveMetadata {
+            designation: self.designation.clone().unwrap_or(stem),
+            manufacturer: self
+                .manufacturer
+                .clone()
+                .unwrap_or_else(|| "unknown".to_string()),
+            diameter_mm: self.diameter_mm.unwrap_or(0.0),
+            length_mm: self.length_mm.unwrap_or(0.0),
+            propellant_mass_kg: masses.0,
+            total_mass_kg: masses.1,
+            delays: self.delays.clone().unwrap_or_default(),
+        })
+    }
+}
+
 /// Reads a CSV curve file into a motor, its metadata given.
 pub fn read_csv_file(path: &Path, metadata: &CurveMetadata) -> Result<FileMotors, LibraryError> {
     let origin = path.display().to_string();

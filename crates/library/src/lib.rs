@@ -19,7 +19,9 @@ use thrust_parser::{
 mod import;
 mod store;
 
-pub use import::{Imported, Importer, is_csv, read_csv_file, safe_file_name, same_motor};
+pub use import::{
+    CurveInfo, Imported, Importer, is_csv, read_csv_file, safe_file_name, same_motor,
+};
 pub use store::{Outcome, StoreError, write_atomically};
 
 mod bundled {
@@ -55,6 +57,16 @@ pub enum LibraryError {
     /// No user library folder could be found.
     #[error("no data directory on this platform; give --library DIR or set THRUST_LIBRARY")]
     NoDataDirectory,
+    /// A file whose content is a CSV curve (time, thrust), which needs its metadata.
+    #[error(
+        "{path}: a CSV curve (time, thrust), whatever its name says; it carries no masses: give \
+         them ([motor] propellant_mass_kg and total_mass_kg in a rocket file, \
+         --propellant-mass-kg and --total-mass-kg on the command line)"
+    )]
+    CsvCurve {
+        /// The file.
+        path: String,
+    },
 }
 
 /// A motor with where it came from.
@@ -111,9 +123,70 @@ fn format_of(path: &str) -> Option<SourceFormat> {
     SourceFormat::from_path(path).filter(|f| *f != SourceFormat::Csv)
 }
 
+/// The format a motor file's content has, whatever its name: XML with an `<engine` is
+/// `.rse`; a first line of content (after `;` comments and blank lines) with a comma, or a
+/// `time … thrust` header, is a CSV curve unless an `.eng` header (seven fields) follows;
+/// anything else is `.eng` (a bare curve of whitespace-separated numbers too: the `.eng`
+/// reader's error says how to read it as CSV).
+///
+/// ```
+/// use thrust_parser::SourceFormat;
+/// assert_eq!(thrust_library::content_format(b"; test\nA8 18 70 3 0.0033 0.01635 Estes\n0.1 5\n"), SourceFormat::Eng);
+/// assert_eq!(thrust_library::content_format(b"0,1.82787768\n0.1,40\n"), SourceFormat::Csv);
+/// assert_eq!(thrust_library::content_format(b"time (s);thrust (N)\n0 0\n"), SourceFormat::Csv);
+/// assert_eq!(thrust_library::content_format(b"0.0 3.8\n0.022 4.24\n"), SourceFormat::Eng);
+/// ```
+pub fn content_format(bytes: &[u8]) -> SourceFormat {
+    let head = String::from_utf8_lossy(&bytes[..bytes.len().min(4096)]);
+    if head.contains("<engine") {
+        return SourceFormat::Rse;
+    }
+    let first = head
+        .lines()
+        .map(|l| l.trim_start_matches('\u{feff}').trim())
+        .find(|l| !l.is_empty() && !l.starts_with(';') && !l.starts_with('#'));
+    let Some(first) = first else {
+        return SourceFormat::Eng;
+    };
+    let lower = first.to_ascii_lowercase();
+    let header = lower.starts_with("time") && lower.contains("thrust");
+    // An .eng header further down (data typed before it) keeps the file an .eng.
+    let eng_header = head.lines().any(|l| {
+        let l = l.trim();
+        !l.starts_with(';') && l.split_whitespace().count() >= 7
+    });
+    if (first.contains(',') || header) && !eng_header {
+        SourceFormat::Csv
+    } else {
+        SourceFormat::Eng
+    }
+}
+
 /// Reads every motor of a `.eng`/`.rse` file's bytes.
 pub fn read_file_bytes(origin: &str, bytes: &[u8]) -> Result<FileMotors, PositionedError> {
-    let format = format_of(origin).unwrap_or_else(|| sniff(bytes));
+    let format = match content_format(bytes) {
+        SourceFormat::Rse => SourceFormat::Rse,
+        _ => format_of(origin).unwrap_or(SourceFormat::Eng),
+    };
+    read_bytes_as(origin, bytes, format)
+}
+
+/// Reads a `.eng` or `.rse` file from disk as that format, whatever its name and content say
+/// (`--input-format`, `[motor] format`).
+pub fn read_file_as(path: &Path, format: SourceFormat) -> Result<FileMotors, LibraryError> {
+    let origin = path.display().to_string();
+    let bytes = std::fs::read(path).map_err(|source| LibraryError::Read {
+        path: origin.clone(),
+        source,
+    })?;
+    Ok(read_bytes_as(&origin, &bytes, format)?)
+}
+
+fn read_bytes_as(
+    origin: &str,
+    bytes: &[u8],
+    format: SourceFormat,
+) -> Result<FileMotors, PositionedError> {
     let entries = read_motor_entries(bytes, format).map_err(|error| PositionedError {
         origin: origin.into(),
         error,
@@ -138,22 +211,18 @@ pub fn read_file_bytes(origin: &str, bytes: &[u8]) -> Result<FileMotors, Positio
     Ok(result)
 }
 
-/// Guesses the format of a file without a known extension: XML means `.rse`.
-fn sniff(bytes: &[u8]) -> SourceFormat {
-    let head = &bytes[..bytes.len().min(4096)];
-    if String::from_utf8_lossy(head).contains("<engine") {
-        SourceFormat::Rse
-    } else {
-        SourceFormat::Eng
-    }
-}
-
-/// Reads a motor file from disk.
+/// Reads a motor file from disk; a CSV curve (by its content) is [`LibraryError::CsvCurve`]:
+/// [`read_csv_file`] reads it with its metadata.
 pub fn read_file(path: &Path) -> Result<FileMotors, LibraryError> {
     let bytes = std::fs::read(path).map_err(|source| LibraryError::Read {
         path: path.display().to_string(),
         source,
     })?;
+    if content_format(&bytes) == SourceFormat::Csv {
+        return Err(LibraryError::CsvCurve {
+            path: path.display().to_string(),
+        });
+    }
     Ok(read_file_bytes(&path.display().to_string(), &bytes)?)
 }
 
@@ -413,6 +482,13 @@ pub fn designation_core(name: &str) -> Option<String> {
 pub trait MotorResolver: Sync {
     /// The motors `argument` names: every motor of a file, or the one library motor of a name.
     fn resolve(&self, argument: &str) -> Result<FileMotors, LibraryError>;
+
+    /// The CSV curve at the path `argument`, read with its `metadata`.
+    fn resolve_csv(
+        &self,
+        argument: &str,
+        metadata: &thrust_parser::CurveMetadata,
+    ) -> Result<FileMotors, LibraryError>;
 }
 
 /// The bundled motors and a user library folder.
@@ -425,5 +501,17 @@ pub struct Library<'a> {
 impl MotorResolver for Library<'_> {
     fn resolve(&self, argument: &str) -> Result<FileMotors, LibraryError> {
         resolve(argument, self.user_dir)
+    }
+
+    fn resolve_csv(
+        &self,
+        argument: &str,
+        metadata: &thrust_parser::CurveMetadata,
+    ) -> Result<FileMotors, LibraryError> {
+        let path = Path::new(argument);
+        if !path.is_file() {
+            return Err(LibraryError::NoSuchFile(argument.to_string()));
+        }
+        read_csv_file(path, metadata)
     }
 }

@@ -178,6 +178,11 @@ pub fn read_csv_curve(text: &str, metadata: &CurveMetadata) -> Result<Parsed<Mot
         source_format: SourceFormat::Csv,
     };
     let value = raw.build(&mut warnings)?;
+    // A CSV curve's casing of 0 is the caller saying "unknown" (it enters no flight).
+    warnings.retain(|w| {
+        !(w.kind == WarningKind::ZeroValue
+            && (w.message == "diameter is 0" || w.message == "length is 0"))
+    });
     Ok(Parsed { value, warnings })
 }
 

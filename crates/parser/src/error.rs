@@ -175,9 +175,15 @@ impl Error {
                 "write a plain decimal number such as 0.25, 12 or 1.5e-3".into()
             }
             ErrorKind::OutOfRange { reason, .. } => reason.clone(),
-            ErrorKind::HeaderFields { .. } | ErrorKind::MissingHeader { .. } => {
+            ErrorKind::HeaderFields { .. } => {
                 "a header has 7 fields: designation diameter_mm length_mm delays \
                  propellant_kg total_kg manufacturer"
+                    .into()
+            }
+            ErrorKind::MissingHeader { .. } => {
+                "a header has 7 fields: designation diameter_mm length_mm delays \
+                 propellant_kg total_kg manufacturer; a bare curve reads as CSV with \
+                 --input-format csv or [motor] format = \"csv\", and its masses"
                     .into()
             }
             ErrorKind::DataFields { .. } => {

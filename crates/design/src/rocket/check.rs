@@ -742,6 +742,26 @@ pub(crate) fn check_motor(
     let mount = |value: &Option<Spanned<f64>>, key| {
         value.as_ref().map(|v| c.positive(v, key, "mm")).transpose()
     };
+    let seconds = |value: &Option<Spanned<f64>>, key: &str| {
+        value
+            .as_ref()
+            .map(|v| c.number(v, key, 0.0, 1e4, "a time between 0 and 10,000 s"))
+            .transpose()
+    };
+    let factor = |value: &Option<Spanned<f64>>, key: &str| {
+        value
+            .as_ref()
+            .map(|v| c.number(v, key, 1e-3, 1e3, "a factor between 0.001 and 1000"))
+            .transpose()
+    };
+    let format = match &motor.format {
+        Some(value) => Some(match c.choice(value, "format", &["eng", "rse", "csv"])? {
+            "rse" => thrust_parser::SourceFormat::Rse,
+            "csv" => thrust_parser::SourceFormat::Csv,
+            _ => thrust_parser::SourceFormat::Eng,
+        }),
+        None => None,
+    };
     Ok(PropulsionSpec::Motors {
         motor: MotorSpec {
             source,
@@ -755,6 +775,15 @@ pub(crate) fn check_motor(
             propellant_mass_kg: masses.0,
             total_mass_kg: masses.1,
             placement: check_placement(c, motor)?,
+            format,
+            diameter_mm: mount(&motor.diameter_mm, "diameter_mm")?,
+            curve_edit: thrust_interp::CurveEdit {
+                clip_time_s: seconds(&motor.clip_time_s, "clip_time_s")?,
+                thrust_start_s: seconds(&motor.thrust_start_s, "thrust_start_s")?,
+                hold_until_first_point: motor.hold_until_first_point.unwrap_or(false),
+                impulse_factor: factor(&motor.impulse_factor, "impulse_factor")?,
+                burn_time_factor: factor(&motor.burn_time_factor, "burn_time_factor")?,
+            },
         },
         count,
     })

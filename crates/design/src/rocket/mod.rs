@@ -60,6 +60,14 @@ pub struct MotorSpec {
     pub total_mass_kg: Option<f64>,
     /// Where it sits among the parts.
     pub placement: MotorPlacement,
+    /// `format = "eng" | "rse" | "csv"`: how the file is read; `None`: by its content.
+    pub format: Option<thrust_parser::SourceFormat>,
+    /// A CSV curve's casing diameter (`diameter_mm`, metadata only; its length is
+    /// `length_m`), mm.
+    pub diameter_mm: Option<f64>,
+    /// The curve edits asked for (`clip_time_s`, `thrust_start_s`,
+    /// `hold_until_first_point`, `impulse_factor`, `burn_time_factor`).
+    pub curve_edit: thrust_interp::CurveEdit,
 }
 
 /// What drives a stage, as the file gives it (motors are found by the caller).

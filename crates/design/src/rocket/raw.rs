@@ -153,6 +153,13 @@ pub(crate) struct RawMotor {
     pub(crate) dry_cg_m: Option<Spanned<f64>>,
     pub(crate) propellant_cg_m: Option<Spanned<f64>>,
     pub(crate) dry_inertia_kgm2: Option<Spanned<[f64; 2]>>,
+    pub(crate) format: Option<Spanned<String>>,
+    pub(crate) diameter_mm: Option<Spanned<f64>>,
+    pub(crate) clip_time_s: Option<Spanned<f64>>,
+    pub(crate) thrust_start_s: Option<Spanned<f64>>,
+    pub(crate) hold_until_first_point: Option<bool>,
+    pub(crate) impulse_factor: Option<Spanned<f64>>,
+    pub(crate) burn_time_factor: Option<Spanned<f64>>,
 }
 
 #[derive(Debug, Default, Deserialize)]
