@@ -596,3 +596,104 @@ fn six_dof_needs_a_rocket_described_by_parts() {
         run.stderr
     );
 }
+
+/// Coasting up in vacuum, the energy v_b²/2 goes into ∫ g dh: with g = a − b·h (h above sea
+/// level) the apogee solves a·Δh − b/2·(h_a² − h_b²) = v_b²/2; with b = 0 it is v_b²/(2a).
+#[test]
+fn local_gravity_is_a_fixed_value_or_the_latitudes_normal_gravity_with_height() {
+    let sandbox = Sandbox::new();
+    let base = "[rocket]\ndry_mass_kg = 0.05\ndiameter_m = 0.025\ncd = 0.6\n[motor]\nname = \"C6-5\"\n[simulation]\nstop = \"apogee\"\nrtol = 1e-12\natol = 1e-12\n";
+    let fly = |name: &str, extra: &str| {
+        let path = sandbox.write(name, &format!("{base}{extra}"));
+        sandbox.json(&["sim", path.to_str().unwrap(), "--format", "json"])
+    };
+    let coast = |flight: &serde_json::Value, site_m: f64, a: f64, b: f64| {
+        let (hb, vb) = (
+            flight["burnout_altitude_m"].as_f64().unwrap() + site_m,
+            flight["burnout_speed_mps"].as_f64().unwrap(),
+        );
+        let expected = if b == 0.0 {
+            hb + vb * vb / (2.0 * a)
+        } else {
+            // b/2·h² − a·h + (a·hb − b/2·hb² + vb²/2) = 0, the smaller root.
+            let (qa, qb, qc) = (b / 2.0, -a, a * hb - b / 2.0 * hb * hb + vb * vb / 2.0);
+            (-qb - (qb * qb - 4.0 * qa * qc).sqrt()) / (2.0 * qa)
+        };
+        let got = flight["apogee_m"].as_f64().unwrap() + site_m;
+        assert!((got - expected).abs() < 1e-6, "{got} vs {expected}");
+    };
+    let fixed = fly(
+        "fixed.toml",
+        "[environment]\natmosphere = \"vacuum\"\ngravity_mps2 = 9.791\n",
+    );
+    assert_eq!(fixed["inputs"]["gravity"], "constant");
+    coast(&fixed, 0.0, 9.791, 0.0);
+    let site = 1480.0;
+    let latitude = fly(
+        "latitude.toml",
+        &format!(
+            "[environment]\natmosphere = \"vacuum\"\ngravity = \"latitude\"\n[launch]\nlatitude_deg = 32.99\nsite_altitude_m = {site}\n"
+        ),
+    );
+    assert_eq!(latitude["inputs"]["gravity"], "latitude");
+    // Somigliana at 32.99°, by hand: 9.7803253359·(1 + 0.00193185265·s²)/√(1 − 0.00669438·s²).
+    let s2 = 32.99f64.to_radians().sin().powi(2);
+    let g0 = 9.780_325_335_9 * (1.0 + 0.001_931_852_652_41 * s2)
+        / (1.0 - 0.006_694_379_990_13 * s2).sqrt();
+    // 9.791 m/s² at the 1,480 m pad, as the desert site has it.
+    assert!((g0 - 3.086e-6 * site - 9.791).abs() < 2e-4, "{g0}");
+    coast(&latitude, site, g0, 3.086e-6);
+    // Latitude gravity needs the latitude.
+    let path = sandbox.write(
+        "no_latitude.toml",
+        &format!("{base}[environment]\ngravity = \"latitude\"\n"),
+    );
+    let run = sandbox.run(&["sim", path.to_str().unwrap()]);
+    assert_eq!(run.code, Some(1));
+    assert!(run.stderr.contains("latitude_deg"), "{}", run.stderr);
+}
+
+#[test]
+fn a_surface_observation_extends_up_by_the_standard_lapse() {
+    let sandbox = Sandbox::new();
+    let base = "[rocket]\ndry_mass_kg = 0.05\ndiameter_m = 0.025\ncd = 0.6\n[motor]\nname = \"C6-5\"\n[[recovery]]\ncd = 0.8\ndiameter_m = 0.3\ndeploy = \"apogee\"\n[launch]\nelevation_deg = 85\nsite_altitude_m = 1400\n";
+    let fly = |name: &str, environment: &str| {
+        let path = sandbox.write(name, &format!("{base}[environment]\n{environment}"));
+        sandbox.json(&["sim", path.to_str().unwrap(), "--format", "json"])
+    };
+    // US 1976 at 1,400 m (geopotential 1,399.7 m), by hand: T = 288.15 − 0.0065·H,
+    // p = 101,325·(T/288.15)^5.25588.
+    let h = 6_356_766.0 * 1400.0 / (6_356_766.0 + 1400.0);
+    let t = 288.15 - 0.0065 * h;
+    let p = 101_325.0 * (t / 288.15f64).powf(5.255_88);
+    let wind = "wind_mps = 5\nwind_from_deg = 270\n";
+    let standard = fly("standard.toml", wind);
+    let observed = fly(
+        "observed.toml",
+        &format!("surface_pressure_pa = {p}\nsurface_temperature_k = {t}\n{wind}"),
+    );
+    for field in ["apogee_m", "landing_distance_m", "landing_time_s"] {
+        let (a, b) = (number(&observed, field), number(&standard, field));
+        assert!((a - b).abs() <= 1e-5 * b, "{field}: {a} vs {b}");
+    }
+    // A day 20 K warmer at the same pressure: thinner air, a higher flight.
+    let hot = fly(
+        "hot.toml",
+        &format!(
+            "surface_pressure_pa = {p}\nsurface_temperature_k = {}\n{wind}",
+            t + 20.0
+        ),
+    );
+    assert!(number(&hot, "apogee_m") > number(&standard, "apogee_m"));
+    let path = sandbox.write(
+        "half.toml",
+        &format!("{base}[environment]\nsurface_pressure_pa = 90000\n"),
+    );
+    let run = sandbox.run(&["sim", path.to_str().unwrap()]);
+    assert_eq!(run.code, Some(1));
+    assert!(
+        run.stderr.contains("surface_temperature_k"),
+        "{}",
+        run.stderr
+    );
+}

@@ -272,6 +272,7 @@ impl FlightReport {
             gravity: match spec.gravity {
                 GravityModel::Constant => "constant",
                 GravityModel::InverseSquare => "inverse-square",
+                GravityModel::FreeAir => "latitude",
             },
             site_altitude_m: spec.site_altitude_m,
             rail_length_m: spec.rail_length_m,

@@ -53,6 +53,27 @@ pub enum GravityModel {
     Constant,
     /// g_s·(R/(R+h))².
     InverseSquare,
+    /// g_s − 3.086e-6 s⁻²·h: the free-air gradient above the site's normal gravity at sea
+    /// level (g_s from [`normal_gravity_mps2`]).
+    FreeAir,
+}
+
+/// The free-air gradient of gravity, s⁻² (0.3086 mGal per metre).
+pub const FREE_AIR_GRADIENT_PER_S2: f64 = 3.086e-6;
+
+/// Normal gravity on the WGS 84 ellipsoid at geodetic latitude `latitude_deg` (Somigliana's
+/// formula), m/s²: 9.7803 at the equator, 9.8322 at the poles.
+///
+/// ```
+/// let g = thrust_sim::normal_gravity_mps2(32.99);
+/// // Spaceport America, 1,400 m up with the free-air correction: 9.7913 m/s².
+/// assert!((g - thrust_sim::FREE_AIR_GRADIENT_PER_S2 * 1400.0 - 9.7913).abs() < 1e-4);
+/// assert!((thrust_sim::normal_gravity_mps2(0.0) - 9.7803253359).abs() < 1e-10);
+/// ```
+pub fn normal_gravity_mps2(latitude_deg: f64) -> f64 {
+    let (equator, k, e2) = (9.780_325_335_9, 0.001_931_852_652_41, 0.006_694_379_990_13);
+    let s2 = latitude_deg.to_radians().sin().powi(2);
+    equator * (1.0 + k * s2) / (1.0 - e2 * s2).sqrt()
 }
 
 /// Gravity at `altitude_asl_m` above the body's surface, m/s².
@@ -69,6 +90,9 @@ pub fn gravity_mps2(body: Body, model: GravityModel, altitude_asl_m: f64) -> f64
         GravityModel::InverseSquare => {
             let ratio = body.radius_m / (body.radius_m + altitude_asl_m);
             body.surface_gravity_mps2 * ratio * ratio
+        }
+        GravityModel::FreeAir => {
+            body.surface_gravity_mps2 - FREE_AIR_GRADIENT_PER_S2 * altitude_asl_m
         }
     }
 }

@@ -29,7 +29,10 @@ mod vehicle;
 mod vertical;
 
 pub use drag_table::{DragTable, read_drag_table};
-pub use environment::{Air, Atmosphere, Body, G0_MPS2, GravityModel, gravity_mps2};
+pub use environment::{
+    Air, Atmosphere, Body, FREE_AIR_GRADIENT_PER_S2, G0_MPS2, GravityModel, gravity_mps2,
+    normal_gravity_mps2,
+};
 pub use flight::{
     Attitude, Environment, Event, EventKind, Flight, FlightModel, Launch, Sample, Settings,
     SimError, StageFlight, Stop, specific_energy_jpkg,

@@ -46,7 +46,8 @@ fn unit_of(name: &str, choices: &[(&[&str], f64, f64)]) -> Option<(f64, f64)> {
 }
 
 impl Sounding {
-    /// Builds a sounding from levels (at least two, heights distinct).
+    /// Builds a sounding from levels (at least one, heights distinct; a single level is an
+    /// observation at one height, the US 1976 shape above and below it).
     ///
     /// ```
     /// use thrust_sim::{Level, Sounding};
@@ -63,10 +64,8 @@ impl Sounding {
             .retain(|l| l.height_asl_m.is_finite() && l.pressure_pa > 0.0 && l.temperature_k > 0.0);
         levels.sort_by(|a, b| a.height_asl_m.total_cmp(&b.height_asl_m));
         levels.dedup_by(|a, b| a.height_asl_m == b.height_asl_m);
-        if levels.len() < 2 {
-            return Err(
-                "a sounding needs at least two levels with height, pressure and temperature".into(),
-            );
+        if levels.is_empty() {
+            return Err("a sounding needs a level with height, pressure and temperature".into());
         }
         Ok(Sounding { levels })
     }
@@ -93,26 +92,28 @@ impl Sounding {
     /// The air at `altitude_asl_m`.
     pub fn air(&self, altitude_asl_m: f64) -> Air {
         let (first, last) = (self.levels[0], self.levels[self.levels.len() - 1]);
-        let (temperature, pressure) =
-            if altitude_asl_m < first.height_asl_m || altitude_asl_m > last.height_asl_m {
-                let end = if altitude_asl_m < first.height_asl_m {
-                    first
-                } else {
-                    last
-                };
-                let (here, there) = (US1976.air(altitude_asl_m), US1976.air(end.height_asl_m));
-                (
-                    end.temperature_k + here.temperature_k - there.temperature_k,
-                    end.pressure_pa * here.pressure_pa / there.pressure_pa,
-                )
+        let (temperature, pressure) = if altitude_asl_m < first.height_asl_m
+            || altitude_asl_m > last.height_asl_m
+            || self.levels.len() == 1
+        {
+            let end = if altitude_asl_m < first.height_asl_m {
+                first
             } else {
-                let (i, s) = self.bracket(altitude_asl_m);
-                let (a, b) = (&self.levels[i], &self.levels[i + 1]);
-                (
-                    a.temperature_k + (b.temperature_k - a.temperature_k) * s,
-                    a.pressure_pa * (b.pressure_pa / a.pressure_pa).powf(s),
-                )
+                last
             };
+            let (here, there) = (US1976.air(altitude_asl_m), US1976.air(end.height_asl_m));
+            (
+                end.temperature_k + here.temperature_k - there.temperature_k,
+                end.pressure_pa * here.pressure_pa / there.pressure_pa,
+            )
+        } else {
+            let (i, s) = self.bracket(altitude_asl_m);
+            let (a, b) = (&self.levels[i], &self.levels[i + 1]);
+            (
+                a.temperature_k + (b.temperature_k - a.temperature_k) * s,
+                a.pressure_pa * (b.pressure_pa / a.pressure_pa).powf(s),
+            )
+        };
         let t = temperature.max(1.0);
         Air {
             temperature_k: temperature,

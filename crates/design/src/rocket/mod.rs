@@ -173,6 +173,10 @@ pub struct RocketSpec {
     pub heading_deg: f64,
     /// Site above sea level, m.
     pub site_altitude_m: f64,
+    /// The pad's latitude, degrees north (`[launch] latitude_deg`).
+    pub latitude_deg: Option<f64>,
+    /// The pad's longitude, degrees east (`[launch] longitude_deg`).
+    pub longitude_deg: Option<f64>,
     /// The body.
     pub body: Body,
     /// Atmosphere model.
@@ -483,6 +487,22 @@ fn read_rocket_text(
             "a site lies between -1,000 and 100,000 m",
         )
     })?;
+    let degrees = |value: &Option<Spanned<f64>>, key: &str, limit: f64| {
+        value
+            .as_ref()
+            .map(|v| {
+                c.number(
+                    v,
+                    key,
+                    -limit,
+                    limit,
+                    &format!("use -{limit} to {limit} degrees"),
+                )
+            })
+            .transpose()
+    };
+    let latitude_deg = degrees(&launch.latitude_deg, "latitude_deg", 90.0)?;
+    let longitude_deg = degrees(&launch.longitude_deg, "longitude_deg", 180.0)?;
     let environment = &raw.environment;
     let body_name = match &environment.body {
         Some(value) => c
@@ -490,7 +510,7 @@ fn read_rocket_text(
             .to_string(),
         None => "earth".into(),
     };
-    let body = match body_name.as_str() {
+    let mut body = match body_name.as_str() {
         "moon" => Body::MOON,
         "mars" => Body::MARS,
         _ => Body::EARTH,
@@ -581,13 +601,44 @@ fn read_rocket_text(
             temperature_offset_k,
         },
     };
-    let gravity = match &environment.gravity {
-        Some(value) => match c.choice(value, "gravity", &["constant", "inverse-square"])? {
+    let mut gravity = match &environment.gravity {
+        Some(value) => match c.choice(
+            value,
+            "gravity",
+            &["constant", "inverse-square", "latitude"],
+        )? {
             "inverse-square" => GravityModel::InverseSquare,
+            "latitude" => {
+                let Some(latitude) = latitude_deg else {
+                    return c.error(
+                        value.span(),
+                        "gravity = \"latitude\" needs the pad's [launch] latitude_deg",
+                    );
+                };
+                if body_name != "earth" {
+                    return c.error(
+                        value.span(),
+                        "gravity = \"latitude\" is Earth's normal gravity",
+                    );
+                }
+                body.surface_gravity_mps2 = thrust_sim::normal_gravity_mps2(latitude);
+                GravityModel::FreeAir
+            }
             _ => GravityModel::Constant,
         },
         None => GravityModel::Constant,
     };
+    // A fixed value wins over the model.
+    if let Some(value) = &environment.gravity_mps2 {
+        body.surface_gravity_mps2 = c.number(
+            value,
+            "gravity_mps2",
+            0.01,
+            100.0,
+            "a gravity between 0.01 and 100 m/s² (Earth's is about 9.81)",
+        )?;
+        gravity = GravityModel::Constant;
+    }
     let wind_mps = optional(&environment.wind_mps, 0.0, |v| {
         c.number(
             v,
@@ -600,6 +651,57 @@ fn read_rocket_text(
     let wind_from_deg = optional(&environment.wind_from_deg, 0.0, |v| {
         c.number(v, "wind_from_deg", -360.0, 360.0, "use -360 to 360 degrees")
     })?;
+    // A weather observation at the pad: one level, the US 1976 shape above it.
+    let atmosphere = match (
+        &environment.surface_pressure_pa,
+        &environment.surface_temperature_k,
+    ) {
+        (None, None) => atmosphere,
+        (Some(pressure), Some(temperature)) => {
+            if let Some(value) = environment
+                .atmosphere
+                .as_ref()
+                .or(environment.sounding.as_ref())
+            {
+                return c.error(
+                    value.span(),
+                    "a surface observation (surface_pressure_pa, surface_temperature_k) is the atmosphere: leave out atmosphere and sounding",
+                );
+            }
+            let pressure_pa = c.number(
+                pressure,
+                "surface_pressure_pa",
+                1000.0,
+                120_000.0,
+                "a pressure in pascals between 1,000 and 120,000 (1013 hPa is 101300 Pa)",
+            )?;
+            let temperature_k = c.number(
+                temperature,
+                "surface_temperature_k",
+                150.0,
+                350.0,
+                "a temperature in kelvin between 150 and 350 (15 °C is 288.15 K)",
+            )?;
+            let towards = (wind_from_deg + 180.0).to_radians();
+            let level = thrust_sim::Level {
+                height_asl_m: site_altitude_m,
+                pressure_pa,
+                temperature_k,
+                wind_east_mps: wind_mps * towards.sin(),
+                wind_north_mps: wind_mps * towards.cos(),
+            };
+            match thrust_sim::Sounding::new(vec![level]) {
+                Ok(sounding) => Atmosphere::Sounding(std::sync::Arc::new(sounding)),
+                Err(error) => return c.error(pressure.span(), error.to_string()),
+            }
+        }
+        (Some(one), None) | (None, Some(one)) => {
+            return c.error(
+                one.span(),
+                "a surface observation needs both surface_pressure_pa and surface_temperature_k",
+            );
+        }
+    };
     let simulation = &raw.simulation;
     let guidance = match &raw.guidance {
         Some(table) => check_guidance(c, table, elevation_deg)?,
@@ -689,6 +791,8 @@ fn read_rocket_text(
         elevation_deg,
         heading_deg,
         site_altitude_m,
+        latitude_deg,
+        longitude_deg,
         body,
         atmosphere,
         gravity,

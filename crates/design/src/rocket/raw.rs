@@ -170,6 +170,8 @@ pub(crate) struct RawLaunch {
     pub(crate) elevation_deg: Option<Spanned<f64>>,
     pub(crate) heading_deg: Option<Spanned<f64>>,
     pub(crate) site_altitude_m: Option<Spanned<f64>>,
+    pub(crate) latitude_deg: Option<Spanned<f64>>,
+    pub(crate) longitude_deg: Option<Spanned<f64>>,
 }
 
 #[derive(Debug, Default, Deserialize)]
@@ -183,6 +185,9 @@ pub(crate) struct RawEnvironment {
     pub(crate) temperature_offset_k: Option<Spanned<f64>>,
     pub(crate) scale_height_m: Option<Spanned<f64>>,
     pub(crate) sounding: Option<Spanned<String>>,
+    pub(crate) gravity_mps2: Option<Spanned<f64>>,
+    pub(crate) surface_pressure_pa: Option<Spanned<f64>>,
+    pub(crate) surface_temperature_k: Option<Spanned<f64>>,
 }
 
 #[derive(Debug, Deserialize)]
