@@ -499,3 +499,44 @@ fn curve_edits_fly_as_the_curves_they_describe_written_by_hand() {
         assert!(notes[0]["message"].as_str().unwrap().contains("impulse"));
     }
 }
+
+#[test]
+fn a_drag_table_by_air_brake_deployment_flies_the_level_chosen_and_is_refused_without_one() {
+    let sandbox = Sandbox::new();
+    let constant = l850_without_wind();
+    // Closed brakes 0.45, open 0.9, at two Mach numbers.
+    sandbox.write(
+        "brakes.csv",
+        "Mach,Deployment_Level,CD\n0.1,0,0.45\n0.1,1,0.9\n1.5,0,0.45\n1.5,1,0.9\n",
+    );
+    let table = sandbox.write(
+        "brakes.toml",
+        &constant.replace("cd = 0.45", "cd_mach_file = \"brakes.csv\""),
+    );
+    let run = sandbox.run(&["sim", table.to_str().unwrap()]);
+    assert_eq!(run.code, Some(1));
+    assert!(
+        run.stderr.contains("deployment_level") && run.stderr.contains("[0.0, 1.0]"),
+        "{}",
+        run.stderr
+    );
+    for (level, cd) in [(0.0, "0.45"), (1.0, "0.9")] {
+        let chosen = sandbox.write(
+            "chosen.toml",
+            &constant.replace(
+                "cd = 0.45",
+                &format!("cd_mach_file = \"brakes.csv\"\ndeployment_level = {level}"),
+            ),
+        );
+        let reference = sandbox.write(
+            "reference.toml",
+            &constant.replace("cd = 0.45", &format!("cd = {cd}")),
+        );
+        let (a, b) = (
+            sandbox.json(&["sim", chosen.to_str().unwrap(), "--format", "json"]),
+            sandbox.json(&["sim", reference.to_str().unwrap(), "--format", "json"]),
+        );
+        let (x, y) = (number(&a, "apogee_m"), number(&b, "apogee_m"));
+        assert!((x - y).abs() <= 1e-9 * y, "level {level}: {x} vs {y}");
+    }
+}

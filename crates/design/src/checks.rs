@@ -107,6 +107,14 @@ fn motor_file_findings(scenario: &Scenario) -> Vec<Diagnostic> {
     found
 }
 
+/// `value` with enough decimals to tell it from `other` (at least 2, at most 6).
+fn distinct_digits(value: f64, other: f64) -> String {
+    (2..=6)
+        .map(|d| format!("{value:.d$}"))
+        .find(|text| text.parse::<f64>().is_ok_and(|v| v > other))
+        .unwrap_or_else(|| format!("{value:.6}"))
+}
+
 /// The checks that need no flight: the motor fits its mount, thrust-to-weight.
 pub fn input_checks(scenario: &Scenario) -> Vec<Diagnostic> {
     let mut found = scenario.spec.warnings.clone();
@@ -256,10 +264,11 @@ pub fn flight_warnings(scenario: &Scenario, flight: &Flight) -> Vec<Diagnostic> 
             ),
         ));
     }
-    for stage in &scenario.stages {
+    for (stage, spec) in scenario.stages.iter().zip(&scenario.spec.stages) {
         let airframe = &stage.airframe;
-        for drag in std::iter::once(&airframe.drag).chain(&airframe.power_on_drag) {
-            if let (thrust_sim::Drag::MachTable(table), Some(mach)) = (drag, flight.max_mach)
+        let tables = [Some(&airframe.drag), airframe.power_on_drag.as_ref()];
+        for (drag, label) in tables.into_iter().zip(&spec.drag_labels) {
+            if let (Some(thrust_sim::Drag::MachTable(table)), Some(mach)) = (drag, flight.max_mach)
                 && let Some(&(last, cd)) = table.last()
                 && mach > last
             {
@@ -267,8 +276,9 @@ pub fn flight_warnings(scenario: &Scenario, flight: &Flight) -> Vec<Diagnostic> 
                     "beyond_drag_table",
                     Severity::Note,
                     format!(
-                        "{}: Mach {mach:.2} is beyond the drag table's last point (Mach {last}): C_D held at {cd}",
-                        stage.name
+                        "{}: the flight reaches Mach {}, beyond the last point of its {label} (Mach {last}): C_D held at {cd} above it",
+                        stage.name,
+                        distinct_digits(mach, last)
                     ),
                 ));
             }
@@ -387,4 +397,14 @@ pub fn flight_warnings(scenario: &Scenario, flight: &Flight) -> Vec<Diagnostic> 
         }
     }
     found
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn a_flight_mach_prints_with_the_digits_that_tell_it_from_the_table_end() {
+        // "Mach 0.89 is beyond the drag table's last point (Mach 0.89227)" read as a contradiction.
+        assert_eq!(super::distinct_digits(0.89231, 0.89227), "0.8923");
+        assert_eq!(super::distinct_digits(1.5, 0.9), "1.50");
+    }
 }

@@ -24,6 +24,42 @@ pub struct DragTable {
 /// # Ok::<(), thrust_sim::DataError>(())
 /// ```
 pub fn read_drag_table(text: &str, power_on: bool) -> Result<DragTable, DataError> {
+    read_drag_table_with(text, power_on, &DragColumns::default())
+}
+
+/// Which rows and column of a headed drag table to fly, where the names alone do not say.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct DragColumns<'a> {
+    /// The C_D column by name (`[rocket] cd_column`).
+    pub cd_column: Option<&'a str>,
+    /// The rows at this angle of attack (`alpha_deg`; default the smallest).
+    pub alpha_deg: Option<f64>,
+    /// The rows at this air-brake deployment (`deployment_level`), from a column named for
+    /// it (`deploy…`, `level`, `brake…`, `extension`); required when that column varies.
+    pub deployment_level: Option<f64>,
+}
+
+/// [`read_drag_table`] with the rows and column `columns` pick.
+///
+/// ```
+/// use thrust_sim::{DragColumns, read_drag_table_with};
+/// let brakes = "mach,deployment_level,cd\n0.1,0,0.5\n0.1,1,0.9\n0.5,0,0.48\n0.5,1,0.85\n";
+/// // Averaging the closed and the open brake would fly neither: refused, the column named.
+/// let refused = thrust_sim::read_drag_table(brakes, false).unwrap_err().to_string();
+/// assert!(refused.contains("deployment_level"), "{refused}");
+/// let open = read_drag_table_with(brakes, false, &DragColumns { deployment_level: Some(1.0), ..Default::default() })?;
+/// assert_eq!(open.points, vec![(0.1, 0.9), (0.5, 0.85)]);
+/// # Ok::<(), thrust_sim::DataError>(())
+/// ```
+///
+/// # Errors
+/// As [`read_drag_table`]; a named column that is not there; a deployment column that varies
+/// with no level chosen, or a level or angle no row has.
+pub fn read_drag_table_with(
+    text: &str,
+    power_on: bool,
+    columns: &DragColumns<'_>,
+) -> Result<DragTable, DataError> {
     let table = Table::parse(text)?;
     let mut warnings = Vec::new();
     let headed = !table.header.is_empty();
@@ -36,27 +72,99 @@ pub fn read_drag_table(text: &str, power_on: bool) -> Result<DragTable, DataErro
         } else {
             &["power-off", "power off", "power_off"]
         };
-        let cd = table
-            .column(preferred)
-            .or_else(|| table.column(&["drag coefficient", "cd", "c_d", "drag"]))
-            .ok_or("the header has no drag-coefficient column (name it cd)")?;
+        let cd = match columns.cd_column {
+            Some(name) => {
+                let wanted = name.trim().to_lowercase();
+                table
+                    .header
+                    .iter()
+                    .position(|h| *h == wanted)
+                    .ok_or_else(|| {
+                        format!(
+                            "cd_column \"{name}\": the header has {}",
+                            table.header.join(", ")
+                        )
+                    })?
+            }
+            None => table
+                .column(preferred)
+                .or_else(|| table.column(&["drag coefficient", "cd", "c_d", "drag"]))
+                .ok_or("the header has no drag-coefficient column (name it cd)")?,
+        };
         (mach, cd, table.column(&["alpha"]))
     } else {
         (0, 1, None)
     };
-    let lowest_alpha = alpha_column.and_then(|a| {
-        table
+    let values_of = |column: usize| -> Vec<f64> {
+        let mut values: Vec<f64> = table
             .rows
             .iter()
-            .filter_map(|(_, row)| row.get(a).copied())
+            .filter_map(|(_, row)| row.get(column).copied())
             .filter(|v| v.is_finite())
-            .min_by(f64::total_cmp)
-    });
+            .collect();
+        values.sort_by(f64::total_cmp);
+        values.dedup();
+        values
+    };
+    let lowest_alpha = match (alpha_column, columns.alpha_deg) {
+        (Some(a), Some(wanted)) => {
+            if !values_of(a).contains(&wanted) {
+                return Err(format!(
+                    "alpha_deg = {wanted}: the table's angles are {:?}",
+                    values_of(a)
+                )
+                .into());
+            }
+            Some(wanted)
+        }
+        (None, Some(wanted)) => {
+            return Err(format!("alpha_deg = {wanted}: the table has no alpha column").into());
+        }
+        (a, None) => a.and_then(|a| values_of(a).first().copied()),
+    };
+    let deployment_column = headed
+        .then(|| table.column(&["deploy", "level", "brake", "extension"]))
+        .flatten()
+        .filter(|&d| d != cd_column && d != mach_column);
+    let deployment = match (deployment_column, columns.deployment_level) {
+        (Some(d), Some(wanted)) => {
+            if !values_of(d).contains(&wanted) {
+                return Err(format!(
+                    "deployment_level = {wanted}: the column \"{}\" holds {:?}",
+                    table.header[d],
+                    values_of(d)
+                )
+                .into());
+            }
+            Some((d, wanted))
+        }
+        (Some(d), None) if values_of(d).len() > 1 => {
+            return Err(format!(
+                "the column \"{}\" holds {:?}: one drag curve per value; pick one with deployment_level",
+                table.header[d],
+                values_of(d)
+            )
+            .into());
+        }
+        (None, Some(wanted)) => {
+            return Err(format!(
+                "deployment_level = {wanted}: the table has no deployment column (columns: {})",
+                table.header.join(", ")
+            )
+            .into());
+        }
+        _ => None,
+    };
     let mut points = Vec::new();
     let mut skipped = 0usize;
     for (line, row) in &table.rows {
         if let (Some(a), Some(lowest)) = (alpha_column, lowest_alpha)
             && row.get(a).copied() != Some(lowest)
+        {
+            continue;
+        }
+        if let Some((d, level)) = deployment
+            && row.get(d).copied() != Some(level)
         {
             continue;
         }

@@ -28,7 +28,7 @@ mod table;
 mod vehicle;
 mod vertical;
 
-pub use drag_table::{DragTable, read_drag_table};
+pub use drag_table::{DragColumns, DragTable, read_drag_table, read_drag_table_with};
 pub use environment::{
     Air, Atmosphere, Body, FREE_AIR_GRADIENT_PER_S2, G0_MPS2, GravityModel, gravity_mps2,
     normal_gravity_mps2,

@@ -64,9 +64,10 @@ impl Checker<'_> {
         value: &Spanned<String>,
         key: &str,
         power_on: bool,
+        columns: &thrust_sim::DragColumns<'_>,
     ) -> Result<Drag, RocketFileError> {
         let text = self.data_file(value, key)?;
-        match thrust_sim::read_drag_table(&text, power_on) {
+        match thrust_sim::read_drag_table_with(&text, power_on, columns) {
             Ok(table) => {
                 for warning in table.warnings {
                     self.warn(
@@ -323,6 +324,12 @@ pub(crate) fn check_stage(
             );
         }
     }
+    // The rows of a headed drag file to fly (both files), where its names alone do not say.
+    let rows = thrust_sim::DragColumns {
+        cd_column: None,
+        alpha_deg: stage.alpha_deg.as_ref().map(|v| *v.get_ref()),
+        deployment_level: stage.deployment_level.as_ref().map(|v| *v.get_ref()),
+    };
     let drag = match (&stage.cd, &stage.cd_mach, &stage.cd_mach_file) {
         (Some(cd), None, None) => {
             let value = c.number(
@@ -360,7 +367,15 @@ pub(crate) fn check_stage(
                 points.into_iter().map(|p| (p[0], p[1])).collect(),
             ))
         }
-        (None, None, Some(file)) => Some(c.drag_file(file, "cd_mach_file", false)?),
+        (None, None, Some(file)) => Some(c.drag_file(
+            file,
+            "cd_mach_file",
+            false,
+            &thrust_sim::DragColumns {
+                cd_column: stage.cd_column.as_deref(),
+                ..rows
+            },
+        )?),
         (None, None, None) if described => None,
         (None, None, None) => {
             return c.error(
@@ -456,10 +471,24 @@ pub(crate) fn check_stage(
     let dry_mass_kg = dry_mass_kg.unwrap_or(0.0);
     let reference_area_m2 = reference_area_m2.unwrap_or(0.0);
     let drag = drag.unwrap_or(Drag::Constant(0.0));
+    let drag_labels = [
+        match (&stage.cd_mach_file, &stage.cd_mach) {
+            (Some(file), _) => format!("power-off drag table cd_mach_file \"{}\"", file.get_ref()),
+            (None, Some(_)) => "drag table cd_mach".to_string(),
+            _ => "power-off drag build-up".to_string(),
+        },
+        match &stage.cd_mach_power_on_file {
+            Some(file) => format!(
+                "power-on drag table cd_mach_power_on_file \"{}\"",
+                file.get_ref()
+            ),
+            None => "power-on drag build-up".to_string(),
+        },
+    ];
     let power_on_drag = stage
         .cd_mach_power_on_file
         .as_ref()
-        .map(|file| c.drag_file(file, "cd_mach_power_on_file", true))
+        .map(|file| c.drag_file(file, "cd_mach_power_on_file", true, &rows))
         .transpose()?;
     let propulsion = match (motor, engine) {
         (Some(motor), None) => check_motor(c, motor)?,
@@ -512,6 +541,7 @@ pub(crate) fn check_stage(
         separation_delay_s: delay(&stage.separation_delay_s, "separation_delay_s")?,
         dispersion: check_stage_dispersion(c, &stage.dispersion, first)?,
         parts: stage_parts,
+        drag_labels,
         recovery_spans: recovery
             .iter()
             .map(|device| {

@@ -151,6 +151,8 @@ pub struct StageSpec {
     pub parts: Option<StageParts>,
     /// Where each of its `[[recovery]]` tables starts in the file (for findings about them).
     pub recovery_spans: Vec<Span>,
+    /// What its power-off and power-on drag tables are, for findings about them.
+    pub drag_labels: [String; 2],
 }
 
 /// A rocket file, checked: everything a flight needs except the motors themselves.

@@ -100,6 +100,9 @@ pub(crate) struct RawStage {
     pub(crate) cd_mach: Option<Spanned<Vec<[f64; 2]>>>,
     pub(crate) cd_mach_file: Option<Spanned<String>>,
     pub(crate) cd_mach_power_on_file: Option<Spanned<String>>,
+    pub(crate) cd_column: Option<String>,
+    pub(crate) alpha_deg: Option<Spanned<f64>>,
+    pub(crate) deployment_level: Option<Spanned<f64>>,
     pub(crate) motor: Option<Spanned<RawMotor>>,
     pub(crate) engine: Option<Spanned<RawEngine>>,
     #[serde(default)]
