@@ -697,3 +697,33 @@ fn a_surface_observation_extends_up_by_the_standard_lapse() {
         run.stderr
     );
 }
+
+#[test]
+fn a_parachute_opens_its_lag_after_its_trigger() {
+    let sandbox = Sandbox::new();
+    let base = "[rocket]\ndry_mass_kg = 0.05\ndiameter_m = 0.025\ncd = 0.6\n[motor]\nname = \"C6-5\"\n[[recovery]]\nname = \"main\"\ncd = 0.8\ndiameter_m = 0.3\ndeploy = \"apogee\"\n";
+    let fly = |name: &str, extra: &str| {
+        let path = sandbox.write(name, &format!("{base}{extra}"));
+        sandbox.json(&["sim", path.to_str().unwrap(), "--format", "json"])
+    };
+    let at_once = fly("now.toml", "");
+    let lagged = fly("lag.toml", "lag_s = 1.5\n");
+    let opened = |flight: &serde_json::Value| {
+        flight["events"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|e| e["name"] == "deployment")
+            .map(|e| e["time_s"].as_f64().unwrap())
+            .unwrap()
+    };
+    let apogee = lagged["apogee_time_s"].as_f64().unwrap();
+    assert!((opened(&at_once) - apogee).abs() < 1e-9);
+    assert!(
+        (opened(&lagged) - (apogee + 1.5)).abs() < 1e-9,
+        "{}",
+        opened(&lagged)
+    );
+    // Falling 1.5 s first, it lands sooner than under the canopy from apogee.
+    assert!(number(&lagged, "landing_time_s") < number(&at_once, "landing_time_s"));
+}

@@ -632,6 +632,7 @@ mod tests {
             drag_area_m2: 0.05,
             deploy,
             streamer: false,
+            lag_s: 0.0,
         }]
     }
 

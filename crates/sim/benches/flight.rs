@@ -35,6 +35,7 @@ fn flights(c: &mut Criterion) {
             drag_area_m2: 0.8 * std::f64::consts::PI * 0.305f64.powi(2) / 4.0,
             deploy: Deploy::Ejection,
             streamer: false,
+            lag_s: 0.0,
         }],
     };
     let environment = Environment {

@@ -155,6 +155,8 @@ pub struct Happenings<'a> {
     events: &'a mut Vec<Event>,
     canopy_open: &'a mut bool,
     ejection_time_s: &'a mut Option<f64>,
+    /// Devices triggered that open later (their lag): (when, index).
+    pending: &'a mut Vec<(f64, usize)>,
     t: f64,
     kinematics: Kinematics,
 }
@@ -184,10 +186,34 @@ impl Happenings<'_> {
         opens: impl Fn(usize, &RecoveryDevice) -> bool,
     ) {
         for (index, device) in devices {
-            if !self.mode.is_deployed(index) && opens(index, device) {
-                self.mode.deployed |= 1 << index;
-                *self.canopy_open = true;
-                self.event(EventKind::Deployment, Some(device.name.clone()));
+            let waiting = self.pending.iter().any(|&(_, i)| i == index);
+            if !self.mode.is_deployed(index) && !waiting && opens(index, device) {
+                if device.lag_s > 0.0 {
+                    self.pending.push((self.t + device.lag_s, index));
+                } else {
+                    self.deploy(index, &device.name);
+                }
+            }
+        }
+    }
+
+    fn deploy(&mut self, index: usize, name: &str) {
+        self.mode.deployed |= 1 << index;
+        *self.canopy_open = true;
+        self.event(EventKind::Deployment, Some(name.to_string()));
+    }
+
+    /// Opens the devices whose lag ends at or before now.
+    fn open_due<'d>(&mut self, devices: impl Iterator<Item = (usize, &'d RecoveryDevice)>) {
+        let now = self.t;
+        let due = |&(at, _): &(f64, usize)| at <= now + 1e-12 * now.abs().max(1.0);
+        if !self.pending.iter().any(due) {
+            return;
+        }
+        for (index, device) in devices {
+            if self.pending.iter().any(|p| p.1 == index && due(p)) {
+                self.pending.retain(|p| p.1 != index);
+                self.deploy(index, &device.name);
             }
         }
     }
@@ -369,6 +395,7 @@ pub fn run<const N: usize, D: Dynamics<N>>(
         ..Track::default()
     };
     let mut canopy_open = false;
+    let mut pending: Vec<(f64, usize)> = Vec::new();
     // The running maxima live in locals (registers) while stepping; the track gets them at
     // the end.
     let (mut max_speed, mut max_q) = (track.max_speed, track.max_q);
@@ -391,7 +418,12 @@ pub fn run<const N: usize, D: Dynamics<N>>(
             }
             break;
         }
-        let target = breakpoints.after(t);
+        // A device's lag ends a step where it opens.
+        let target = pending
+            .iter()
+            .map(|p| p.0)
+            .filter(|&at| at > t)
+            .fold(breakpoints.after(t), f64::min);
         let here = model.kinematics(&y);
         let climbing = mode.apogee.is_none() && here.vertical_velocity_mps > 0.0;
         let marks = model.altitude_marks();
@@ -503,6 +535,7 @@ pub fn run<const N: usize, D: Dynamics<N>>(
             events: &mut track.events,
             canopy_open: &mut canopy_open,
             ejection_time_s: &mut track.ejection_time_s,
+            pending: &mut pending,
             t,
             kinematics: k,
         };
@@ -546,6 +579,7 @@ pub fn run<const N: usize, D: Dynamics<N>>(
                 reshaped = model.at_breakpoint(t, &y, &mut happenings);
             }
         }
+        happenings.open_due(model.devices());
         if settings.record && (mode.deployed != deployed_before || reshaped) {
             // A device opened or a stage dropped: the sample above is the left limit, this
             // the right one, so interpolation never spans the change.

@@ -80,6 +80,8 @@ pub struct RecoveryDevice {
     pub deploy: Deploy,
     /// A streamer (given by its drag area), not a parachute: it may land faster.
     pub streamer: bool,
+    /// Time from its trigger to its opening (inflation, a line cutter's delay), s.
+    pub lag_s: f64,
 }
 
 /// The rocket without its motor, plus recovery.

@@ -195,7 +195,7 @@ impl Dynamics<2> for Vertical<'_> {
 /// let vehicle = Vehicle {
 ///     dry_mass_kg: 0.034, reference_area_m2: std::f64::consts::PI * 0.0248f64.powi(2) / 4.0,
 ///     drag: Drag::Constant(0.75), power_on_drag: None,
-///     recovery: vec![RecoveryDevice { name: "chute".into(), drag_area_m2: 0.8 * 0.07, deploy: Deploy::Ejection, streamer: false }],
+///     recovery: vec![RecoveryDevice { name: "chute".into(), drag_area_m2: 0.8 * 0.07, deploy: Deploy::Ejection, streamer: false, lag_s: 0.0 }],
 /// };
 /// let environment = Environment {
 ///     body: Body::EARTH, gravity: GravityModel::Constant,

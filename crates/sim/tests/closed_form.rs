@@ -164,6 +164,7 @@ fn terminal_speed_under_a_canopy() {
         drag_area_m2: cd * area,
         deploy: Deploy::Apogee,
         streamer: false,
+        lag_s: 0.0,
     };
     let terminal = (2.0 * mass * G / (1.225 * (cd * area + 0.5 * 0.002))).sqrt();
     let flight = fly(

@@ -194,6 +194,7 @@ fn alpha(propulsion: Propulsion) -> (Vehicle, Stage) {
         drag_area_m2: 0.8 * std::f64::consts::PI * 0.305f64.powi(2) / 4.0,
         deploy: Deploy::Ejection,
         streamer: false,
+        lag_s: 0.0,
     }];
     let vehicle = Vehicle {
         dry_mass_kg: 0.034,
@@ -420,6 +421,7 @@ fn staging_drops_exactly_the_spent_stage_and_the_rest_flies_on() {
             drag_area_m2: 100.0,
             deploy: Deploy::Altitude(3000.0),
             streamer: false,
+            lag_s: 0.0,
         }],
     );
     let settings = Settings {

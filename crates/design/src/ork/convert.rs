@@ -369,15 +369,11 @@ impl Walker<'_> {
                             continue;
                         }
                     };
-                    if value(settings, "deploydelay").is_some_and(|d| d > 0.0) {
-                        note(
-                            &mut self.warnings,
-                            child,
-                            format!(
-                                "{name}: its deployment delay after the event is not flown (it opens at the event)"
-                            ),
-                        );
-                    }
+                    // OpenRocket's delay after the event: the device's lag.
+                    let deploy = match value(settings, "deploydelay").filter(|d| *d > 0.0) {
+                        Some(delay) => format!("{deploy}lag_s = {:?}\n", delay.min(60.0)),
+                        None => deploy,
+                    };
                     let kg = weigh(area_kg);
                     let packed = if kg > 0.0 {
                         format!(

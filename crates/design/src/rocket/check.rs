@@ -591,11 +591,16 @@ pub(crate) fn check_recovery(
             .name
             .clone()
             .unwrap_or_else(|| format!("recovery {}", index + 1));
+        let lag_s = match &device.lag_s {
+            Some(value) => c.number(value, "lag_s", 0.0, 60.0, "a lag between 0 and 60 s")?,
+            None => 0.0,
+        };
         recovery.push(RecoveryDevice {
             name,
             drag_area_m2,
             deploy,
             streamer: device.drag_area_m2.is_some(),
+            lag_s,
         });
     }
     Ok(recovery)

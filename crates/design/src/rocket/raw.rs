@@ -202,6 +202,7 @@ pub(crate) struct RawRecovery {
     pub(crate) drag_area_m2: Option<Spanned<f64>>,
     pub(crate) deploy: Option<Spanned<String>>,
     pub(crate) deploy_altitude_m: Option<Spanned<f64>>,
+    pub(crate) lag_s: Option<Spanned<f64>>,
     pub(crate) mass_kg: Option<Spanned<f64>>,
     pub(crate) position_m: Option<Spanned<f64>>,
 }
