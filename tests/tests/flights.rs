@@ -540,3 +540,77 @@ fn a_drag_table_by_air_brake_deployment_flies_the_level_chosen_and_is_refused_wi
         assert!((x - y).abs() <= 1e-9 * y, "level {level}: {x} vs {y}");
     }
 }
+
+/// An altimeter log as Altus Metrum writes one: altitude above sea level, a speed column that
+/// is mostly empty, and a one-sample glitch.
+#[test]
+fn a_log_above_sea_level_with_an_empty_speed_and_a_glitch_is_read_as_the_flight_was() {
+    let sandbox = Sandbox::new();
+    let site = 1400.0;
+    let rocket = sandbox.write(
+        "high.toml",
+        &std::fs::read_to_string(repo("examples/alpha_c6.toml"))
+            .unwrap()
+            .replace(
+                "[launch]\n",
+                &format!("[launch]\nsite_altitude_m = {site}\n"),
+            ),
+    );
+    let rocket = rocket.to_str().unwrap();
+    let run = sandbox.run(&["sim", rocket, "--csv", "flight.csv"]);
+    assert_eq!(run.code, Some(0), "{}", run.stderr);
+    let text = std::fs::read_to_string(sandbox.path("flight.csv")).unwrap();
+    let mut reader = csv::Reader::from_reader(text.as_bytes());
+    let (mut clean, mut altus) = (
+        String::from("time,altitude\n"),
+        String::from("time,altitude,speed\n"),
+    );
+    for (i, row) in reader.records().enumerate() {
+        let row = row.unwrap();
+        let (t, h): (f64, f64) = (row[0].parse().unwrap(), row[1].parse().unwrap());
+        clean.push_str(&format!("{t},{h}\n"));
+        // One sample in the climb reads 10,700 m; the speed column holds a number on every
+        // tenth row only.
+        let logged = if i == 40 { 10_700.0 } else { h + site };
+        let speed = if i % 10 == 0 {
+            row[2].to_string()
+        } else {
+            "NaN".into()
+        };
+        altus.push_str(&format!("{t},{logged},{speed}\n"));
+    }
+    sandbox.write("clean.csv", &clean);
+    sandbox.write("altus.csv", &altus);
+    let compare = |log: &str| sandbox.json(&["sim", rocket, "--format", "json", "--compare", log]);
+    let (reference, read) = (compare("clean.csv"), compare("altus.csv"));
+    let (a, b) = (&read["comparison"], &reference["comparison"]);
+    for field in ["measured_apogee_m", "measured_apogee_time_s"] {
+        assert!(
+            (number(a, field) - number(b, field)).abs() < 1e-6,
+            "{field}: {a} vs {b}"
+        );
+    }
+    // The glitch's sample now holds its neighbours' median, a few centimetres off the climb.
+    assert!(
+        (number(a, "ascent_rms_m") - number(b, "ascent_rms_m")).abs() < 0.05,
+        "{a}"
+    );
+    assert!(a["measured_max_speed_mps"].is_null(), "{a}");
+    let codes: Vec<&str> = read["warnings"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter_map(|w| w["code"].as_str())
+        .filter(|c| c.starts_with("log_"))
+        .collect();
+    assert_eq!(
+        codes,
+        [
+            "log_column_skipped",
+            "log_altitude_asl",
+            "log_glitches_removed"
+        ],
+        "{}",
+        read["warnings"]
+    );
+}

@@ -554,6 +554,7 @@ fn main() -> ExitCode {
                         altitude_column: args.log_altitude.clone(),
                         feet: args.log_units.as_deref().map(|u| u == "ft"),
                         site_asl_m: args.log_asl,
+                        site_altitude_m: None,
                     },
                     offset_s: args.log_offset,
                     plot: args.compare_plot.as_deref(),

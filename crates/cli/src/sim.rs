@@ -41,9 +41,12 @@ pub fn sim(rocket_file: &Path, options: &Overrides<'_>, outputs: &SimOutputs<'_>
     if let Some(compare) = &outputs.compare {
         let origin = compare.log.display().to_string();
         let bytes = std::fs::read(compare.log).with_context(|| format!("{origin}: cannot read"))?;
-        let log =
-            thrust_sim::read_flight_log(&String::from_utf8_lossy(&bytes), &compare.log_options)
-                .map_err(|e| anyhow!("{origin}: {e}"))?;
+        let log_options = thrust_sim::LogOptions {
+            site_altitude_m: Some(prepared.spec.site_altitude_m),
+            ..compare.log_options.clone()
+        };
+        let log = thrust_sim::read_flight_log(&String::from_utf8_lossy(&bytes), &log_options)
+            .map_err(|e| anyhow!("{origin}: {e}"))?;
         report
             .compare_with(&log, &origin, compare.offset_s)
             .map_err(|e| anyhow!("{origin}: {e}"))?;

@@ -330,6 +330,11 @@ impl FlightReport {
         offset_s: Option<f64>,
     ) -> Result<(), thrust_sim::DataError> {
         let comparison = thrust_sim::compare_flight(&self.flight, log, offset_s)?;
+        for note in &log.notes {
+            let mut finding = note.clone();
+            finding.message = format!("{file}: {}", note.message);
+            self.warnings.push(finding);
+        }
         let logged = log
             .times_s
             .iter()

@@ -21,6 +21,34 @@ pub struct LogOptions {
     pub feet: Option<bool>,
     /// The log's altitudes are above sea level; the site's altitude, m, is taken off.
     pub site_asl_m: Option<f64>,
+    /// The flight's site altitude, m: a log whose first altitude sits near it (or whose
+    /// column says `asl`/`msl`) is read as above sea level, with a note.
+    pub site_altitude_m: Option<f64>,
+}
+
+/// A logged sample further than this from the median of it and its two neighbours is a
+/// glitch (altitude, m; speed, m/s): a real climb or fall of one sample never is, since the
+/// median of a monotonic triple is its middle value.
+pub const GLITCH_ALTITUDE_M: f64 = 50.0;
+/// The same for a speed column, m/s.
+pub const GLITCH_SPEED_MPS: f64 = 50.0;
+
+/// Replaces each one-sample spike (further than `threshold` from the median of it and its
+/// neighbours) by that median; returns how many.
+fn remove_glitches(values: &mut [f64], threshold: f64) -> usize {
+    let mut count = 0;
+    for i in 1..values.len().saturating_sub(1) {
+        let (a, b, c) = (values[i - 1], values[i], values[i + 1]);
+        if !(a.is_finite() && b.is_finite() && c.is_finite()) {
+            continue;
+        }
+        let median = a.max(c).min(b).max(a.min(c));
+        if (b - median).abs() > threshold {
+            values[i] = median;
+            count += 1;
+        }
+    }
+    count
 }
 
 /// A log: times, altitudes above the pad and, when it has them, speeds.
@@ -38,6 +66,9 @@ pub struct FlightLog {
     pub altitude_column: String,
     /// `m` or `ft`, as read.
     pub altitude_unit: &'static str,
+    /// What reading it did beyond the columns' names: above sea level, a column skipped,
+    /// glitches removed (`log_*` codes).
+    pub notes: Vec<thrust_parser::Diagnostic>,
 }
 
 /// The best-scoring column, by `score` of its name (above 0 only).
@@ -141,14 +172,66 @@ pub fn read_flight_log(text: &str, options: &LogOptions) -> Result<FlightLog, Da
         None => pick(header, altitude_score)
             .ok_or("no altitude column found (name it with --log-altitude)")?,
     };
-    let speed = pick(header, speed_score).filter(|&s| s != altitude && s != time);
+    let mut speed = pick(header, speed_score).filter(|&s| s != altitude && s != time);
     let altitude_name = header[altitude].as_str();
     let feet = options
         .feet
         .unwrap_or(altitude_name.contains("ft") || altitude_name.contains("feet"));
     let speed_in_feet = speed.is_some_and(|s| header[s].contains("ft"));
     let scale = if feet { FOOT_M } else { 1.0 };
-    let site = options.site_asl_m.unwrap_or(0.0);
+    let mut notes = Vec::new();
+    let note = |code: &'static str, message: String| {
+        thrust_parser::Diagnostic::new(code, thrust_parser::Severity::Note, message)
+    };
+    // A speed column that is mostly empty says nothing about the flight.
+    if let Some(s) = speed {
+        let filled = table
+            .rows
+            .iter()
+            .filter(|(_, row)| row.get(s).is_some_and(|v| v.is_finite()))
+            .count();
+        if 2 * filled < table.rows.len() {
+            notes.push(note(
+                "log_column_skipped",
+                format!(
+                    "log column \"{}\": {filled} of {} rows hold a number; not used",
+                    header[s],
+                    table.rows.len()
+                ),
+            ));
+            speed = None;
+        }
+    }
+    let first_altitude_m = table
+        .rows
+        .iter()
+        .filter_map(|(_, row)| row.get(altitude).copied())
+        .find(|h| h.is_finite())
+        .map(|h| h * scale);
+    let named_asl = ["asl", "msl", "sea"]
+        .iter()
+        .any(|t| altitude_name.contains(t));
+    let site = match (
+        options.site_asl_m,
+        options.site_altitude_m,
+        first_altitude_m,
+    ) {
+        (Some(site), _, _) => site,
+        (None, Some(site), Some(first))
+            if site.abs() > 50.0
+                && (named_asl || (first - site).abs() < (0.02 * site.abs()).max(30.0)) =>
+        {
+            notes.push(note(
+                "log_altitude_asl",
+                format!(
+                    "log column \"{altitude_name}\" starts at {first:.1} m, at the site's {site} m{}: read as above sea level, the site taken off (--log-asl M says so outright)",
+                    if named_asl { " and its name says so" } else { "" }
+                ),
+            ));
+            site
+        }
+        _ => 0.0,
+    };
     let (mut times_s, mut altitudes_m, mut speeds) = (Vec::new(), Vec::new(), Vec::new());
     for (_, row) in &table.rows {
         let (t, h) = (
@@ -169,6 +252,20 @@ pub fn read_flight_log(text: &str, options: &LogOptions) -> Result<FlightLog, Da
     if times_s.len() < 3 {
         return Err("fewer than three rows with a time and an altitude".into());
     }
+    let glitches = remove_glitches(&mut altitudes_m, GLITCH_ALTITUDE_M)
+        + if speed.is_some() {
+            remove_glitches(&mut speeds, GLITCH_SPEED_MPS)
+        } else {
+            0
+        };
+    if glitches > 0 {
+        notes.push(note(
+            "log_glitches_removed",
+            format!(
+                "{glitches} one-sample spikes (more than {GLITCH_ALTITUDE_M} m or {GLITCH_SPEED_MPS} m/s from the median of the sample and its neighbours) replaced by that median"
+            ),
+        ));
+    }
     Ok(FlightLog {
         times_s,
         altitudes_m,
@@ -176,6 +273,7 @@ pub fn read_flight_log(text: &str, options: &LogOptions) -> Result<FlightLog, Da
         time_column: header[time].clone(),
         altitude_column: header[altitude].clone(),
         altitude_unit: if feet { "ft" } else { "m" },
+        notes,
     })
 }
 
@@ -239,7 +337,7 @@ fn rise_time(times: &[f64], heights: &[f64]) -> Option<f64> {
 /// ```
 /// # use thrust_sim::*;
 /// let log = FlightLog { times_s: vec![0.0, 1.0, 2.0], altitudes_m: vec![0.0, 5.0, 4.0], speeds_mps: None,
-///     time_column: "t".into(), altitude_column: "h".into(), altitude_unit: "m" };
+///     time_column: "t".into(), altitude_column: "h".into(), altitude_unit: "m", notes: Vec::new() };
 /// assert!(compare_flight(&Flight::default(), &log, None).is_err());
 /// ```
 pub fn compare_flight(
