@@ -30,6 +30,7 @@ fn runs() -> Vec<(String, Vec<String>)> {
         "examples/flights/cavour-2023/cavour.toml",
         "examples/flights/ndrt-2020/ndrt.toml",
         "examples/flights/valetudo-2019/valetudo.toml",
+        "examples/hybrid/hybrid_i130.toml",
     ];
     rockets.sort();
     for rocket in rockets {

@@ -727,3 +727,80 @@ fn a_parachute_opens_its_lag_after_its_trigger() {
     // Falling 1.5 s first, it lands sooner than under the canopy from apogee.
     assert!(number(&lagged, "landing_time_s") < number(&at_once, "landing_time_s"));
 }
+
+#[test]
+fn propellant_leaves_with_the_impulse_linearly_or_as_a_hybrids_tank_and_grain() {
+    let sandbox = Sandbox::new();
+    // 100 N for 3 s: the impulse grows linearly, 3 kg of propellant in 5 kg.
+    sandbox.write(
+        "h100.eng",
+        "H100 38 300 P 3.0 5.0 Test\n0 100\n3 100\n3 0\n",
+    );
+    let fly = |name: &str, flow: &str| {
+        let path = sandbox.write(
+            name,
+            &format!("[rocket]\ndry_mass_kg = 2.0\ndiameter_m = 0.1\ncd = 0.5\n[motor]\nfile = \"h100.eng\"\n{flow}"),
+        );
+        let csv = format!("{name}.csv");
+        let run = sandbox.run(&[
+            "sim",
+            path.to_str().unwrap(),
+            "--csv",
+            &csv,
+            "--csv-step",
+            "0.25",
+        ]);
+        assert_eq!(run.code, Some(0), "{}", run.stderr);
+        let text = std::fs::read_to_string(sandbox.path(&csv)).unwrap();
+        let mut reader = csv::Reader::from_reader(text.as_bytes());
+        let rows: Vec<(f64, f64)> = reader
+            .records()
+            .map(|r| {
+                let r = r.unwrap();
+                (r[0].parse().unwrap(), r[4].parse().unwrap())
+            })
+            .collect();
+        (rows, run.stderr)
+    };
+    let mass_at = |rows: &[(f64, f64)], t: f64| {
+        rows.iter()
+            .find(|(time, _)| (time - t).abs() < 1e-9)
+            .map(|r| r.1)
+            .unwrap_or_else(|| panic!("no row at {t}"))
+    };
+    // Lift-off mass 7 kg; the engine's clock starts at ignition, as the CSV's.
+    let (linear, _) = fly("linear.toml", "mass_flow = \"linear\"\n");
+    assert!((mass_at(&linear, 1.5) - (7.0 - 1.5)).abs() < 1e-6);
+    let (impulse, _) = fly("impulse.toml", "");
+    // Constant thrust: impulse and linear agree.
+    assert!((mass_at(&impulse, 1.5) - (7.0 - 1.5)).abs() < 1e-6);
+    // The oxidiser (2 kg) empties in 2 s, the grain (1 kg) burns over the 3 s of impulse.
+    let (hybrid, _) = fly(
+        "hybrid.toml",
+        "mass_flow = \"hybrid\"\noxidizer_kg = 2.0\ntank_time_s = 2.0\ngrain_kg = 1.0\n",
+    );
+    for (t, burned) in [(1.0, 1.0 + 1.0 / 3.0), (2.5, 2.0 + 2.5 / 3.0)] {
+        assert!(
+            (mass_at(&hybrid, t) - (7.0 - burned)).abs() < 1e-6,
+            "t = {t}"
+        );
+    }
+    // Oxidiser and grain that disagree with the file's propellant are warned about, and flown.
+    let (off, _) = fly(
+        "off.toml",
+        "mass_flow = \"hybrid\"\noxidizer_kg = 2.5\ntank_time_s = 2.0\ngrain_kg = 1.0\n",
+    );
+    // 3.5 kg of propellant now: lift-off at 7.5 kg.
+    assert!((mass_at(&off, 0.0) - 7.5).abs() < 1e-9);
+    let path = sandbox.path("off.toml");
+    let json = sandbox.json(&["sim", path.to_str().unwrap(), "--format", "json"]);
+    assert!(
+        json["warnings"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .any(|w| w["code"] == "propellant_mass_mismatch"),
+        "{}",
+        json["warnings"]
+    );
+}

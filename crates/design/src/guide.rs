@@ -324,10 +324,12 @@ pub fn assess(
         for (j, s) in stages.iter_mut().enumerate() {
             if let StagePropulsion::Motors { propulsion, .. } = &mut s.propulsion {
                 if j == stage {
+                    // A candidate from the library burns as solids do.
                     *propulsion = Propulsion {
                         motor: motor.clone(),
                         model: model.clone(),
                         delay_s,
+                        mass_flow: thrust_sim::MassFlow::Impulse,
                     };
                 } else if !keep_others {
                     propulsion.delay_s = None;

@@ -139,6 +139,7 @@ fn scaled_propulsion(
         motor,
         model,
         delay_s: propulsion.delay_s.map(|d| (d + p.delay_s).max(0.0)),
+        mass_flow: propulsion.mass_flow,
     }))
 }
 

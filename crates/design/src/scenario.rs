@@ -506,6 +506,28 @@ pub fn prepare(rocket_file: &Path, options: &Overrides<'_>) -> Result<Scenario, 
                         )
                     }));
                 }
+                if let thrust_sim::MassFlow::Hybrid {
+                    oxidizer_kg,
+                    grain_kg,
+                    ..
+                } = motor.mass_flow
+                {
+                    // The oxidiser and the grain are the propellant; the hardware stays.
+                    let (sum, file) = (oxidizer_kg + grain_kg, weighed.propellant_mass_kg);
+                    if (sum - file).abs() > 0.01 * file {
+                        edit_notes.push(thrust_parser::Diagnostic::new(
+                            "propellant_mass_mismatch",
+                            thrust_parser::Severity::Warning,
+                            format!(
+                                "{}: oxidizer_kg + grain_kg = {sum} kg, the motor's propellant {file} kg ({:+.1} %): flown with {sum} kg",
+                                stage.name,
+                                if file > 0.0 { 100.0 * (sum - file) / file } else { 0.0 }
+                            ),
+                        ));
+                    }
+                    weighed.total_mass_kg += sum - file;
+                    weighed.propellant_mass_kg = sum;
+                }
                 if weighed.total_mass_kg < weighed.propellant_mass_kg {
                     return Err(invalid(format!(
                         "{origin}: [motor] the motor's total mass {} kg is below its propellant mass {} kg",
@@ -521,6 +543,7 @@ pub fn prepare(rocket_file: &Path, options: &Overrides<'_>) -> Result<Scenario, 
                     motor: loaded.parsed.value.clone(),
                     model,
                     delay_s,
+                    mass_flow: motor.mass_flow,
                 };
                 (
                     StagePropulsion::Motors {
@@ -623,6 +646,7 @@ mod tests {
             format: None,
             diameter_mm: None,
             curve_edit: thrust_interp::CurveEdit::default(),
+            mass_flow: thrust_sim::MassFlow::Impulse,
         }
     }
 

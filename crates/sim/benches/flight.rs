@@ -23,6 +23,7 @@ fn flights(c: &mut Criterion) {
         motor,
         model,
         delay_s: Some(3.0),
+        mass_flow: thrust_sim::MassFlow::Impulse,
     };
     // examples/alpha_a8.toml: 34 g, 24.8 mm, C_D 0.75, a 0.9 m rod, a 12 in parachute (C_D 0.8).
     let vehicle = Vehicle {

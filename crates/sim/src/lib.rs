@@ -44,7 +44,7 @@ pub use sixdof::{NormalForce, RigidRocket, RigidState, attitude_along, fly_six_d
 pub use sounding::{Level, Sounding, read_sounding};
 pub use stage::{Guidance, LiquidEngine, STANDARD_PRESSURE_PA, Stage, StagePropulsion};
 pub use table::{DataError, Table};
-pub use vehicle::{Deploy, Drag, Propulsion, RecoveryDevice, Vehicle};
+pub use vehicle::{Deploy, Drag, MassFlow, Propulsion, RecoveryDevice, Vehicle};
 pub use vertical::{VerticalState, fly};
 
 /// The canopy diameter that gives `descent_speed_mps` for `mass_kg` at air density

@@ -608,6 +608,7 @@ mod tests {
             motor,
             model,
             delay_s: None,
+            mass_flow: crate::MassFlow::Impulse,
         }
     }
 

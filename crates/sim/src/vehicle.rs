@@ -108,6 +108,28 @@ pub struct Propulsion {
     pub model: AnyThrust,
     /// Ejection delay after burnout, s; `None` for no ejection charge.
     pub delay_s: Option<f64>,
+    /// How the propellant leaves.
+    pub mass_flow: MassFlow,
+}
+
+/// How a motor's propellant leaves it (`[motor] mass_flow`).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub enum MassFlow {
+    /// In proportion to the impulse delivered (a constant exhaust velocity): a solid motor.
+    #[default]
+    Impulse,
+    /// At a constant rate from ignition to the curve's last point: a pressure-fed liquid.
+    Linear,
+    /// A hybrid: the oxidiser drains at a constant rate over its tank time, the grain burns
+    /// with the impulse; the motor's propellant mass is their sum.
+    Hybrid {
+        /// Oxidiser loaded, kg.
+        oxidizer_kg: f64,
+        /// Time the tank takes to empty, s.
+        tank_time_s: f64,
+        /// Fuel grain, kg.
+        grain_kg: f64,
+    },
 }
 
 impl Propulsion {
@@ -116,10 +138,27 @@ impl Propulsion {
         self.model.thrust_n(time_s)
     }
 
-    /// Motor mass at `time_s` (propellant falling with the model's impulse), kg.
+    /// Motor mass at `time_s` (propellant leaving as [`MassFlow`] says), kg.
     pub fn mass_kg(&self, time_s: f64) -> f64 {
-        let burned = self.motor.propellant_mass_kg
-            - propellant_mass_kg(&self.model, self.motor.propellant_mass_kg, time_s);
+        let with_impulse = |kg: f64| kg - propellant_mass_kg(&self.model, kg, time_s);
+        let share = |t: f64, over: f64| {
+            if over > 0.0 {
+                (t / over).clamp(0.0, 1.0)
+            } else {
+                1.0
+            }
+        };
+        let burned = match self.mass_flow {
+            MassFlow::Impulse => with_impulse(self.motor.propellant_mass_kg),
+            MassFlow::Linear => {
+                self.motor.propellant_mass_kg * share(time_s, self.model.burn_end_s())
+            }
+            MassFlow::Hybrid {
+                oxidizer_kg,
+                tank_time_s,
+                grain_kg,
+            } => oxidizer_kg * share(time_s, tank_time_s) + with_impulse(grain_kg),
+        };
         self.motor.total_mass_kg - burned
     }
 

@@ -191,7 +191,7 @@ impl Dynamics<2> for Vertical<'_> {
 ///             1.834 2.933\n1.847 1.325\n1.86 0.0\n";
 /// let motor = thrust_parser::read_eng(text)?.remove(0).value;
 /// let model = AnyThrust::new(&motor, ModelKind::Linear)?;
-/// let propulsion = Propulsion { motor, model, delay_s: Some(5.0) };
+/// let propulsion = Propulsion { motor, model, delay_s: Some(5.0), mass_flow: Default::default() };
 /// let vehicle = Vehicle {
 ///     dry_mass_kg: 0.034, reference_area_m2: std::f64::consts::PI * 0.0248f64.powi(2) / 4.0,
 ///     drag: Drag::Constant(0.75), power_on_drag: None,

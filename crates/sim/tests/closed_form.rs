@@ -31,6 +31,7 @@ fn constant_thrust(thrust_n: f64, burn_s: f64, propellant_kg: f64, total_kg: f64
         motor,
         model,
         delay_s: None,
+        mass_flow: thrust_sim::MassFlow::Impulse,
     }
 }
 
@@ -227,6 +228,7 @@ fn dp45_agrees_with_fine_rk4_on_a_real_motor() {
         motor,
         model,
         delay_s: None,
+        mass_flow: thrust_sim::MassFlow::Impulse,
     };
     let alpha = vehicle(
         0.034,

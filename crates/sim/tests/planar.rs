@@ -185,6 +185,7 @@ fn c6() -> Propulsion {
         motor,
         model,
         delay_s: Some(5.0),
+        mass_flow: thrust_sim::MassFlow::Impulse,
     }
 }
 

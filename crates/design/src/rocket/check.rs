@@ -812,6 +812,7 @@ pub(crate) fn check_motor(
             placement: check_placement(c, motor)?,
             format,
             diameter_mm: mount(&motor.diameter_mm, "diameter_mm")?,
+            mass_flow: check_mass_flow(c, motor)?,
             curve_edit: thrust_interp::CurveEdit {
                 clip_time_s: seconds(&motor.clip_time_s, "clip_time_s")?,
                 thrust_start_s: seconds(&motor.thrust_start_s, "thrust_start_s")?,
@@ -821,6 +822,51 @@ pub(crate) fn check_motor(
             },
         },
         count,
+    })
+}
+
+/// `[motor] mass_flow` and a hybrid's `oxidizer_kg`, `tank_time_s`, `grain_kg`.
+fn check_mass_flow(
+    c: &Checker<'_>,
+    motor: &RawMotor,
+) -> Result<thrust_sim::MassFlow, RocketFileError> {
+    let hybrid_keys = [
+        (&motor.oxidizer_kg, "oxidizer_kg"),
+        (&motor.tank_time_s, "tank_time_s"),
+        (&motor.grain_kg, "grain_kg"),
+    ];
+    let kind = match &motor.mass_flow {
+        Some(value) => c.choice(value, "mass_flow", &["impulse", "linear", "hybrid"])?,
+        None => "impulse",
+    };
+    if kind != "hybrid"
+        && let Some((Some(value), key)) = hybrid_keys.iter().find(|(v, _)| v.is_some())
+    {
+        return c.error(
+            value.span(),
+            format!("{key} belongs to mass_flow = \"hybrid\""),
+        );
+    }
+    Ok(match kind {
+        "linear" => thrust_sim::MassFlow::Linear,
+        "hybrid" => {
+            let mut values = [0.0; 3];
+            for (slot, (value, key)) in values.iter_mut().zip(hybrid_keys) {
+                let Some(value) = value else {
+                    return c.error(
+                        motor.mass_flow.as_ref().map_or(0..0, |v| v.span()),
+                        format!("mass_flow = \"hybrid\" needs oxidizer_kg, tank_time_s and grain_kg ({key} missing)"),
+                    );
+                };
+                *slot = c.number(value, key, 0.0, 1e5, "a mass in kg or a time in s above 0")?;
+            }
+            thrust_sim::MassFlow::Hybrid {
+                oxidizer_kg: values[0],
+                tank_time_s: values[1],
+                grain_kg: values[2],
+            }
+        }
+        _ => thrust_sim::MassFlow::Impulse,
     })
 }
 

@@ -68,6 +68,9 @@ pub struct MotorSpec {
     /// The curve edits asked for (`clip_time_s`, `thrust_start_s`,
     /// `hold_until_first_point`, `impulse_factor`, `burn_time_factor`).
     pub curve_edit: thrust_interp::CurveEdit,
+    /// How the propellant leaves (`mass_flow`, with a hybrid's `oxidizer_kg`, `tank_time_s`,
+    /// `grain_kg`).
+    pub mass_flow: thrust_sim::MassFlow,
 }
 
 /// What drives a stage, as the file gives it (motors are found by the caller).

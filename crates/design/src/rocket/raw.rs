@@ -163,6 +163,10 @@ pub(crate) struct RawMotor {
     pub(crate) hold_until_first_point: Option<bool>,
     pub(crate) impulse_factor: Option<Spanned<f64>>,
     pub(crate) burn_time_factor: Option<Spanned<f64>>,
+    pub(crate) mass_flow: Option<Spanned<String>>,
+    pub(crate) oxidizer_kg: Option<Spanned<f64>>,
+    pub(crate) tank_time_s: Option<Spanned<f64>>,
+    pub(crate) grain_kg: Option<Spanned<f64>>,
 }
 
 #[derive(Debug, Default, Deserialize)]
