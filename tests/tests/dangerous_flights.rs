@@ -83,8 +83,8 @@ fn every_catalogued_flight_gives_its_findings() {
 }
 
 /// The codes of DESIGN §10 that exist today, each of which some catalogued rocket file must
-/// give. Left out: `unsupported_component` comes with OpenRocket designs; `propellant_mass_mismatch`,
-/// the `log_*` codes with the real-data rules.
+/// give. Left out: `unsupported_component` comes with OpenRocket designs, the `log_*` codes
+/// with a flight log (`--compare`, tested in `flights.rs`).
 const CATALOGUED_CODES: &[&str] = &[
     "no_recovery",
     "deploy_above_apogee",
@@ -102,6 +102,7 @@ const CATALOGUED_CODES: &[&str] = &[
     "beyond_drag_table",
     "curve_starts_late",
     "curve_modified",
+    "propellant_mass_mismatch",
     "unit_converted",
     "sounding_extended",
     "times_sorted",
