@@ -13,6 +13,7 @@ fuzz_target!(|data: &[u8]| {
         propellant_mass_kg: 0.03,
         total_mass_kg: 0.08,
         delays: "4-P".into(),
+        clamp_negative: data.first().is_some_and(|b| b % 2 == 1),
     };
     let (text, _) = decode_text(data);
     let _ = read_csv_curve(&text, &metadata);

@@ -614,3 +614,44 @@ fn a_log_above_sea_level_with_an_empty_speed_and_a_glitch_is_read_as_the_flight_
         read["warnings"]
     );
 }
+
+#[test]
+fn a_static_fire_curves_negative_tail_is_clamped_when_asked_and_refused_otherwise() {
+    let sandbox = Sandbox::new();
+    sandbox.write(
+        "drift.csv",
+        "time,thrust\n0.1,20\n1.0,20\n1.1,-0.5\n1.2,-0.3\n",
+    );
+    sandbox.write(
+        "zeros.eng",
+        "T20 18 70 P 0.0108 0.0231 Test\n0.1 20\n1.0 20\n1.1 0\n1.2 0\n",
+    );
+    let masses = "propellant_mass_kg = 0.0108\ntotal_mass_kg = 0.0231\n";
+    let rocket = sandbox.write(
+        "refused.toml",
+        &format!("[rocket]\ndry_mass_kg = 0.05\ndiameter_m = 0.025\ncd = 0.6\n[motor]\nfile = \"drift.csv\"\n{masses}"),
+    );
+    let run = sandbox.run(&["sim", rocket.to_str().unwrap()]);
+    assert_eq!(run.code, Some(1));
+    assert!(run.stderr.contains("negative"), "{}", run.stderr);
+    let clamped = fly_on(
+        &sandbox,
+        "clamped.toml",
+        &format!("file = \"drift.csv\"\n{masses}clamp_negative = true\n"),
+    );
+    let by_hand = fly_on(&sandbox, "zeros.toml", "file = \"zeros.eng\"\n");
+    let (a, b) = (number(&clamped, "apogee_m"), number(&by_hand, "apogee_m"));
+    assert!((a - b).abs() <= 1e-9 * b, "{a} vs {b}");
+    // ½·0.1·(20 − 0.5) → ½·0.1·20 and ½·0.1·(−0.8) → 0: +0.065 N·s.
+    let note = clamped["warnings"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|w| w["code"] == "curve_modified")
+        .map(|w| w["message"].as_str().unwrap().to_string())
+        .unwrap();
+    assert!(
+        note.contains("2 negative thrusts") && note.contains("+0.065 N·s"),
+        "{note}"
+    );
+}

@@ -25,6 +25,7 @@ impl CurveFlags {
             propellant_mass_kg: self.propellant_mass_kg,
             total_mass_kg: self.total_mass_kg,
             delays: self.delays.clone(),
+            clamp_negative: self.clamp_negative,
         }
         .metadata(file, flown)?)
     }

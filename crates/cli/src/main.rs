@@ -464,6 +464,9 @@ pub struct CurveFlags {
     /// Delays as in .eng (`3-5-7`, `P`; CSV input).
     #[arg(long)]
     delays: Option<String>,
+    /// Read a CSV curve's negative thrusts (a load cell's drift) as zero, with a note.
+    #[arg(long)]
+    clamp_negative: bool,
 }
 
 /// A motor file format to force.

@@ -317,6 +317,7 @@ fn pick_motor(
             propellant_mass_kg: spec.propellant_mass_kg,
             total_mass_kg: spec.total_mass_kg,
             delays: None,
+            clamp_negative: spec.curve_edit.clamp_negative,
         }
         .metadata(argument, true)
         .map_err(|e| invalid(format!("[motor]: {e}")))

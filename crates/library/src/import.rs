@@ -27,6 +27,8 @@ pub struct CurveInfo {
     pub total_mass_kg: Option<f64>,
     /// Delays as in `.eng`; default none.
     pub delays: Option<String>,
+    /// Negative thrusts read as zero (with a note) instead of refused.
+    pub clamp_negative: bool,
 }
 
 impl CurveInfo {
@@ -67,6 +69,7 @@ impl CurveInfo {
             propellant_mass_kg: masses.0,
             total_mass_kg: masses.1,
             delays: self.delays.clone().unwrap_or_default(),
+            clamp_negative: self.clamp_negative,
         })
     }
 }

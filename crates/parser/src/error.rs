@@ -325,6 +325,8 @@ pub enum WarningKind {
     DesignationMismatch,
     /// A CSV header's unit (`ms`, `lbf`, `kgf`, `kN`) was converted to SI.
     UnitConverted,
+    /// The curve was changed as asked (negative thrusts clamped to zero).
+    CurveModified,
 }
 
 /// How much a finding matters.
@@ -384,6 +386,7 @@ impl WarningKind {
             WarningKind::UnknownContent => "unknown_content",
             WarningKind::DesignationMismatch => "designation_mismatch",
             WarningKind::UnitConverted => "unit_converted",
+            WarningKind::CurveModified => "curve_modified",
         }
     }
 
@@ -396,7 +399,8 @@ impl WarningKind {
             | WarningKind::BlankLineInData
             | WarningKind::DelayFromDesignation
             | WarningKind::InsertedZeroPoint
-            | WarningKind::UnitConverted => Severity::Note,
+            | WarningKind::UnitConverted
+            | WarningKind::CurveModified => Severity::Note,
             _ => Severity::Warning,
         }
     }

@@ -203,6 +203,7 @@ fn mutated_csv_curves() {
         propellant_mass_kg: 0.03,
         total_mass_kg: 0.08,
         delays: "4".into(),
+        clamp_negative: false,
     };
     // The data lines of the .eng corpus are whitespace-separated curves; commas make CSV.
     let seeds: Vec<Vec<u8>> = corpus("eng")

@@ -161,6 +161,7 @@ pub(crate) struct RawMotor {
     pub(crate) clip_time_s: Option<Spanned<f64>>,
     pub(crate) thrust_start_s: Option<Spanned<f64>>,
     pub(crate) hold_until_first_point: Option<bool>,
+    pub(crate) clamp_negative: Option<bool>,
     pub(crate) impulse_factor: Option<Spanned<f64>>,
     pub(crate) burn_time_factor: Option<Spanned<f64>>,
     pub(crate) mass_flow: Option<Spanned<String>>,
