@@ -804,3 +804,52 @@ fn propellant_leaves_with_the_impulse_linearly_or_as_a_hybrids_tank_and_grain() 
         json["warnings"]
     );
 }
+
+#[test]
+fn a_triggered_main_opens_when_every_condition_holds() {
+    let sandbox = Sandbox::new();
+    // A drogue at apogee (C_D·A = 0.0063 m²: about 11 m/s down) and a main.
+    let base = "[rocket]\ndry_mass_kg = 0.05\ndiameter_m = 0.025\ncd = 0.6\n[motor]\nname = \"C6-5\"\n[[recovery]]\nname = \"drogue\"\ncd = 0.8\ndiameter_m = 0.1\ndeploy = \"apogee\"\n[[recovery]]\nname = \"main\"\ncd = 0.8\ndiameter_m = 0.3\n";
+    let fly = |name: &str, main: &str| {
+        let path = sandbox.write(name, &format!("{base}{main}"));
+        sandbox.json(&["sim", path.to_str().unwrap(), "--format", "json"])
+    };
+    let openings = |flight: &serde_json::Value| -> Vec<(String, f64)> {
+        flight["events"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .filter(|e| e["name"] == "deployment")
+            .map(|e| {
+                (
+                    e["device"].as_str().unwrap_or("").to_string(),
+                    e["time_s"].as_f64().unwrap(),
+                )
+            })
+            .collect()
+    };
+    let altitude = fly(
+        "altitude.toml",
+        "deploy = \"altitude\"\ndeploy_altitude_m = 100\n",
+    );
+    let trigger = fly(
+        "trigger.toml",
+        "deploy = \"trigger\"\nbelow_altitude_m = 100\n",
+    );
+    let (a, b) = (openings(&altitude), openings(&trigger));
+    assert_eq!(a.len(), 2);
+    assert_eq!(b.len(), 2);
+    assert!((a[1].1 - b[1].1).abs() < 1e-9, "{a:?} {b:?}");
+    // Below 100 m and slower than 5 m/s never holds under an 11 m/s drogue: it stays closed.
+    let both = fly(
+        "both.toml",
+        "deploy = \"trigger\"\nbelow_altitude_m = 100\nbelow_descent_speed_mps = 5\n",
+    );
+    assert_eq!(openings(&both).len(), 1, "{:?}", openings(&both));
+    // Slower than 20 m/s holds at once below 100 m: as the altitude rule.
+    let loose = fly(
+        "loose.toml",
+        "deploy = \"trigger\"\nbelow_altitude_m = 100\nbelow_descent_speed_mps = 20\n",
+    );
+    assert!((openings(&loose)[1].1 - a[1].1).abs() < 1e-9);
+}

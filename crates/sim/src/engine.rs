@@ -301,10 +301,13 @@ impl<const N: usize, D: Dynamics<N>> Stepped<N> for Frozen<'_, D, N> {
                 let height = self.model.altitude_marks().get(i).map_or(0.0, |m| m.1);
                 self.site_altitude_m + k().altitude_m - height
             }
-            Crossing::Deploy(index) => match self.device(index).map(|d| d.deploy) {
-                Some(Deploy::Altitude(height)) => k().altitude_m - height,
-                _ => 1.0,
-            },
+            Crossing::Deploy(index) => self
+                .device(index)
+                .and_then(|d| {
+                    let k = k();
+                    d.deploy.margin(k.altitude_m, k.vertical_velocity_mps)
+                })
+                .unwrap_or(1.0),
             Crossing::Landing => k().altitude_m,
         }
     }
@@ -432,7 +435,7 @@ pub fn run<const N: usize, D: Dynamics<N>>(
             .filter(|(index, device)| {
                 mode.apogee.is_some()
                     && !mode.is_deployed(*index)
-                    && matches!(device.deploy, Deploy::Altitude(_))
+                    && matches!(device.deploy, Deploy::Altitude(_) | Deploy::Trigger { .. })
             })
             .map(|(index, _)| Crossing::Deploy(index));
         let watched = [
@@ -558,11 +561,11 @@ pub fn run<const N: usize, D: Dynamics<N>>(
                 track.apogee = happenings.mode.apogee;
                 track.apogee_position_m = (k.downrange_m, k.crossrange_m);
                 happenings.event(EventKind::Apogee, None);
-                let height = k.altitude_m;
+                let (height, vertical) = (k.altitude_m, k.vertical_velocity_mps);
                 happenings.open(model.devices(), |_, device| match device.deploy {
                     Deploy::Apogee => true,
-                    Deploy::Altitude(at) => height <= at,
                     Deploy::Ejection => false,
+                    rule => rule.margin(height, vertical).is_some_and(|m| m <= 0.0),
                 });
             }
             Some(Crossing::Deploy(index)) => {

@@ -67,6 +67,35 @@ pub enum Deploy {
     /// On the way down, when passing this height above the site (m); at apogee if the flight
     /// never reaches it.
     Altitude(f64),
+    /// On the way down, once every condition given holds (an altimeter's trigger): below a
+    /// height above the site, m, and falling slower than a speed, m/s; at apogee if they
+    /// already hold there.
+    Trigger {
+        /// Below this height above the site, m.
+        below_altitude_m: Option<f64>,
+        /// Falling slower than this, m/s (positive).
+        below_descent_speed_mps: Option<f64>,
+    },
+}
+
+impl Deploy {
+    /// Where a device of this rule stands against opening at a state of height `altitude_m`
+    /// and vertical velocity `vertical_mps`: at or below zero it opens; `None` for rules not
+    /// judged on the state (ejection, apogee).
+    pub(crate) fn margin(self, altitude_m: f64, vertical_mps: f64) -> Option<f64> {
+        match self {
+            Deploy::Altitude(height) => Some(altitude_m - height),
+            Deploy::Trigger {
+                below_altitude_m,
+                below_descent_speed_mps,
+            } => Some(
+                below_altitude_m
+                    .map_or(f64::NEG_INFINITY, |h| altitude_m - h)
+                    .max(below_descent_speed_mps.map_or(f64::NEG_INFINITY, |v| -vertical_mps - v)),
+            ),
+            Deploy::Ejection | Deploy::Apogee => None,
+        }
+    }
 }
 
 /// A parachute or streamer.

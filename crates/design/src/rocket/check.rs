@@ -570,8 +570,34 @@ pub(crate) fn check_recovery(
             _ => return c.error(span, "a [[recovery]] device needs cd and diameter_m (a parachute) or drag_area_m2 (a streamer)"),
         };
         let deploy = match &device.deploy {
-            Some(value) => match c.choice(value, "deploy", &["ejection", "apogee", "altitude"])? {
+            Some(value) => match c.choice(
+                value,
+                "deploy",
+                &["ejection", "apogee", "altitude", "trigger"],
+            )? {
                 "apogee" => Deploy::Apogee,
+                "trigger" => {
+                    let below_altitude_m = device
+                        .below_altitude_m
+                        .as_ref()
+                        .map(|v| c.positive(v, "below_altitude_m", "m"))
+                        .transpose()?;
+                    let below_descent_speed_mps = device
+                        .below_descent_speed_mps
+                        .as_ref()
+                        .map(|v| c.positive(v, "below_descent_speed_mps", "m/s"))
+                        .transpose()?;
+                    if below_altitude_m.is_none() && below_descent_speed_mps.is_none() {
+                        return c.error(
+                            value.span(),
+                            "deploy = \"trigger\" needs below_altitude_m, below_descent_speed_mps or both",
+                        );
+                    }
+                    Deploy::Trigger {
+                        below_altitude_m,
+                        below_descent_speed_mps,
+                    }
+                }
                 "altitude" => match &device.deploy_altitude_m {
                     Some(height) => {
                         Deploy::Altitude(c.positive(height, "deploy_altitude_m", "m")?)

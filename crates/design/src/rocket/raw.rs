@@ -208,6 +208,8 @@ pub(crate) struct RawRecovery {
     pub(crate) deploy: Option<Spanned<String>>,
     pub(crate) deploy_altitude_m: Option<Spanned<f64>>,
     pub(crate) lag_s: Option<Spanned<f64>>,
+    pub(crate) below_altitude_m: Option<Spanned<f64>>,
+    pub(crate) below_descent_speed_mps: Option<Spanned<f64>>,
     pub(crate) mass_kg: Option<Spanned<f64>>,
     pub(crate) position_m: Option<Spanned<f64>>,
 }
