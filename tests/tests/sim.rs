@@ -853,3 +853,27 @@ fn a_triggered_main_opens_when_every_condition_holds() {
     );
     assert!((openings(&loose)[1].1 - a[1].1).abs() < 1e-9);
 }
+
+#[test]
+fn a_hold_down_releases_the_rocket_at_its_time_on_a_thrust_that_still_lifts_it() {
+    let sandbox = Sandbox::new();
+    let base = "[rocket]\ndry_mass_kg = 0.05\ndiameter_m = 0.025\ncd = 0.6\n[motor]\nname = \"C6-5\"\n[launch]\nrail_length_m = 1.0\n";
+    let fly = |name: &str, extra: &str| {
+        let path = sandbox.write(name, &format!("{base}{extra}"));
+        sandbox.run(&["sim", path.to_str().unwrap(), "--format", "json"])
+    };
+    let free = fly("free.toml", "");
+    let held = fly("held.toml", "hold_down_s = 0.25\n");
+    let json = |run: &crate::util::Run| -> serde_json::Value {
+        serde_json::from_str(&run.stdout).unwrap()
+    };
+    let (free, held_json) = (json(&free), json(&held));
+    assert!(number(&free, "liftoff_time_s") < 0.25);
+    assert!((number(&held_json, "liftoff_time_s") - 0.25).abs() < 1e-12);
+    // The impulse spent while held (the C6's peak among it) is lost to the flight.
+    assert!(number(&held_json, "apogee_m") < number(&free, "apogee_m"));
+    // Held past the burn, it never flies: said.
+    let late = fly("late.toml", "hold_down_s = 5\n");
+    assert_eq!(late.code, Some(1));
+    assert!(late.stderr.contains("hold-down"), "{}", late.stderr);
+}

@@ -53,6 +53,7 @@ fn flights(c: &mut Criterion) {
         guided_length_m: 0.9,
         elevation_deg: 90.0,
         heading_deg: 0.0,
+        hold_down_s: 0.0,
     };
     let mut group = c.benchmark_group("flight_a8_3");
     for (label, method, dt_s, rtol) in [
@@ -154,6 +155,7 @@ fn flights(c: &mut Criterion) {
         guided_length_m: 0.0,
         elevation_deg: 90.0,
         heading_deg: 90.0,
+        hold_down_s: 0.0,
     };
     let turn = Guidance::PitchProgram {
         initial_deg: 90.0,

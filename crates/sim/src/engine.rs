@@ -621,6 +621,22 @@ pub fn fly_from_pad<const N: usize, D: Dynamics<N>>(
         peak_thrust_n: peak_between(|t| model.pad_thrust_n(t), &times),
         weight_n: model.pad_mass_kg(0.0) * g * sine,
     })?;
+    // Held down: released then, if the thrust still lifts it.
+    let t0 = if launch.hold_down_s > t0 {
+        let release = launch.hold_down_s;
+        let (thrust, weight) = (
+            model.pad_thrust_n(release),
+            model.pad_mass_kg(release) * g * sine,
+        );
+        if thrust <= weight {
+            return Err(SimError::Input(format!(
+                "released from the hold-down at {release} s, the thrust ({thrust:.2} N) no longer lifts the rocket ({weight:.2} N)"
+            )));
+        }
+        release
+    } else {
+        t0
+    };
     let mode = Mode {
         deployed: 0,
         on_rail: launch.guided_length_m > 0.0,
@@ -909,6 +925,7 @@ mod tests {
             guided_length_m: 0.0,
             elevation_deg: 90.0,
             heading_deg: 0.0,
+            hold_down_s: 0.0,
         };
         let settings = Settings::default();
         let conditions = Conditions {

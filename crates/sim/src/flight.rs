@@ -68,6 +68,9 @@ pub struct Launch {
     pub elevation_deg: f64,
     /// Azimuth of the launch plane, degrees (downrange direction).
     pub heading_deg: f64,
+    /// The rocket is held on the pad until this long after ignition, however early its
+    /// thrust would lift it, s (`[launch] hold_down_s`).
+    pub hold_down_s: f64,
 }
 
 /// Which equations of motion fly a rocket.
@@ -487,7 +490,7 @@ impl Flight {
     ///     propulsion: StagePropulsion::Unpowered, ignition_delay_s: 0.0, separation_delay_s: 0.0 };
     /// let moon = Environment { body: Body::MOON, gravity: GravityModel::Constant,
     ///     atmosphere: Atmosphere::Vacuum, site_altitude_m: 0.0, wind_mps: 0.0, wind_from_deg: 0.0 };
-    /// let launch = Launch { guided_length_m: 0.0, elevation_deg: 90.0, heading_deg: 0.0 };
+    /// let launch = Launch { guided_length_m: 0.0, elevation_deg: 90.0, heading_deg: 0.0, hold_down_s: 0.0 };
     /// let settings = Settings { record: true, ..Settings::default() };
     /// let start = PlanarState { vertical_velocity_mps: 16.2, ..PlanarState::default() };
     /// let flight = fly_planar_from(&[capsule], Guidance::GravityTurn, &moon, &launch, &settings, 0.0, start)?;

@@ -457,7 +457,7 @@ impl Plan {
 ///     atmosphere: Atmosphere::Us1976 { temperature_offset_k: 0.0 },
 ///     site_altitude_m: 0.0, wind_mps: 0.0, wind_from_deg: 0.0,
 /// };
-/// let launch = Launch { guided_length_m: 0.0, elevation_deg: 90.0, heading_deg: 90.0 };
+/// let launch = Launch { guided_length_m: 0.0, elevation_deg: 90.0, heading_deg: 90.0, hold_down_s: 0.0 };
 /// let turn = Guidance::PitchProgram { initial_deg: 90.0, start_s: 12.0, final_deg: 15.0, end_s: 140.0 };
 /// let flight = fly_planar(&[stage], turn, &environment, &launch, &Settings::default())?;
 /// assert!(flight.apogee_m > 50_000.0 && flight.downrange_m > 100_000.0);
@@ -499,7 +499,7 @@ pub fn fly_planar(
 ///     ignition_delay_s: 0.0, separation_delay_s: 0.0 };
 /// let moon = Environment { body: Body::MOON, gravity: GravityModel::Constant, atmosphere: Atmosphere::Vacuum,
 ///     site_altitude_m: 0.0, wind_mps: 0.0, wind_from_deg: 0.0 };
-/// let launch = Launch { guided_length_m: 0.0, elevation_deg: 90.0, heading_deg: 0.0 };
+/// let launch = Launch { guided_length_m: 0.0, elevation_deg: 90.0, heading_deg: 0.0, hold_down_s: 0.0 };
 /// let start = PlanarState { vertical_velocity_mps: 16.2, ..PlanarState::default() };
 /// let flight = fly_planar_from(&[capsule], Guidance::GravityTurn, &moon, &launch, &Settings::default(), 0.0, start)?;
 /// assert!((flight.apogee_m - 16.2f64.powi(2) / (2.0 * 1.62)).abs() < 1e-6);

@@ -699,6 +699,7 @@ mod tests {
             guided_length_m: 0.0,
             elevation_deg: 80.0,
             heading_deg: 30.0,
+            hold_down_s: 0.0,
         };
         let model = SixDof::new(&body, &propulsion, &environment, &launch);
         let start = RigidState {
@@ -754,6 +755,7 @@ mod tests {
             guided_length_m: 0.0,
             elevation_deg: 0.0,
             heading_deg: 90.0,
+            hold_down_s: 0.0,
         };
         let model = SixDof::new(&body, &propulsion, &environment, &launch);
         // Flying east at 200 m/s, the nose 0.02 rad up.
@@ -810,6 +812,7 @@ mod tests {
             guided_length_m: 0.5,
             elevation_deg: 80.0,
             heading_deg: 30.0,
+            hold_down_s: 0.0,
         };
         let rtol = 1e-8;
         let settings = Settings {
@@ -862,6 +865,7 @@ mod tests {
             guided_length_m: 0.0,
             elevation_deg: 0.0,
             heading_deg: 90.0,
+            hold_down_s: 0.0,
         };
         let model = SixDof::new(&body, &propulsion, &environment, &launch);
         let start = RigidState {

@@ -202,7 +202,7 @@ impl Dynamics<2> for Vertical<'_> {
 ///     atmosphere: Atmosphere::Us1976 { temperature_offset_k: 0.0 },
 ///     site_altitude_m: 0.0, wind_mps: 0.0, wind_from_deg: 0.0,
 /// };
-/// let launch = Launch { guided_length_m: 1.0, elevation_deg: 90.0, heading_deg: 0.0 };
+/// let launch = Launch { guided_length_m: 1.0, elevation_deg: 90.0, heading_deg: 0.0, hold_down_s: 0.0 };
 /// let flight = fly(&vehicle, &propulsion, &environment, &launch, &Settings::default())?;
 /// assert!(flight.apogee_m > 200.0 && flight.apogee_m < 400.0);
 /// assert!(flight.landing_time_s.is_some());

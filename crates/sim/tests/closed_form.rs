@@ -60,6 +60,7 @@ const LAUNCH: Launch = Launch {
     elevation_deg: 90.0,
     guided_length_m: 1.0,
     heading_deg: 0.0,
+    hold_down_s: 0.0,
 };
 
 fn settings(method: Method, dt_s: f64, rtol: f64, stop: Stop) -> Settings {

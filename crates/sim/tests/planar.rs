@@ -31,6 +31,7 @@ const VERTICAL: Launch = Launch {
     guided_length_m: 1.0,
     elevation_deg: 90.0,
     heading_deg: 0.0,
+    hold_down_s: 0.0,
 };
 
 fn tight(method: Method, dt_s: f64, tolerance: f64) -> Settings {

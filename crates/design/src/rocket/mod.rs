@@ -178,6 +178,8 @@ pub struct RocketSpec {
     pub heading_deg: f64,
     /// Site above sea level, m.
     pub site_altitude_m: f64,
+    /// Held on the pad until this long after ignition, s (`[launch] hold_down_s`).
+    pub hold_down_s: f64,
     /// The pad's latitude, degrees north (`[launch] latitude_deg`).
     pub latitude_deg: Option<f64>,
     /// The pad's longitude, degrees east (`[launch] longitude_deg`).
@@ -507,6 +509,15 @@ fn read_rocket_text(
             .transpose()
     };
     let latitude_deg = degrees(&launch.latitude_deg, "latitude_deg", 90.0)?;
+    let hold_down_s = optional(&launch.hold_down_s, 0.0, |v| {
+        c.number(
+            v,
+            "hold_down_s",
+            0.0,
+            60.0,
+            "a hold-down between 0 and 60 s",
+        )
+    })?;
     let longitude_deg = degrees(&launch.longitude_deg, "longitude_deg", 180.0)?;
     let environment = &raw.environment;
     let body_name = match &environment.body {
@@ -796,6 +807,7 @@ fn read_rocket_text(
         elevation_deg,
         heading_deg,
         site_altitude_m,
+        hold_down_s,
         latitude_deg,
         longitude_deg,
         body,
@@ -996,6 +1008,7 @@ impl RocketSpec {
             guided_length_m: self.guided_length_m(),
             elevation_deg: self.elevation_deg,
             heading_deg: self.heading_deg,
+            hold_down_s: self.hold_down_s,
         }
     }
 

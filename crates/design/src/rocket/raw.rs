@@ -180,6 +180,7 @@ pub(crate) struct RawLaunch {
     pub(crate) site_altitude_m: Option<Spanned<f64>>,
     pub(crate) latitude_deg: Option<Spanned<f64>>,
     pub(crate) longitude_deg: Option<Spanned<f64>>,
+    pub(crate) hold_down_s: Option<Spanned<f64>>,
 }
 
 #[derive(Debug, Default, Deserialize)]
