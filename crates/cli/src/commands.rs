@@ -30,17 +30,36 @@ impl CurveFlags {
         .metadata(file, flown)?)
     }
 
-    /// True when `argument` is to be read as a CSV curve: forced, named `.csv`, or a file
-    /// whose content is one.
+    /// True when `argument` is read as a CSV curve whatever its content: forced, or named
+    /// `.csv` (a CSV curve by its content is found when it is read).
     fn reads_csv(&self, argument: &str) -> bool {
         match self.input_format {
             Some(format) => format == InputFormat::Csv,
-            None => {
-                is_csv(argument)
-                    || std::fs::read(argument).is_ok_and(|bytes| {
-                        thrust_library::content_format(&bytes) == thrust_parser::SourceFormat::Csv
-                    })
-            }
+            None => is_csv(argument),
+        }
+    }
+
+    /// The motors of the file at `argument` by the flags (a reader forced, a `.csv` name, or
+    /// a CSV curve found by its content: read with the flags' metadata), `read` reading it
+    /// otherwise (a path, or a library name).
+    fn read(
+        &self,
+        argument: &str,
+        flown: bool,
+        read: impl FnOnce() -> std::result::Result<FileMotors, thrust_library::LibraryError>,
+    ) -> Result<FileMotors> {
+        let path = Path::new(argument);
+        let forced = |format| Ok(thrust_library::read_file_as(path, format)?);
+        match self.input_format {
+            _ if self.reads_csv(argument) => read_csv_file(path, self, flown),
+            Some(InputFormat::Eng) => forced(thrust_parser::SourceFormat::Eng),
+            Some(InputFormat::Rse) => forced(thrust_parser::SourceFormat::Rse),
+            _ => match read() {
+                Err(thrust_library::LibraryError::CsvCurve { .. }) => {
+                    read_csv_file(path, self, flown)
+                }
+                other => Ok(other?),
+            },
         }
     }
 }
@@ -51,26 +70,21 @@ fn read_csv_file(path: &Path, flags: &CurveFlags, flown: bool) -> Result<FileMot
     Ok(thrust_library::read_csv_file(path, &metadata)?)
 }
 
-/// A path (any format) or a library name, with `--designation` picking motors of a file.
+/// A path (any format) or a library name; with `pick`, `--designation` picks motors of a
+/// file that is no CSV curve (for a CSV curve it is the designation).
 fn load(
     argument: &str,
     flags: &CurveFlags,
     library: Option<&Path>,
     flown: bool,
+    pick: bool,
 ) -> Result<FileMotors> {
-    if flags.reads_csv(argument) {
-        return read_csv_file(Path::new(argument), flags, flown);
-    }
-    let mut file = match flags.input_format {
-        Some(InputFormat::Eng) => {
-            thrust_library::read_file_as(Path::new(argument), thrust_parser::SourceFormat::Eng)?
-        }
-        Some(InputFormat::Rse) => {
-            thrust_library::read_file_as(Path::new(argument), thrust_parser::SourceFormat::Rse)?
-        }
-        _ => resolve(argument, library)?,
-    };
-    if let Some(wanted) = &flags.designation {
+    let mut file = flags.read(argument, flown, || resolve(argument, library))?;
+    let csv = file
+        .motors
+        .first()
+        .is_some_and(|m| m.parsed.value.source_format == thrust_parser::SourceFormat::Csv);
+    if let Some(wanted) = flags.designation.as_ref().filter(|_| pick && !csv) {
         let available: Vec<String> = file
             .motors
             .iter()
@@ -109,18 +123,9 @@ fn load_all(
 ) -> (Vec<LoadedMotor>, bool) {
     let mut all_good = true;
     let mut motors = Vec::new();
-    // The flags give a CSV curve's metadata; they pick nothing from the other files.
-    let picking = CurveFlags {
-        designation: None,
-        ..flags.clone()
-    };
     for argument in arguments {
-        let flags = if flags.reads_csv(argument) {
-            flags
-        } else {
-            &picking
-        };
-        match load(argument, flags, library, false) {
+        // The flags give a CSV curve's metadata; they pick nothing from the other files.
+        match load(argument, flags, library, false, false) {
             Ok(file) => {
                 all_good &= file.errors.is_empty();
                 report_errors(&file.errors);
@@ -279,11 +284,7 @@ pub fn lint(
             resolved_motors.extend(resolved.into_iter().map(|m| format!("{origin}: motor {m}")));
             continue;
         }
-        let loaded = if flags.reads_csv(&origin) {
-            read_csv_file(path, flags, false)
-        } else {
-            read_file(path).map_err(anyhow::Error::from)
-        };
+        let loaded = flags.read(&origin, false, || read_file(path));
         match loaded {
             Ok(file) => {
                 motors += file.motors.len();
@@ -417,7 +418,7 @@ pub fn convert(
     flags: &CurveFlags,
 ) -> Result<bool> {
     let library = library_dir_if_any(library);
-    let file = load(input, flags, library.as_deref(), true)?;
+    let file = load(input, flags, library.as_deref(), true, true)?;
     report_errors(&file.errors);
     if file.motors.is_empty() {
         return Ok(false);
@@ -516,10 +517,13 @@ fn import_one(
     flags: &CurveFlags,
 ) -> Result<Vec<String>> {
     let origin = path.display().to_string();
-    let metadata = flags
-        .reads_csv(&origin)
-        .then(|| flags.metadata(&origin, true))
-        .transpose()?;
+    // Named `.csv`, the metadata must be whole; another file uses it only if it turns out a
+    // CSV curve by its content.
+    let metadata = if flags.reads_csv(&origin) {
+        Some(flags.metadata(&origin, true)?)
+    } else {
+        flags.metadata(&origin, true).ok()
+    };
     let imported = importer.import(path, force, dry_run, metadata.as_ref())?;
     let mut lines = Vec::new();
     for loaded in &imported.motors {
@@ -555,7 +559,7 @@ fn import_one(
 
 pub fn curve(args: &crate::CurveArgs) -> Result<bool> {
     let library = library_dir_if_any(args.library.as_deref());
-    let file = load(&args.motor, &args.curve, library.as_deref(), false)?;
+    let file = load(&args.motor, &args.curve, library.as_deref(), false, true)?;
     report_errors(&file.errors);
     let loaded = match file.motors.as_slice() {
         [one] => one,

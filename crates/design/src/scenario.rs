@@ -307,9 +307,9 @@ fn pick_motor(
         },
     };
     let from_file = options.motor.is_none() && matches!(spec.source, MotorSource::File(_));
-    // What a CSV curve does not carry, from the `[motor]` table.
-    let csv_metadata = |spec: &MotorSpec, argument: &str| {
-        thrust_library::CurveInfo {
+    // A CSV curve, what it does not carry from the `[motor]` table.
+    let read_csv = || {
+        let read = thrust_library::CurveInfo {
             designation: spec.designation.clone(),
             manufacturer: spec.manufacturer.clone(),
             diameter_mm: spec.diameter_mm,
@@ -319,17 +319,11 @@ fn pick_motor(
             delays: None,
             clamp_negative: spec.curve_edit.clamp_negative,
         }
-        .metadata(argument, true)
-        .map_err(|e| invalid(format!("[motor]: {e}")))
+        .metadata(&argument, true)
+        .and_then(|metadata| options.resolver.resolve_csv(&argument, &metadata));
+        read.map_err(|e| invalid(format!("[motor]: {e}")))
     };
-    let read_csv = || {
-        options
-            .resolver
-            .resolve_csv(&argument, &csv_metadata(spec, &argument)?)
-            .map_err(|e| invalid(format!("[motor]: {e}")))
-    };
-    let named_csv =
-        thrust_parser::SourceFormat::from_path(&argument) == Some(thrust_parser::SourceFormat::Csv);
+    let named_csv = thrust_library::is_csv(&argument);
     let file = match spec.format {
         Some(thrust_parser::SourceFormat::Csv) if from_file => read_csv()?,
         None if from_file && named_csv => read_csv()?,

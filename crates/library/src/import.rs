@@ -146,8 +146,8 @@ impl Importer {
         }
     }
 
-    /// Checks `path` and writes it into the library (a CSV curve, with `metadata`, as
-    /// `MANUFACTURER_DESIGNATION.eng`; any other file as it is). A different file of the same
+    /// Checks `path` and writes it into the library (a CSV curve, by its name or its content,
+    /// with `metadata`, as `MANUFACTURER_DESIGNATION.eng`; any other file as it is). A different file of the same
     /// name is replaced only with `force`; `dry_run` writes nothing.
     pub fn import(
         &mut self,
@@ -157,14 +157,20 @@ impl Importer {
         metadata: Option<&CurveMetadata>,
     ) -> Result<Imported, LibraryError> {
         let origin = path.display().to_string();
-        let file = match (is_csv(&origin), metadata) {
-            (true, Some(metadata)) => read_csv_file(path, metadata)?,
-            (true, None) => {
-                return Err(LibraryError::NotImported(format!(
-                    "{origin}: a CSV curve needs its metadata"
-                )));
+        // A CSV curve by its name or, whatever its name, by its content.
+        let as_csv = || match metadata {
+            Some(metadata) => read_csv_file(path, metadata),
+            None => Err(LibraryError::NotImported(format!(
+                "{origin}: a CSV curve needs its metadata"
+            ))),
+        };
+        let (file, csv) = if is_csv(&origin) {
+            (as_csv()?, true)
+        } else {
+            match read_file(path) {
+                Err(LibraryError::CsvCurve { .. }) => (as_csv()?, true),
+                other => (other?, false),
             }
-            (false, _) => read_file(path)?,
         };
         if let Some(first) = file.errors.first() {
             let more = file.errors.len() - 1;
@@ -177,7 +183,7 @@ impl Importer {
                 "{first}{others}; not imported"
             )));
         }
-        let (name, bytes) = if is_csv(&origin) {
+        let (name, bytes) = if csv {
             let motors: Vec<_> = file.motors.iter().map(|m| m.parsed.value.clone()).collect();
             let Some(motor) = motors.first() else {
                 return Err(LibraryError::NotImported(format!("{origin}: no motor")));

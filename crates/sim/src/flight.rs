@@ -3,6 +3,7 @@
 
 use crate::environment::{Atmosphere, Body, GravityModel};
 use crate::integrator::{Method, StepStats, hermite};
+use crate::vector::{cross, dot, norm, scale};
 
 /// Where and in what the rocket flies.
 #[derive(Debug, Clone, PartialEq)]
@@ -275,9 +276,8 @@ impl Attitude {
     /// assert!((a.angle_of_attack_deg().unwrap() - 45.0).abs() < 1e-12);
     /// ```
     pub fn angle_of_attack_deg(&self) -> Option<f64> {
-        let [x, y, z] = self.air_velocity_mps;
-        let speed = (x * x + y * y + z * z).sqrt();
-        let along = self.axis[0] * x + self.axis[1] * y + self.axis[2] * z;
+        let speed = norm(self.air_velocity_mps);
+        let along = dot(self.axis, self.air_velocity_mps);
         (speed > 0.0).then(|| (along / speed).clamp(-1.0, 1.0).acos().to_degrees())
     }
 
@@ -303,7 +303,7 @@ impl Attitude {
     pub fn pitch_rate_degps(&self) -> f64 {
         let [e, n, _] = self.axis;
         let horizontal = e.hypot(n);
-        let rate = cross3(self.turn_rate_radps, self.axis);
+        let rate = cross(self.turn_rate_radps, self.axis);
         if horizontal == 0.0 {
             // Straight up, any turn lowers the nose.
             return -rate[0].hypot(rate[1]).to_degrees();
@@ -318,7 +318,7 @@ impl Attitude {
         if horizontal_sq == 0.0 {
             return 0.0;
         }
-        let rate = cross3(self.turn_rate_radps, self.axis);
+        let rate = cross(self.turn_rate_radps, self.axis);
         ((n * rate[0] - e * rate[1]) / horizontal_sq).to_degrees()
     }
 
@@ -326,14 +326,6 @@ impl Attitude {
     pub fn roll_rate_degps(&self) -> f64 {
         self.roll_rate_radps.to_degrees()
     }
-}
-
-fn cross3(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [
-        a[1] * b[2] - a[2] * b[1],
-        a[2] * b[0] - a[0] * b[2],
-        a[0] * b[1] - a[1] * b[0],
-    ]
 }
 
 /// Why a flight could not be simulated.
@@ -586,10 +578,10 @@ impl Flight {
                     [lerp(p[0], q[0]), lerp(p[1], q[1]), lerp(p[2], q[2])]
                 };
                 let axis = lerp3(x.axis, y.axis);
-                let length = (axis[0] * axis[0] + axis[1] * axis[1] + axis[2] * axis[2]).sqrt();
+                let length = norm(axis);
                 Attitude {
                     axis: if length > 0.0 {
-                        [axis[0] / length, axis[1] / length, axis[2] / length]
+                        scale(axis, 1.0 / length)
                     } else {
                         x.axis
                     },

@@ -25,6 +25,7 @@ mod sixdof;
 mod sounding;
 mod stage;
 mod table;
+mod vector;
 mod vehicle;
 mod vertical;
 

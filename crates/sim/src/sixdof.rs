@@ -8,6 +8,7 @@
 use crate::engine::{self, Dynamics, Evaluation, Happenings, Kinematics, Mode};
 use crate::environment::gravity_mps2;
 use crate::flight::{Attitude, Environment, Flight, Launch, Sample, Settings, SimError};
+use crate::vector::{V3, add, cross, dot, norm, scale, sub};
 use crate::vehicle::{Drag, Propulsion, RecoveryDevice};
 use thrust_aero::MassProperties;
 
@@ -98,34 +99,9 @@ impl From<RigidState> for [f64; 14] {
     }
 }
 
-type V3 = [f64; 3];
-
-fn add(a: V3, b: V3) -> V3 {
-    [a[0] + b[0], a[1] + b[1], a[2] + b[2]]
-}
-fn sub(a: V3, b: V3) -> V3 {
-    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
-}
-fn scale(a: V3, k: f64) -> V3 {
-    [a[0] * k, a[1] * k, a[2] * k]
-}
-fn dot(a: V3, b: V3) -> f64 {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-}
-fn cross(a: V3, b: V3) -> V3 {
-    [
-        a[1] * b[2] - a[2] * b[1],
-        a[2] * b[0] - a[0] * b[2],
-        a[0] * b[1] - a[1] * b[0],
-    ]
-}
-fn norm(a: V3) -> f64 {
-    dot(a, a).sqrt()
-}
-
 /// The rotation matrix of the quaternion `q` (rows: world east, north, up), which turns
 /// several vectors an evaluation needs more cheaply than the quaternion itself. For a
-/// quaternion off unit length it scales by |q|², as [`rotate`] does.
+/// quaternion off unit length it scales by |q|², as the quaternion product q·v·q* does.
 fn matrix(q: [f64; 4]) -> [V3; 3] {
     let [w, x, y, z] = q;
     let (xx, yy, zz, ww) = (x * x, y * y, z * z, w * w);
