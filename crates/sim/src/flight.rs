@@ -36,10 +36,7 @@ impl Environment {
     pub fn wind_east_north_mps(&self, altitude_asl_m: f64) -> (f64, f64) {
         match &self.atmosphere {
             Atmosphere::Sounding(sounding) => sounding.wind_east_north_mps(altitude_asl_m),
-            _ => {
-                let towards = (self.wind_from_deg + 180.0).to_radians();
-                (self.wind_mps * towards.sin(), self.wind_mps * towards.cos())
-            }
+            _ => wind_components_mps(self.wind_mps, self.wind_from_deg),
         }
     }
 
@@ -47,6 +44,18 @@ impl Environment {
     pub fn wind_varies(&self) -> bool {
         matches!(self.atmosphere, Atmosphere::Sounding(_))
     }
+}
+
+/// The (towards east, towards north) components of a wind of `speed_mps` blowing from
+/// `from_deg` (clockwise from north), m/s.
+///
+/// ```
+/// let (east, north) = thrust_sim::wind_components_mps(4.0, 270.0);
+/// assert!((east - 4.0).abs() < 1e-12 && north.abs() < 1e-12);
+/// ```
+pub fn wind_components_mps(speed_mps: f64, from_deg: f64) -> (f64, f64) {
+    let (sin, cos) = (from_deg + 180.0).to_radians().sin_cos();
+    (speed_mps * sin, speed_mps * cos)
 }
 
 /// (downrange, crossrange to the right) components of an (east, north) vector for a launch

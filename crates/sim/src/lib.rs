@@ -36,7 +36,7 @@ pub use environment::{
 };
 pub use flight::{
     Attitude, Environment, Event, EventKind, Flight, FlightModel, Launch, Sample, Settings,
-    SimError, StageFlight, Stop, specific_energy_jpkg,
+    SimError, StageFlight, Stop, specific_energy_jpkg, wind_components_mps,
 };
 pub use flight_log::{Comparison, FlightLog, LogOptions, compare_flight, read_flight_log};
 pub use integrator::{Method, StepStats};

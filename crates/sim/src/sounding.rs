@@ -232,9 +232,7 @@ pub fn read_sounding(text: &str) -> Result<Sounding, DataError> {
         let (wind_east_mps, wind_north_mps) = match (east, north, speed, from) {
             (Some(e), Some(n), _, _) => (at(row, e) * wind_unit(e), at(row, n) * wind_unit(n)),
             (_, _, Some(s), Some(d)) => {
-                let (speed, from_deg) = (at(row, s) * wind_unit(s), at(row, d));
-                let towards = (from_deg + 180.0).to_radians();
-                (speed * towards.sin(), speed * towards.cos())
+                crate::flight::wind_components_mps(at(row, s) * wind_unit(s), at(row, d))
             }
             _ => (0.0, 0.0),
         };

@@ -698,13 +698,14 @@ fn read_rocket_text(
                 350.0,
                 "a temperature in kelvin between 150 and 350 (15 °C is 288.15 K)",
             )?;
-            let towards = (wind_from_deg + 180.0).to_radians();
+            let (wind_east_mps, wind_north_mps) =
+                thrust_sim::wind_components_mps(wind_mps, wind_from_deg);
             let level = thrust_sim::Level {
                 height_asl_m: site_altitude_m,
                 pressure_pa,
                 temperature_k,
-                wind_east_mps: wind_mps * towards.sin(),
-                wind_north_mps: wind_mps * towards.cos(),
+                wind_east_mps,
+                wind_north_mps,
             };
             match thrust_sim::Sounding::new(vec![level]) {
                 Ok(sounding) => Atmosphere::Sounding(std::sync::Arc::new(sounding)),
