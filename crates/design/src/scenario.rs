@@ -317,7 +317,7 @@ fn pick_motor(
             propellant_mass_kg: spec.propellant_mass_kg,
             total_mass_kg: spec.total_mass_kg,
             delays: None,
-            clamp_negative: spec.curve_edit.clamp_negative,
+            clamp_negative: spec.clamp_negative,
         }
         .metadata(&argument, true)
         .and_then(|metadata| options.resolver.resolve_csv(&argument, &metadata));
@@ -642,6 +642,7 @@ mod tests {
             diameter_mm: None,
             curve_edit: thrust_interp::CurveEdit::default(),
             mass_flow: thrust_sim::MassFlow::Impulse,
+            clamp_negative: false,
         }
     }
 

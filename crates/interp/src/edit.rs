@@ -18,9 +18,6 @@ pub struct CurveEdit {
     pub burn_time_factor: Option<f64>,
     /// Cut the curve at this time, s: thrust ends there, as RocketPy's `burn_time` does.
     pub clip_time_s: Option<f64>,
-    /// Read a CSV curve's negative thrusts as zero (the reader does it, with a
-    /// `curve_modified` note; here it changes nothing).
-    pub clamp_negative: bool,
 }
 
 /// The trapezoid impulse of a curve, N·s.
@@ -32,12 +29,9 @@ fn impulse_ns(points: &[CurvePoint]) -> f64 {
 }
 
 impl CurveEdit {
-    /// True when nothing is asked of the read curve.
+    /// True when nothing is asked.
     pub fn is_empty(&self) -> bool {
-        CurveEdit {
-            clamp_negative: false,
-            ..*self
-        } == CurveEdit::default()
+        *self == CurveEdit::default()
     }
 
     /// The motor with its curve edited, and one sentence per edit saying what it changed

@@ -839,11 +839,11 @@ pub(crate) fn check_motor(
             format,
             diameter_mm: mount(&motor.diameter_mm, "diameter_mm")?,
             mass_flow: check_mass_flow(c, motor)?,
+            clamp_negative: motor.clamp_negative.unwrap_or(false),
             curve_edit: thrust_interp::CurveEdit {
                 clip_time_s: seconds(&motor.clip_time_s, "clip_time_s")?,
                 thrust_start_s: seconds(&motor.thrust_start_s, "thrust_start_s")?,
                 hold_until_first_point: motor.hold_until_first_point.unwrap_or(false),
-                clamp_negative: motor.clamp_negative.unwrap_or(false),
                 impulse_factor: factor(&motor.impulse_factor, "impulse_factor")?,
                 burn_time_factor: factor(&motor.burn_time_factor, "burn_time_factor")?,
             },

@@ -68,6 +68,9 @@ pub struct MotorSpec {
     /// The curve edits asked for (`clip_time_s`, `thrust_start_s`,
     /// `hold_until_first_point`, `impulse_factor`, `burn_time_factor`).
     pub curve_edit: thrust_interp::CurveEdit,
+    /// A CSV curve's negative thrusts read as zero (`clamp_negative`; the CSV reader does it,
+    /// with a note).
+    pub clamp_negative: bool,
     /// How the propellant leaves (`mass_flow`, with a hybrid's `oxidizer_kg`, `tank_time_s`,
     /// `grain_kg`).
     pub mass_flow: thrust_sim::MassFlow,
