@@ -273,16 +273,24 @@ fn with_every_spread_zero_every_sample_is_the_nominal_flight() {
         sandbox.write("zero.toml", &zero);
         let (_, mc) = mc_json(&sandbox, "zero.toml", &["--samples", "200"]);
         let flight = sandbox.json(&["sim", "zero.toml", "--format", "json"]);
-        for (key, field) in [
-            ("apogee_m", "apogee_m"),
-            ("max_speed_mps", "max_speed_mps"),
-            ("landing_distance_m", "landing_distance_m"),
-            ("landing_speed_mps", "landing_speed_mps"),
+        for key in [
+            "apogee_m",
+            "max_speed_mps",
+            "landing_distance_m",
+            "landing_speed_mps",
         ] {
-            let nominal = number(&flight, field);
+            // Bit for bit the run's own nominal flight (Monte Carlo's integration settings)...
+            let nominal = number(&mc["nominal"], key);
             assert_eq!(number(&mc[key], "min"), nominal, "{base} {key}");
             assert_eq!(number(&mc[key], "max"), nominal, "{base} {key}");
             assert_eq!(number(&mc[key], "std"), 0.0, "{base} {key}");
+            // ...and `sim`'s flight (rtol 1e-8, the descent stepped) to far better than the
+            // 0.1 % Monte Carlo promises.
+            let simulated = number(&flight, key);
+            assert!(
+                (nominal - simulated).abs() < 1e-4 * simulated.abs().max(1.0),
+                "{base} {key}: mc nominal {nominal}, sim {simulated}"
+            );
         }
     }
 }

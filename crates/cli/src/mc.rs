@@ -76,11 +76,14 @@ pub fn mc(rocket_file: &Path, options: &McOptions<'_>) -> Result<bool> {
         bar.finish_and_clear();
     }
     let elapsed = started.elapsed().as_secs_f64();
+    let flown = run.flown();
+    let evaluations = flown.iter().map(|o| o.evaluations).sum::<u64>() as f64;
     eprintln!(
-        "{} flights in {elapsed:.3} s ({:.0} flights/s, {} threads)",
+        "{} flights in {elapsed:.3} s ({:.0} flights/s, {} threads; {:.0} evaluations a flight)",
         run.outcomes.len(),
         run.outcomes.len() as f64 / elapsed.max(1e-9),
-        pool.current_num_threads()
+        pool.current_num_threads(),
+        evaluations / flown.len().max(1) as f64
     );
     let report = monte_carlo_json(&nominal, &run, &nominal_flight, options.seed);
     match options.format {

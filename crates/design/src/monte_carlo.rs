@@ -37,6 +37,8 @@ pub struct Outcome {
     pub crossrange_m: f64,
     /// Each dropped stage's landing (staged rockets), in the order they dropped.
     pub stage_landings: Vec<StageLanding>,
+    /// Evaluations of the equations of motion the flight took (its cost).
+    pub evaluations: u64,
 }
 
 impl Outcome {
@@ -60,6 +62,7 @@ impl Outcome {
                     landing_speed_mps: stage.landing_speed_mps,
                 })
                 .collect(),
+            evaluations: flight.stats.evaluations,
         }
     }
 }
@@ -258,6 +261,8 @@ impl<'a> MonteCarlo<'a> {
         // The statistics need no recorded samples (a rocket by parts records for its margins).
         let settings = thrust_sim::Settings {
             record: false,
+            steady_descent: true,
+            maxima: false,
             ..scenario.settings
         };
         let six_dof = scenario.spec.flight_model == thrust_sim::FlightModel::SixDof;

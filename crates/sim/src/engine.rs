@@ -5,7 +5,7 @@
 //! altitude deployments, landing), running maxima, recovery devices, drift under a canopy,
 //! recording and the assembly of the [`Flight`].
 
-use crate::environment::gravity_mps2;
+use crate::environment::{Atmosphere, gravity_mps2};
 use crate::flight::{
     Environment, Event, EventKind, Flight, Launch, Sample, Settings, SimError, Stop,
     flight_path_deg, specific_energy_jpkg,
@@ -33,9 +33,12 @@ pub struct Kinematics {
 impl Kinematics {
     /// The speed, m/s.
     pub fn speed_mps(&self) -> f64 {
-        self.horizontal_velocity_mps
-            .hypot(self.vertical_velocity_mps)
-            .hypot(self.crossrange_velocity_mps)
+        // Not `hypot`: no overflow can occur at these magnitudes, and it is several times
+        // slower on the hot path.
+        (self.horizontal_velocity_mps * self.horizontal_velocity_mps
+            + self.vertical_velocity_mps * self.vertical_velocity_mps
+            + self.crossrange_velocity_mps * self.crossrange_velocity_mps)
+            .sqrt()
     }
 }
 
@@ -143,10 +146,64 @@ pub trait Dynamics<const N: usize> {
     /// length); the default leaves it as it is.
     fn project(&self, _y: &mut Self::State) {}
 
+    /// The steady fall at `altitude_m` above the site under `mode` once the motor is spent:
+    /// `None` for a model that has none (the default; the engine then steps the descent).
+    fn steady_fall(&self, _mode: &Mode, _t: f64, _altitude_m: f64) -> Option<SteadyFall> {
+        None
+    }
+
+    /// `y` moved to `altitude_m`, falling as `fall` says; its horizontal position is kept
+    /// (the engine adds the drift on the way down to the track's).
+    fn settled(&self, y: &Self::State, _altitude_m: f64, _fall: &SteadyFall) -> Self::State {
+        *y
+    }
+
     /// The state on the pad (all zeros unless the model carries an attitude).
     fn initial_state(&self) -> Self::State {
         Self::State::from([0.0; N])
     }
+}
+
+/// A body's steady fall under its canopies at one height: weight and drag balanced, carried
+/// along by the wind.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SteadyFall {
+    /// Descent speed, m/s.
+    pub descent_mps: f64,
+    /// Ground velocity along the launch heading and across it to the right (the wind's), m/s.
+    pub drift_mps: (f64, f64),
+}
+
+/// The air speed at which `weight_n` is held by the drag of `drag_area_m2(mach)` in air of
+/// `density_kgpm3` (and speed of sound `speed_of_sound_mps`, where there is one), m/s;
+/// `None` when nothing holds it (no air, no drag area).
+///
+/// ```
+/// // 1 N on 0.1 m² in sea-level air: √(2·1 / (1.225·0.1)) ≈ 4.04 m/s.
+/// let v = thrust_sim::engine::terminal_speed_mps(1.0, 1.225, Some(340.0), |_| 0.1).unwrap();
+/// assert!((v - (2.0f64 / 0.1225).sqrt()).abs() < 1e-12);
+/// ```
+pub fn terminal_speed_mps(
+    weight_n: f64,
+    density_kgpm3: f64,
+    speed_of_sound_mps: Option<f64>,
+    drag_area_m2: impl Fn(Option<f64>) -> f64,
+) -> Option<f64> {
+    let mut speed = 0.0f64;
+    // The drag area changes little with Mach at a canopy's speeds: a few fixed-point passes.
+    for _ in 0..8 {
+        let area = drag_area_m2(speed_of_sound_mps.map(|a| speed / a));
+        let next = (2.0 * weight_n / (density_kgpm3 * area)).sqrt();
+        if !next.is_finite() || next <= 0.0 {
+            return None;
+        }
+        let settled = (next - speed).abs() <= 1e-13 * next;
+        speed = next;
+        if settled {
+            break;
+        }
+    }
+    Some(speed)
 }
 
 /// What a breakpoint or a crossing changes: events, the mode, deployments.
@@ -421,6 +478,42 @@ pub fn run<const N: usize, D: Dynamics<N>>(
             }
             break;
         }
+        if settings.steady_descent
+            && !settings.record
+            && canopy_open
+            && mode.apogee.is_some()
+            && pending.is_empty()
+            && t >= model.final_burnout_s()
+            && breakpoints.after(t) >= settings.max_time_s
+            && let Some(fell) = fall_steadily(&*model, &mode, (t, &y), environment, settings)
+        {
+            t = fell.t;
+            y = fell.y;
+            track.drift_m.0 += fell.drift_m.0;
+            track.drift_m.1 += fell.drift_m.1;
+            max_descent =
+                Some(max_descent.map_or(fell.max_speed_mps, |m| m.max(fell.max_speed_mps)));
+            // The stepper starts afresh from the new state.
+            stepper.forget();
+            let k = model.kinematics(&y);
+            let mut happenings = Happenings {
+                mode: &mut mode,
+                events: &mut track.events,
+                canopy_open: &mut canopy_open,
+                ejection_time_s: &mut track.ejection_time_s,
+                pending: &mut pending,
+                t,
+                kinematics: k,
+            };
+            match fell.opens {
+                Some(index) => happenings.open(model.devices(), |i, _| i == index),
+                None => {
+                    track.landing = Some((t, k.speed_mps()));
+                    happenings.event(EventKind::Landing, None);
+                }
+            }
+            continue;
+        }
         // A device's lag ends a step where it opens.
         let target = pending
             .iter()
@@ -450,7 +543,8 @@ pub fn run<const N: usize, D: Dynamics<N>>(
         .filter(|crossing| match *crossing {
             Crossing::RailExit => mode.on_rail,
             Crossing::Apogee => mode.apogee.is_none(),
-            Crossing::SpeedPeak | Crossing::QPeak => climbing,
+            Crossing::SpeedPeak => climbing,
+            Crossing::QPeak => climbing && settings.maxima,
             Crossing::Mark(i) => {
                 climbing && marks.get(i).is_some_and(|m| site + here.altitude_m < m.1)
             }
@@ -489,13 +583,15 @@ pub fn run<const N: usize, D: Dynamics<N>>(
         y = next;
         let k = model.kinematics(&y);
         // The full evaluation only where it is used: the ascent's maxima, or the recording.
-        let now =
-            (mode.apogee.is_none() || settings.record).then(|| model.evaluate(&mode, t, &y, t));
-        if let (None, Some(now)) = (mode.apogee, &now) {
+        let now = ((mode.apogee.is_none() && settings.maxima) || settings.record)
+            .then(|| model.evaluate(&mode, t, &y, t));
+        if mode.apogee.is_none() {
             let speed = k.speed_mps();
             if speed > max_speed.0 {
                 max_speed = (speed, t, k.altitude_m);
             }
+        }
+        if let (None, Some(now)) = (mode.apogee, &now) {
             if now.sample.dynamic_pressure_pa > max_q.0 {
                 max_q = (now.sample.dynamic_pressure_pa, t, k.altitude_m);
             }
@@ -595,6 +691,125 @@ pub fn run<const N: usize, D: Dynamics<N>>(
     track.max_acceleration_mps2 = max_acceleration;
     (track.max_mach, track.max_descent_mps) = (max_mach, max_descent);
     Ok(track)
+}
+
+/// The end of a steady fall: when and where the body gets there, the drift on the way, the
+/// highest ground speed met, and the device whose deployment height it reached (`None`: the
+/// ground).
+struct Fell<S> {
+    t: f64,
+    y: S,
+    drift_m: (f64, f64),
+    max_speed_mps: f64,
+    opens: Option<usize>,
+}
+
+/// Gauss–Legendre nodes and weights on [-1, 1], four points (exact for degree-7
+/// polynomials).
+const GAUSS_4: [(f64, f64); 4] = [
+    (-0.861_136_311_594_052_6, 0.347_854_845_137_453_85),
+    (-0.339_981_043_584_856_3, 0.652_145_154_862_546_2),
+    (0.339_981_043_584_856_3, 0.652_145_154_862_546_2),
+    (0.861_136_311_594_052_6, 0.347_854_845_137_453_85),
+];
+
+/// Longest height interval of one quadrature panel, m: the density changes by about 3 % over
+/// it, so four nodes integrate 1/v and the wind's drift far below a millimetre.
+const PANEL_M: f64 = 250.0;
+
+/// How close to its steady fall a state must be before the rest is integrated over height:
+/// every velocity component within this fraction of the descent speed. What is left of the
+/// transient then moves the landing by about this fraction times the speed times its decay
+/// time (v/g): about a centimetre for a model rocket, a metre at 300 m/s.
+const STEADY_FRACTION: f64 = 1e-2;
+
+/// The descent from `(t, y)` by quadrature over height, when every velocity is within
+/// [`STEADY_FRACTION`] of the steady fall and nothing but an altitude deployment waits on the
+/// way down: dt = dh / v(h), drift = wind(h) dh / v(h), panels cut at the sounding's levels.
+/// `None` leaves the descent to the stepper.
+fn fall_steadily<const N: usize, D: Dynamics<N>>(
+    model: &D,
+    mode: &Mode,
+    (t, y): (f64, &D::State),
+    environment: &Environment,
+    settings: &Settings,
+) -> Option<Fell<D::State>> {
+    let here = model.kinematics(y);
+    let top = here.altitude_m;
+    let fall = model.steady_fall(mode, t, top)?;
+    let steady = model.kinematics(&model.settled(y, top, &fall));
+    let off = (here.vertical_velocity_mps - steady.vertical_velocity_mps)
+        .abs()
+        .max((here.horizontal_velocity_mps - steady.horizontal_velocity_mps).abs())
+        .max((here.crossrange_velocity_mps - steady.crossrange_velocity_mps).abs());
+    if !(top > 0.0 && off <= STEADY_FRACTION * fall.descent_mps) {
+        return None;
+    }
+    // The next deployment on the way down: an altitude rule; any other rule still waiting
+    // is judged on the state, so the stepper keeps the descent.
+    let mut floor = (0.0, None);
+    for (index, device) in model.devices() {
+        if mode.is_deployed(index) {
+            continue;
+        }
+        match device.deploy {
+            Deploy::Altitude(height) if height < top => {
+                if height > floor.0 {
+                    floor = (height, Some(index));
+                }
+            }
+            Deploy::Altitude(_) | Deploy::Ejection | Deploy::Apogee => {}
+            Deploy::Trigger { .. } => return None,
+        }
+    }
+    let (bottom, opens) = floor;
+    let site = environment.site_altitude_m;
+    let mut cuts: Vec<f64> = vec![top, bottom];
+    if let Atmosphere::Sounding(sounding) = &environment.atmosphere {
+        cuts.extend(
+            sounding
+                .levels()
+                .iter()
+                .map(|level| level.height_asl_m - site)
+                .filter(|&h| h > bottom && h < top),
+        );
+    }
+    cuts.sort_by(|a, b| b.total_cmp(a));
+    let (mut elapsed, mut drift, mut max_speed) = (0.0, (0.0, 0.0), steady.speed_mps());
+    for pair in cuts.windows(2) {
+        let (upper, lower) = (pair[0], pair[1]);
+        let panels = ((upper - lower) / PANEL_M).ceil().max(1.0) as usize;
+        let width = (upper - lower) / panels as f64;
+        for panel in 0..panels {
+            let middle = upper - (panel as f64 + 0.5) * width;
+            for (node, weight) in GAUSS_4 {
+                let h = middle + 0.5 * width * node;
+                let fall = model.steady_fall(mode, t, h)?;
+                let dh = 0.5 * width * weight;
+                elapsed += dh / fall.descent_mps;
+                drift.0 += dh * fall.drift_mps.0 / fall.descent_mps;
+                drift.1 += dh * fall.drift_mps.1 / fall.descent_mps;
+            }
+            let lower_edge = upper - (panel as f64 + 1.0) * width;
+            let fall = model.steady_fall(mode, t, lower_edge)?;
+            max_speed = max_speed.max(
+                model
+                    .kinematics(&model.settled(y, lower_edge, &fall))
+                    .speed_mps(),
+            );
+        }
+    }
+    if !elapsed.is_finite() || t + elapsed > settings.max_time_s {
+        return None;
+    }
+    let end = model.steady_fall(mode, t, bottom)?;
+    Some(Fell {
+        t: t + elapsed,
+        y: model.settled(y, bottom, &end),
+        drift_m: drift,
+        max_speed_mps: max_speed,
+        opens,
+    })
 }
 
 /// Flies `model` from the pad: it rests until thrust exceeds the weight along the rail,

@@ -309,6 +309,7 @@ impl Atmosphere {
     /// assert!((air.pressure_pa - 22_699.9).abs() < 0.5);
     /// assert!(Atmosphere::Vacuum.air(0.0).speed_of_sound_mps.is_none());
     /// ```
+    #[inline]
     pub fn air(&self, altitude_asl_m: f64) -> Air {
         match *self {
             Atmosphere::Us1976 {

@@ -137,10 +137,19 @@ pub struct Settings {
     pub max_time_s: f64,
     /// Keep every step's state (for CSV and plots).
     pub record: bool,
+    /// Once a canopy has brought the fall to its steady speed (weight and drag balanced, the
+    /// drift the wind's), integrate the rest of the descent by quadrature over height
+    /// instead of stepping it (the models that have a steady fall; not while recording).
+    pub steady_descent: bool,
+    /// Track the dynamic-pressure, Mach, acceleration and angle-of-attack maxima (each step
+    /// then evaluates the model once more); without, those figures read 0 or `None` and only
+    /// the highest speed is kept (what a Monte Carlo run reports).
+    pub maxima: bool,
 }
 
 impl Default for Settings {
-    /// DP45 at rtol = atol = 1e-8, first step 1 ms, to landing, 3600 s guard, no recording.
+    /// DP45 at rtol = atol = 1e-8, first step 1 ms, to landing, 3600 s guard, no recording,
+    /// the descent stepped to the ground, every maximum tracked.
     fn default() -> Settings {
         Settings {
             method: Method::Dp45,
@@ -150,6 +159,8 @@ impl Default for Settings {
             stop: Stop::Landing,
             max_time_s: 3600.0,
             record: false,
+            steady_descent: false,
+            maxima: true,
         }
     }
 }

@@ -82,6 +82,21 @@ const DP45: Tableau = Tableau {
     fsal: true,
 };
 
+/// Bogacki & Shampine (1989), the 3rd-order solution propagated: three evaluations a step,
+/// for loose tolerances and steps cut short by a thrust curve's points.
+const BS23: Tableau = Tableau {
+    c: &[0.0, 0.5, 0.75, 1.0],
+    a: &[
+        &[],
+        &[0.5],
+        &[0.0, 0.75],
+        &[2.0 / 9.0, 1.0 / 3.0, 4.0 / 9.0],
+    ],
+    b: &[2.0 / 9.0, 1.0 / 3.0, 4.0 / 9.0, 0.0],
+    error: Some(&[-5.0 / 72.0, 1.0 / 12.0, 1.0 / 9.0, -1.0 / 8.0]),
+    fsal: true,
+};
+
 /// Which integrator.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum Method {
@@ -91,23 +106,35 @@ pub enum Method {
     Rk4,
     /// Dormand–Prince 5(4), adaptive step.
     Dp45,
+    /// Bogacki–Shampine 3(2), adaptive step.
+    Bs23,
 }
 
 impl Method {
     /// Every method's name, as [`FromStr`] takes it.
-    pub const NAMES: [&'static str; 3] = ["euler", "rk4", "dp45"];
+    pub const NAMES: [&'static str; 4] = ["euler", "rk4", "dp45", "bs23"];
 
     fn tableau(self) -> &'static Tableau {
         match self {
             Method::Euler => &EULER,
             Method::Rk4 => &RK4,
             Method::Dp45 => &DP45,
+            Method::Bs23 => &BS23,
         }
     }
 
-    /// True for the adaptive method.
+    /// True for the adaptive methods.
     pub fn is_adaptive(self) -> bool {
-        self == Method::Dp45
+        matches!(self, Method::Dp45 | Method::Bs23)
+    }
+
+    /// The order of the error estimate's lower solution plus one: the exponent's
+    /// denominator in the step-size controller.
+    fn controller_order(self) -> f64 {
+        match self {
+            Method::Bs23 => 3.0,
+            _ => 5.0,
+        }
     }
 }
 
@@ -117,6 +144,7 @@ impl fmt::Display for Method {
             Method::Euler => "euler",
             Method::Rk4 => "rk4",
             Method::Dp45 => "dp45",
+            Method::Bs23 => "bs23",
         })
     }
 }
@@ -134,6 +162,7 @@ impl FromStr for Method {
             "euler" => Ok(Method::Euler),
             "rk4" => Ok(Method::Rk4),
             "dp45" | "dopri5" | "rk45" => Ok(Method::Dp45),
+            "bs23" | "ode23" => Ok(Method::Bs23),
             _ => Err(format!(
                 "unknown integrator \"{text}\"; use one of {}",
                 Method::NAMES.join(", ")
@@ -233,6 +262,33 @@ pub(crate) fn step<const N: usize>(
         f_start: stages[0],
         f_end,
     }
+}
+
+/// The time derivative of [`dense`] at `tau`.
+pub(crate) fn dense_rate<const N: usize>(
+    y0: &[f64; N],
+    f0: &[f64; N],
+    y1: &[f64; N],
+    f1: &[f64; N],
+    h: f64,
+    tau: f64,
+) -> [f64; N] {
+    if h <= 0.0 {
+        return *f1;
+    }
+    let s = tau / h;
+    let s2 = s * s;
+    let (d00, d10, d01, d11) = (
+        (6.0 * s2 - 6.0 * s) / h,
+        3.0 * s2 - 4.0 * s + 1.0,
+        (-6.0 * s2 + 6.0 * s) / h,
+        3.0 * s2 - 2.0 * s,
+    );
+    let mut out = [0.0; N];
+    for k in 0..N {
+        out[k] = d00 * y0[k] + d10 * f0[k] + d01 * y1[k] + d11 * f1[k];
+    }
+    out
 }
 
 /// The cubic Hermite state at `tau` into a step of length `h` from (y0, f0) to (y1, f1): the
@@ -364,6 +420,12 @@ impl<const N: usize, C: Copy + PartialEq> Stepper<N, C> {
         }
     }
 
+    /// The state was moved outside the stepper: the next step evaluates afresh.
+    pub fn forget(&mut self) {
+        self.f_here = None;
+        self.last_event = None;
+    }
+
     /// The next step may start from `f`, the derivative at the current state (an event
     /// that changed nothing in the forces).
     pub fn keep(&mut self, f: [f64; N]) {
@@ -397,7 +459,7 @@ impl<const N: usize, C: Copy + PartialEq> Stepper<N, C> {
             );
             if adaptive && result.error > 1.0 {
                 self.stats.rejected += 1;
-                self.h = next_step_size(h_step, result.error).max(1e-12);
+                self.h = next_step_size(self.control.method, h_step, result.error).max(1e-12);
                 self.f_here = Some(result.f_start);
                 continue;
             }
@@ -418,9 +480,12 @@ impl<const N: usize, C: Copy + PartialEq> Stepper<N, C> {
             if !crossed {
                 continue;
             }
+            // The interpolant's own slope stands for the derivative there: a peak's instant
+            // then costs no evaluation of the model.
             let at = |tau: f64| {
                 let state = dense(y, &result.f_start, &result.y, &result.f_end, h_step, tau);
-                model.event_value(crossing, t + tau, &state, None, bounds)
+                let rate = dense_rate(y, &result.f_start, &result.y, &result.f_end, h_step, tau);
+                model.event_value(crossing, t + tau, &state, Some(&rate), bounds)
             };
             let tau = find_root(at, h_step, before, after);
             if earliest.is_none_or(|(_, best)| tau < best) {
@@ -447,7 +512,7 @@ impl<const N: usize, C: Copy + PartialEq> Stepper<N, C> {
             self.h = if h_step < h_try {
                 h_try
             } else {
-                next_step_size(h_step, result.error)
+                next_step_size(self.control.method, h_step, result.error)
             };
         }
         let at_target =
@@ -507,12 +572,13 @@ pub(crate) fn find_root(value: impl Fn(f64) -> f64, h: f64, at_zero: f64, at_h: 
     if (fb <= 0.0) == (at_h <= 0.0) { b } else { a }
 }
 
-/// The next step size after an error norm of `error` (Hairer's controller, order 5).
-pub(crate) fn next_step_size(h: f64, error: f64) -> f64 {
+/// The next step size after an error norm of `error` (Hairer's controller, of the method's
+/// order).
+pub(crate) fn next_step_size(method: Method, h: f64, error: f64) -> f64 {
     let factor = if error == 0.0 {
         5.0
     } else {
-        (0.9 * error.powf(-0.2)).clamp(0.2, 5.0)
+        (0.9 * error.powf(-1.0 / method.controller_order())).clamp(0.2, 5.0)
     };
     h * factor
 }

@@ -7,7 +7,9 @@
 //! or by ṁ and its throttle schedule, so the mass is a known function of time, evaluated
 //! exactly (a landing reserve is then exactly what is left at cut-off).
 
-use crate::engine::{self, Dynamics, Evaluation, Happenings, Kinematics, Mode, Track};
+use crate::engine::{
+    self, Dynamics, Evaluation, Happenings, Kinematics, Mode, SteadyFall, Track, terminal_speed_mps,
+};
 use crate::environment::gravity_mps2;
 use crate::flight::{
     Environment, Event, EventKind, Flight, Launch, Sample, Settings, SimError, StageFlight,
@@ -161,7 +163,7 @@ impl Dynamics<4> for Planar<'_> {
             thrust += stage.thrust_n(timeline, thrust_time_s, air.pressure_pa);
         }
         let (u_air, w_air) = (u - self.wind_at(h).0, w);
-        let v_air = u_air.hypot(w_air);
+        let v_air = (u_air * u_air + w_air * w_air).sqrt();
         let mach = air.speed_of_sound_mps.map(|a| v_air / a);
         let bottom = &self.stages[self.stack.low];
         let drag_model = match &bottom.airframe.power_on_drag {
@@ -233,7 +235,7 @@ impl Dynamics<4> for Planar<'_> {
     fn speed_rate(&self, y: &PlanarState, f: &PlanarState) -> f64 {
         let (u, w) = (y.horizontal_velocity_mps, y.vertical_velocity_mps);
         let (du, dw) = (f.horizontal_velocity_mps, f.vertical_velocity_mps);
-        let speed = u.hypot(w);
+        let speed = (u * u + w * w).sqrt();
         if speed > 0.0 {
             (u * du + w * dw) / speed
         } else {
@@ -325,6 +327,42 @@ impl Dynamics<4> for Planar<'_> {
     fn drift_mps(&self, y: &PlanarState) -> (f64, f64) {
         // Downrange drift is in the state; only the cross wind is not.
         (0.0, self.wind_at(y.altitude_m).1)
+    }
+
+    fn steady_fall(&self, mode: &Mode, t: f64, altitude_m: f64) -> Option<SteadyFall> {
+        let environment = self.environment;
+        let altitude_asl = environment.site_altitude_m + altitude_m;
+        let air = environment.atmosphere.air(altitude_asl);
+        let g = gravity_mps2(environment.body, environment.gravity, altitude_asl);
+        let Stack { low, high } = self.stack;
+        let mass: f64 = (low..high)
+            .map(|j| self.stages[j].mass_kg(&self.timelines[j], t))
+            .sum();
+        let canopies: f64 = self
+            .devices()
+            .filter(|(index, _)| mode.is_deployed(*index))
+            .map(|(_, device)| device.drag_area_m2)
+            .sum();
+        let airframe = &self.stages[low].airframe;
+        let descent_mps = terminal_speed_mps(
+            mass * g,
+            air.density_kgpm3,
+            air.speed_of_sound_mps,
+            |mach| airframe.drag.cd(mach) * airframe.reference_area_m2 + canopies,
+        )?;
+        Some(SteadyFall {
+            descent_mps,
+            drift_mps: self.wind_at(altitude_m),
+        })
+    }
+
+    fn settled(&self, y: &PlanarState, altitude_m: f64, fall: &SteadyFall) -> PlanarState {
+        PlanarState {
+            downrange_m: y.downrange_m,
+            altitude_m,
+            horizontal_velocity_mps: fall.drift_mps.0,
+            vertical_velocity_mps: -fall.descent_mps,
+        }
     }
 
     fn altitude_marks(&self) -> &[(EventKind, f64)] {

@@ -799,6 +799,8 @@ mod tests {
             stop: crate::flight::Stop::Apogee,
             max_time_s: 100.0,
             record: true,
+            steady_descent: false,
+            maxima: true,
         };
         let drift = |keep_unit: bool| {
             let mut model = SixDof::new(&body, &propulsion, &environment, &launch);

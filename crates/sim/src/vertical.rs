@@ -1,7 +1,9 @@
 //! Vertical (1-DOF) flight: height and vertical velocity, one motor, drift under a canopy
 //! only. The flight itself (events, recovery, maxima) is the engine's.
 
-use crate::engine::{self, Dynamics, Evaluation, Happenings, Kinematics, Mode};
+use crate::engine::{
+    self, Dynamics, Evaluation, Happenings, Kinematics, Mode, SteadyFall, terminal_speed_mps,
+};
 use crate::environment::gravity_mps2;
 use crate::flight::{Environment, Flight, Launch, Sample, Settings, SimError, along_heading};
 use crate::vehicle::{Propulsion, RecoveryDevice, Vehicle};
@@ -155,6 +157,39 @@ impl Dynamics<2> for Vertical<'_> {
                 .wind_east_north_mps(self.environment.site_altitude_m + y.altitude_m)
         });
         along_heading(wind, self.heading_deg)
+    }
+
+    fn steady_fall(&self, mode: &Mode, t: f64, altitude_m: f64) -> Option<SteadyFall> {
+        let environment = self.environment;
+        let altitude_asl = environment.site_altitude_m + altitude_m;
+        let air = environment.atmosphere.air(altitude_asl);
+        let g = gravity_mps2(environment.body, environment.gravity, altitude_asl);
+        let mass = self.vehicle.dry_mass_kg + self.propulsion.mass_kg(t);
+        let canopies: f64 = (self.vehicle.recovery.iter().enumerate())
+            .filter(|(index, _)| mode.is_deployed(*index))
+            .map(|(_, device)| device.drag_area_m2)
+            .sum();
+        let vehicle = self.vehicle;
+        let descent_mps = terminal_speed_mps(
+            mass * g,
+            air.density_kgpm3,
+            air.speed_of_sound_mps,
+            |mach| vehicle.drag.cd(mach) * vehicle.reference_area_m2 + canopies,
+        )?;
+        Some(SteadyFall {
+            descent_mps,
+            drift_mps: self.drift_mps(&VerticalState {
+                altitude_m,
+                vertical_velocity_mps: -descent_mps,
+            }),
+        })
+    }
+
+    fn settled(&self, _y: &VerticalState, altitude_m: f64, fall: &SteadyFall) -> VerticalState {
+        VerticalState {
+            altitude_m,
+            vertical_velocity_mps: -fall.descent_mps,
+        }
     }
 
     fn rail_exit_keeps_forces(&self) -> bool {

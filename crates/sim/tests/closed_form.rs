@@ -72,6 +72,8 @@ fn settings(method: Method, dt_s: f64, rtol: f64, stop: Stop) -> Settings {
         stop,
         max_time_s: 3600.0,
         record: false,
+        steady_descent: false,
+        maxima: true,
     }
 }
 

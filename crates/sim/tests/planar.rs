@@ -43,6 +43,8 @@ fn tight(method: Method, dt_s: f64, tolerance: f64) -> Settings {
         stop: Stop::Landing,
         max_time_s: 3600.0,
         record: false,
+        steady_descent: false,
+        maxima: true,
     }
 }
 
@@ -106,6 +108,8 @@ fn specific_energy_is_conserved_in_a_vacuum_coast() {
     };
     let settings = Settings {
         record: true,
+        steady_descent: false,
+        maxima: true,
         ..tight(Method::Dp45, 0.01, 1e-12)
     };
     let flight = fly_planar_from(
@@ -143,6 +147,8 @@ fn a_circular_orbit_keeps_its_altitude_for_one_orbit() {
     let period = 2.0 * std::f64::consts::PI * (r * r * r / mu).sqrt();
     let settings = Settings {
         record: true,
+        steady_descent: false,
+        maxima: true,
         max_time_s: period,
         ..tight(Method::Dp45, 1.0, 1e-10)
     };
@@ -276,7 +282,19 @@ fn vertical_three_dof_equals_one_dof_through_apogee_and_descent() {
         assert_eq!(one.events.len(), three.events.len());
         for (a, b) in one.events.iter().zip(&three.events) {
             assert_eq!(a.kind, b.kind);
-            assert!((a.time_s - b.time_s).abs() < 1e-9 * a.time_s.max(1.0));
+            // A peak's instant is the root of the step interpolant's slope (no model
+            // evaluation): good to O(h³) of the step, not to the root-finder's tolerance.
+            let tolerance = match a.kind {
+                EventKind::MaxQ | EventKind::MaxSpeed => 1e-7,
+                _ => 1e-9,
+            };
+            assert!(
+                (a.time_s - b.time_s).abs() < tolerance * a.time_s.max(1.0),
+                "{:?}: {} vs {}",
+                a.kind,
+                a.time_s,
+                b.time_s
+            );
         }
         assert_eq!(three.downrange_m, 0.0);
         assert_eq!(three.burnout_flight_path_deg, Some(90.0));
@@ -375,6 +393,8 @@ fn a_throttle_schedule_scales_impulse_and_propellant_by_its_integral() {
     let stage = liquid("lander", 500.0, 1200.0, 200.0, engine);
     let settings = Settings {
         record: true,
+        steady_descent: false,
+        maxima: true,
         ..tight(Method::Dp45, 0.01, 1e-11)
     };
     let moon = vacuum(Body::MOON, GravityModel::Constant);
@@ -428,6 +448,8 @@ fn staging_drops_exactly_the_spent_stage_and_the_rest_flies_on() {
     );
     let settings = Settings {
         record: true,
+        steady_descent: false,
+        maxima: true,
         ..tight(Method::Dp45, 0.01, 1e-13)
     };
     let stack = [booster, capsule.clone()];

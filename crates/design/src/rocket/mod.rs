@@ -1049,6 +1049,8 @@ impl RocketSpec {
             stop: self.stop,
             max_time_s: self.max_time_s,
             record: false,
+            steady_descent: false,
+            maxima: true,
         }
     }
 }
