@@ -120,6 +120,10 @@ struct McArgs {
     /// An OpenRocket design's stored simulation to fly (its 1-based index or name; see thrust ork).
     #[arg(long)]
     simulation: Option<String>,
+    /// Fly every sample as `thrust sim` does (the file's integrator and tolerances, the
+    /// descent stepped to the ground) instead of at Monte Carlo's settings: a reference run.
+    #[arg(long)]
+    full_integration: bool,
 }
 
 #[derive(Args)]
@@ -615,6 +619,7 @@ fn main() -> ExitCode {
                 force: args.force,
                 library: library.as_deref(),
                 simulation: args.simulation.as_deref(),
+                full_integration: args.full_integration,
             };
             mc::mc(&args.rocket, &options)
         }

@@ -20,6 +20,8 @@ pub struct McOptions<'a> {
     pub force: bool,
     pub library: Option<&'a Path>,
     pub simulation: Option<&'a str>,
+    /// Fly each sample as `thrust sim` would instead of at Monte Carlo's settings.
+    pub full_integration: bool,
 }
 
 pub fn mc(rocket_file: &Path, options: &McOptions<'_>) -> Result<bool> {
@@ -43,8 +45,15 @@ pub fn mc(rocket_file: &Path, options: &McOptions<'_>) -> Result<bool> {
         resolver: &library,
     };
     let prepared = prepare(rocket_file, &sim_options)?;
-    let nominal =
+    let mut nominal =
         MonteCarlo::new(&prepared).map_err(|e| anyhow!("{}: {e}", rocket_file.display()))?;
+    if options.full_integration {
+        nominal.settings = thrust_sim::Settings {
+            record: false,
+            maxima: false,
+            ..prepared.settings
+        };
+    }
     if nominal.is_nominal() {
         eprintln!(
             "{}: no [dispersion] table: every sample is the nominal flight",

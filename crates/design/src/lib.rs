@@ -33,7 +33,8 @@ pub use guide::{
     guide_candidates, guide_stage, judge,
 };
 pub use monte_carlo::{
-    BATCH, MonteCarlo, Outcome, Run, StageLanding, offset_drag, perturbed_vehicle,
+    BATCH, MONTE_CARLO_RTOL, MonteCarlo, Outcome, Run, StageLanding, monte_carlo_settings,
+    offset_drag, perturbed_vehicle,
 };
 pub use rocket::{
     BUILD_UP_MAX_MACH, MotorPlacement, MotorSource, MotorSpec, PropulsionSpec, RocketFileError,

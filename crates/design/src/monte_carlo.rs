@@ -4,10 +4,47 @@
 use crate::{Dispersion, Perturbation, Scenario, ScenarioError, Statistics, fly_single};
 use rayon::prelude::*;
 use thrust_interp::{AnyThrust, ModelKind};
-use thrust_sim::{Drag, Environment, Flight, Launch, Propulsion, SimError, Vehicle};
+use thrust_sim::{
+    Drag, Environment, Flight, Launch, Method, Propulsion, Settings, SimError, Vehicle,
+};
 
 /// Samples flown between two checks of a confidence target.
 pub const BATCH: usize = 1000;
+
+/// The tolerance (rtol = atol) a Monte Carlo sample is flown at. Its statistics agree with
+/// flights at 1e-10 to far better than 0.1 % and 1 m (a test), while the spreads themselves
+/// move the results by percents.
+pub const MONTE_CARLO_RTOL: f64 = 1e-4;
+
+/// How Monte Carlo flies a sample of a rocket whose own flights use `flight`: Bogacki–
+/// Shampine 3(2) through the burn (a thrust curve's points cut it into short steps), Dormand–
+/// Prince 5(4) after it, both at [`MONTE_CARLO_RTOL`], the canopy's steady fall integrated
+/// over height, only the maxima it reports tracked, nothing recorded. A fixed-step
+/// integrator chosen in the file is kept.
+///
+/// ```
+/// use thrust_sim::{Method, Settings};
+/// let settings = thrust_design::monte_carlo_settings(&Settings::default());
+/// assert_eq!((settings.method, settings.coast_method), (Method::Bs23, Some(Method::Dp45)));
+/// assert!(settings.steady_descent && !settings.maxima && !settings.record);
+/// ```
+pub fn monte_carlo_settings(flight: &Settings) -> Settings {
+    let adaptive = flight.method.is_adaptive();
+    Settings {
+        method: if adaptive {
+            Method::Bs23
+        } else {
+            flight.method
+        },
+        coast_method: adaptive.then_some(Method::Dp45),
+        rtol: MONTE_CARLO_RTOL,
+        atol: MONTE_CARLO_RTOL,
+        record: false,
+        steady_descent: true,
+        maxima: false,
+        ..*flight
+    }
+}
 
 /// Where a dropped stage of a sample came down.
 #[derive(Debug, Clone, PartialEq)]
@@ -178,6 +215,8 @@ pub struct MonteCarlo<'a> {
     pub propulsion: Option<&'a Propulsion>,
     /// The thrust model a scaled curve is rebuilt with.
     pub kind: ModelKind,
+    /// How each sample is flown: [`monte_carlo_settings`] of the file's.
+    pub settings: Settings,
 }
 
 /// A Monte Carlo run: each sample's offsets and what it gave.
@@ -203,6 +242,7 @@ impl<'a> MonteCarlo<'a> {
             vehicle: scenario.spec.vehicle(),
             propulsion,
             kind,
+            settings: monte_carlo_settings(&scenario.settings),
         })
     }
 
@@ -259,12 +299,7 @@ impl<'a> MonteCarlo<'a> {
         };
         let (environment, launch, flipped) = perturbed_conditions(scenario, p);
         // The statistics need no recorded samples (a rocket by parts records for its margins).
-        let settings = thrust_sim::Settings {
-            record: false,
-            steady_descent: true,
-            maxima: false,
-            ..scenario.settings
-        };
+        let settings = self.settings;
         let six_dof = scenario.spec.flight_model == thrust_sim::FlightModel::SixDof;
         let flight = match self.propulsion.filter(|_| !six_dof) {
             Some(propulsion) => {

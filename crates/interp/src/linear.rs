@@ -111,6 +111,10 @@ impl ThrustModel for LinearThrust {
     fn burn_end_s(&self) -> f64 {
         self.times_s.last().copied().unwrap_or(0.0)
     }
+
+    fn total_impulse_ns(&self) -> f64 {
+        self.cumulative_ns.last().copied().unwrap_or(0.0)
+    }
 }
 
 #[cfg(test)]

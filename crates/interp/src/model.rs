@@ -110,6 +110,13 @@ impl ThrustModel for AnyThrust {
             AnyThrust::Polynomial(m) => m.burn_end_s(),
         }
     }
+    fn total_impulse_ns(&self) -> f64 {
+        match self {
+            AnyThrust::Linear(m) => m.total_impulse_ns(),
+            AnyThrust::Spline(m) => m.total_impulse_ns(),
+            AnyThrust::Polynomial(m) => m.total_impulse_ns(),
+        }
+    }
 }
 
 /// How well a model represents its data, in numbers.

@@ -146,6 +146,13 @@ pub trait Dynamics<const N: usize> {
     /// length); the default leaves it as it is.
     fn project(&self, _y: &mut Self::State) {}
 
+    /// True when the forces are continuous through breakpoint `t` (a thrust curve's point
+    /// where it only bends): the step ending there hands its last derivative to the next.
+    /// The default says no.
+    fn continuous_at(&self, _t: f64) -> bool {
+        false
+    }
+
     /// The steady fall at `altitude_m` above the site under `mode` once the motor is spent:
     /// `None` for a model that has none (the default; the engine then steps the descent).
     fn steady_fall(&self, _mode: &Mode, _t: f64, _altitude_m: f64) -> Option<SteadyFall> {
@@ -440,9 +447,13 @@ pub fn run<const N: usize, D: Dynamics<N>>(
     } = *conditions;
     let mut breakpoints =
         Breakpoints::new(model.breakpoints().into_iter(), t0, settings.max_time_s);
+    let coasting = |t: f64| t >= model.final_burnout_s() && settings.coast_method.is_some();
     let mut stepper = Stepper::<N, Crossing>::new(
         Control {
-            method: settings.method,
+            method: match settings.coast_method {
+                Some(coast) if coasting(t0) => coast,
+                _ => settings.method,
+            },
             tolerances: (settings.rtol, settings.atol),
         },
         settings.dt_s,
@@ -674,8 +685,14 @@ pub fn run<const N: usize, D: Dynamics<N>>(
             None => {
                 if t == model.final_burnout_s() {
                     track.burnout = Some(k);
+                    if let Some(coast) = settings.coast_method {
+                        stepper.switch_to(coast);
+                    }
                 }
                 reshaped = model.at_breakpoint(t, &y, &mut happenings);
+                if !reshaped && model.continuous_at(t) {
+                    stepper.keep(advanced.f_end);
+                }
             }
         }
         happenings.open_due(model.devices());
@@ -718,10 +735,11 @@ const GAUSS_4: [(f64, f64); 4] = [
 const PANEL_M: f64 = 250.0;
 
 /// How close to its steady fall a state must be before the rest is integrated over height:
-/// every velocity component within this fraction of the descent speed. What is left of the
-/// transient then moves the landing by about this fraction times the speed times its decay
-/// time (v/g): about a centimetre for a model rocket, a metre at 300 m/s.
-const STEADY_FRACTION: f64 = 1e-2;
+/// every velocity component within this fraction of the descent speed. The rest of the
+/// transient is added to first order (see [`fall_steadily`]); what is left is of the
+/// fraction's square times v²/g: millimetres for a model rocket, decimetres for a drogue at
+/// 30 m/s.
+const STEADY_FRACTION: f64 = 5e-2;
 
 /// The descent from `(t, y)` by quadrature over height, when every velocity is within
 /// [`STEADY_FRACTION`] of the steady fall and nothing but an altitude deployment waits on the
@@ -745,6 +763,20 @@ fn fall_steadily<const N: usize, D: Dynamics<N>>(
     if !(top > 0.0 && off <= STEADY_FRACTION * fall.descent_mps) {
         return None;
     }
+    // The transient's remainder, linearised about the steady fall (drag ∝ v², so a
+    // horizontal offset decays at g/v and a vertical one at 2g/v): it carries the body a
+    // further offset · v/g sideways and offset · v/(2g) down.
+    let g = gravity_mps2(
+        environment.body,
+        environment.gravity,
+        environment.site_altitude_m + top,
+    );
+    let decay_s = fall.descent_mps / g;
+    let lead_m = (
+        (here.horizontal_velocity_mps - steady.horizontal_velocity_mps) * decay_s,
+        (here.crossrange_velocity_mps - steady.crossrange_velocity_mps) * decay_s,
+    );
+    let top = top + (here.vertical_velocity_mps - steady.vertical_velocity_mps) * 0.5 * decay_s;
     // The next deployment on the way down: an altitude rule; any other rule still waiting
     // is judged on the state, so the stepper keeps the descent.
     let mut floor = (0.0, None);
@@ -775,7 +807,7 @@ fn fall_steadily<const N: usize, D: Dynamics<N>>(
         );
     }
     cuts.sort_by(|a, b| b.total_cmp(a));
-    let (mut elapsed, mut drift, mut max_speed) = (0.0, (0.0, 0.0), steady.speed_mps());
+    let (mut elapsed, mut drift, mut max_speed) = (0.0, lead_m, here.speed_mps());
     for pair in cuts.windows(2) {
         let (upper, lower) = (pair[0], pair[1]);
         let panels = ((upper - lower) / PANEL_M).ceil().max(1.0) as usize;

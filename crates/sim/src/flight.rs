@@ -125,6 +125,10 @@ pub enum Stop {
 pub struct Settings {
     /// The integrator.
     pub method: Method,
+    /// The integrator after the last burnout, when not `method`: a thrust curve's many
+    /// points cut the burn into short steps a low-order method takes cheaply, while the
+    /// smooth coast and descent favour a high order.
+    pub coast_method: Option<Method>,
     /// Fixed step (Euler, RK4) or first step (DP45), s.
     pub dt_s: f64,
     /// DP45 relative tolerance.
@@ -153,6 +157,7 @@ impl Default for Settings {
     fn default() -> Settings {
         Settings {
             method: Method::Dp45,
+            coast_method: None,
             dt_s: 0.001,
             rtol: 1e-8,
             atol: 1e-8,

@@ -420,6 +420,11 @@ impl<const N: usize, C: Copy + PartialEq> Stepper<N, C> {
         }
     }
 
+    /// Steps on with `method` from now (its step size carried over).
+    pub fn switch_to(&mut self, method: Method) {
+        self.control.method = method;
+    }
+
     /// The state was moved outside the stepper: the next step evaluates afresh.
     pub fn forget(&mut self) {
         self.f_here = None;

@@ -329,6 +329,38 @@ impl Dynamics<4> for Planar<'_> {
         (0.0, self.wind_at(y.altitude_m).1)
     }
 
+    fn continuous_at(&self, t: f64) -> bool {
+        if let Guidance::PitchProgram { start_s, end_s, .. } = self.guidance
+            && (t == start_s || t == end_s)
+        {
+            return false;
+        }
+        let Stack { low, high } = self.stack;
+        (low..high).all(|j| {
+            let (stage, timeline) = (&self.stages[j], &self.timelines[j]);
+            let events = [
+                Some(timeline.ignition_s),
+                Some(timeline.burnout_s),
+                Some(timeline.separation_s),
+                timeline.ejection_s,
+            ];
+            if events.contains(&Some(t)) {
+                return false;
+            }
+            match &stage.propulsion {
+                StagePropulsion::Motors { propulsion, .. } => {
+                    let tau = t - timeline.ignition_s;
+                    tau <= 0.0
+                        || tau >= propulsion.burnout_s()
+                        || !propulsion.curve_times().contains(&tau)
+                        || propulsion.bends_at(tau)
+                }
+                StagePropulsion::Liquid { .. } => t > timeline.burnout_s,
+                StagePropulsion::Unpowered => true,
+            }
+        })
+    }
+
     fn steady_fall(&self, mode: &Mode, t: f64, altitude_m: f64) -> Option<SteadyFall> {
         let environment = self.environment;
         let altitude_asl = environment.site_altitude_m + altitude_m;

@@ -800,6 +800,7 @@ mod tests {
             max_time_s: 100.0,
             record: true,
             steady_descent: false,
+            coast_method: None,
             maxima: true,
         };
         let drift = |keep_unit: bool| {

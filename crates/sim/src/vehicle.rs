@@ -169,6 +169,10 @@ impl Propulsion {
 
     /// Motor mass at `time_s` (propellant leaving as [`MassFlow`] says), kg.
     pub fn mass_kg(&self, time_s: f64) -> f64 {
+        if self.mass_flow == MassFlow::Impulse && time_s >= self.model.burn_end_s() {
+            // Spent: the whole propellant gone (the coast and descent's every evaluation).
+            return self.motor.total_mass_kg - self.motor.propellant_mass_kg;
+        }
         let with_impulse = |kg: f64| kg - propellant_mass_kg(&self.model, kg, time_s);
         let share = |t: f64, over: f64| {
             if over > 0.0 {
@@ -204,6 +208,16 @@ impl Propulsion {
     /// The curve's points, where a one-motor model's steps end (and its lift-off search looks).
     pub(crate) fn curve_times(&self) -> Vec<f64> {
         self.motor.points.iter().map(|p| p.time_s).collect()
+    }
+
+    /// True when `time_s` is a point inside the curve where the thrust only bends (one point
+    /// at that time, before burnout): the forces are continuous through it.
+    pub(crate) fn bends_at(&self, time_s: f64) -> bool {
+        let points = &self.motor.points;
+        time_s > 0.0
+            && time_s < self.burnout_s()
+            && points.iter().filter(|p| p.time_s == time_s).count() == 1
+            && self.ejection_s() != Some(time_s)
     }
 
     /// A one-motor model's breakpoints: the curve's points, burnout and the ejection charge.

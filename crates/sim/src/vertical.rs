@@ -159,6 +159,10 @@ impl Dynamics<2> for Vertical<'_> {
         along_heading(wind, self.heading_deg)
     }
 
+    fn continuous_at(&self, t: f64) -> bool {
+        self.propulsion.bends_at(t)
+    }
+
     fn steady_fall(&self, mode: &Mode, t: f64, altitude_m: f64) -> Option<SteadyFall> {
         let environment = self.environment;
         let altitude_asl = environment.site_altitude_m + altitude_m;

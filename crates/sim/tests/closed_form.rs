@@ -73,6 +73,7 @@ fn settings(method: Method, dt_s: f64, rtol: f64, stop: Stop) -> Settings {
         max_time_s: 3600.0,
         record: false,
         steady_descent: false,
+        coast_method: None,
         maxima: true,
     }
 }

@@ -44,6 +44,7 @@ fn tight(method: Method, dt_s: f64, tolerance: f64) -> Settings {
         max_time_s: 3600.0,
         record: false,
         steady_descent: false,
+        coast_method: None,
         maxima: true,
     }
 }
@@ -109,6 +110,7 @@ fn specific_energy_is_conserved_in_a_vacuum_coast() {
     let settings = Settings {
         record: true,
         steady_descent: false,
+        coast_method: None,
         maxima: true,
         ..tight(Method::Dp45, 0.01, 1e-12)
     };
@@ -148,6 +150,7 @@ fn a_circular_orbit_keeps_its_altitude_for_one_orbit() {
     let settings = Settings {
         record: true,
         steady_descent: false,
+        coast_method: None,
         maxima: true,
         max_time_s: period,
         ..tight(Method::Dp45, 1.0, 1e-10)
@@ -394,6 +397,7 @@ fn a_throttle_schedule_scales_impulse_and_propellant_by_its_integral() {
     let settings = Settings {
         record: true,
         steady_descent: false,
+        coast_method: None,
         maxima: true,
         ..tight(Method::Dp45, 0.01, 1e-11)
     };
@@ -449,6 +453,7 @@ fn staging_drops_exactly_the_spent_stage_and_the_rest_flies_on() {
     let settings = Settings {
         record: true,
         steady_descent: false,
+        coast_method: None,
         maxima: true,
         ..tight(Method::Dp45, 0.01, 1e-13)
     };

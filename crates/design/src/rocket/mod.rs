@@ -1050,6 +1050,7 @@ impl RocketSpec {
             max_time_s: self.max_time_s,
             record: false,
             steady_descent: false,
+            coast_method: None,
             maxima: true,
         }
     }
