@@ -14,6 +14,7 @@ mod curve;
 // sim and chute: the flight contract, CSV, bad rocket files.
 mod sim;
 // guide and mc: the guide against single runs, Monte Carlo reproducibility.
+mod landing;
 mod sweeps;
 // drag files, soundings, flight logs.
 mod flights;

@@ -357,8 +357,9 @@ fn until_ci_stops_when_the_mean_apogee_is_known_well_enough() {
     let expected = 1.96 * number(&mc["apogee_m"], "std") / (samples as f64).sqrt();
     assert!((half - expected).abs() < 1e-9 * expected);
     let svg = std::fs::read_to_string(sandbox.path("mc.svg")).unwrap();
-    assert!(svg.contains("apogee (m)") && svg.contains("crossrange"));
-    assert_eq!(svg.matches("<circle").count() as u64, samples);
+    assert!(svg.contains("apogee (m)") && svg.contains("east of the pad (m)"));
+    // A dot for each landing, and one in the legend.
+    assert_eq!(svg.matches("<circle").count() as u64, samples + 1);
 }
 
 #[test]

@@ -124,6 +124,15 @@ struct McArgs {
     /// descent stepped to the ground) instead of at Monte Carlo's settings: a reference run.
     #[arg(long)]
     full_integration: bool,
+    /// The landing zone as GeoJSON to this file (needs [launch] latitude_deg, longitude_deg).
+    #[arg(long)]
+    geojson: Option<PathBuf>,
+    /// The landing zone as KML for Google Earth to this file (needs the pad's position).
+    #[arg(long)]
+    kml: Option<PathBuf>,
+    /// Report the probability of landing farther than this from the pad, m.
+    #[arg(long = "radius-m")]
+    radius_m: Option<f64>,
 }
 
 #[derive(Args)]
@@ -620,6 +629,9 @@ fn main() -> ExitCode {
                 library: library.as_deref(),
                 simulation: args.simulation.as_deref(),
                 full_integration: args.full_integration,
+                geojson: args.geojson.as_deref(),
+                kml: args.kml.as_deref(),
+                radius_m: args.radius_m,
             };
             mc::mc(&args.rocket, &options)
         }

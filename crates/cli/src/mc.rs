@@ -5,9 +5,11 @@ use crate::output::progress;
 use crate::{TextOrJson, emit};
 use anyhow::{Context, Result, anyhow, bail};
 use std::path::Path;
-use thrust_design::{MonteCarlo, Overrides, Perturbation, prepare};
+use thrust_design::{LandingZone, MonteCarlo, Overrides, Perturbation, prepare};
 use thrust_library::write_atomically;
-use thrust_report::{monte_carlo_json, monte_carlo_plot, monte_carlo_text};
+use thrust_report::{
+    landing_geojson, landing_kml, monte_carlo_json, monte_carlo_plot, monte_carlo_text,
+};
 
 /// What `thrust mc` was asked.
 pub struct McOptions<'a> {
@@ -22,6 +24,9 @@ pub struct McOptions<'a> {
     pub simulation: Option<&'a str>,
     /// Fly each sample as `thrust sim` would instead of at Monte Carlo's settings.
     pub full_integration: bool,
+    pub geojson: Option<&'a Path>,
+    pub kml: Option<&'a Path>,
+    pub radius_m: Option<f64>,
 }
 
 pub fn mc(rocket_file: &Path, options: &McOptions<'_>) -> Result<bool> {
@@ -32,6 +37,11 @@ pub fn mc(rocket_file: &Path, options: &McOptions<'_>) -> Result<bool> {
         && (m.is_nan() || m <= 0.0)
     {
         bail!("--until-ci must be above 0 m");
+    }
+    if let Some(r) = options.radius_m
+        && !(r.is_finite() && r > 0.0)
+    {
+        bail!("--radius-m must be above 0 m");
     }
     let library = thrust_library::Library {
         user_dir: options.library,
@@ -45,6 +55,12 @@ pub fn mc(rocket_file: &Path, options: &McOptions<'_>) -> Result<bool> {
         resolver: &library,
     };
     let prepared = prepare(rocket_file, &sim_options)?;
+    let pad_known = prepared.spec.latitude_deg.is_some() && prepared.spec.longitude_deg.is_some();
+    for (asked, flag) in [(options.geojson, "--geojson"), (options.kml, "--kml")] {
+        if asked.is_some() && !pad_known {
+            return Err(no_pad(rocket_file, flag));
+        }
+    }
     let mut nominal =
         MonteCarlo::new(&prepared).map_err(|e| anyhow!("{}: {e}", rocket_file.display()))?;
     if options.full_integration {
@@ -94,7 +110,8 @@ pub fn mc(rocket_file: &Path, options: &McOptions<'_>) -> Result<bool> {
         pool.current_num_threads(),
         evaluations / flown.len().max(1) as f64
     );
-    let report = monte_carlo_json(&nominal, &run, &nominal_flight, options.seed);
+    let zone = LandingZone::of(&nominal, &run, &nominal_flight, options.radius_m);
+    let report = monte_carlo_json(&nominal, &run, &nominal_flight, options.seed, &zone);
     match options.format {
         TextOrJson::Json => emit(&format!("{}\n", serde_json::to_string_pretty(&report)?)),
         TextOrJson::Text => emit(&monte_carlo_text(&report)),
@@ -106,9 +123,29 @@ pub fn mc(rocket_file: &Path, options: &McOptions<'_>) -> Result<bool> {
             run.outcomes.len(),
             options.seed
         );
-        let svg = monte_carlo_plot(&title, &run)?;
+        let svg = monte_carlo_plot(&title, &run, &zone)?;
         write_atomically(path, svg.as_bytes(), options.force)?;
         eprintln!("{}: plot written", path.display());
     }
+    let name = prepared.spec.name.as_deref().unwrap_or("rocket");
+    if let Some(path) = options.geojson {
+        let geojson = landing_geojson(&zone).ok_or_else(|| no_pad(rocket_file, "--geojson"))?;
+        let text = format!("{}\n", serde_json::to_string_pretty(&geojson)?);
+        write_atomically(path, text.as_bytes(), options.force)?;
+        eprintln!("{}: landing zone written (GeoJSON)", path.display());
+    }
+    if let Some(path) = options.kml {
+        let kml = landing_kml(name, &zone).ok_or_else(|| no_pad(rocket_file, "--kml"))?;
+        write_atomically(path, kml.as_bytes(), options.force)?;
+        eprintln!("{}: landing zone written (KML)", path.display());
+    }
     Ok(true)
+}
+
+/// The error of a map asked of a rocket file without the pad's position.
+fn no_pad(rocket_file: &Path, flag: &str) -> anyhow::Error {
+    anyhow!(
+        "{}: {flag} needs the pad's position: add latitude_deg and longitude_deg to [launch]",
+        rocket_file.display()
+    )
 }

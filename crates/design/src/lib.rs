@@ -9,6 +9,7 @@ mod checks;
 mod data_files;
 mod dispersion;
 mod guide;
+mod landing;
 mod monte_carlo;
 pub mod ork;
 mod rocket;
@@ -31,6 +32,10 @@ pub use dispersion::{Dispersion, Perturbation, SampleRng, Spread, Statistics};
 pub use guide::{
     Candidates, Guide, GuideEntry, Judged, MAX_DELAY_ERROR_S, Verdict, assess, fits_mount, guide,
     guide_candidates, guide_stage, judge,
+};
+pub use landing::{
+    LANDING_PROBABILITIES, LandingEllipse, LandingZone, chi_square_2_quantile, east_north_m,
+    fraction_beyond, landing_ellipses, latitude_longitude_deg,
 };
 pub use monte_carlo::{
     BATCH, MONTE_CARLO_RTOL, MonteCarlo, Outcome, Run, StageLanding, monte_carlo_settings,

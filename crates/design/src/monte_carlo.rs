@@ -72,6 +72,11 @@ pub struct Outcome {
     pub downrange_m: f64,
     /// Across it, to the right, m.
     pub crossrange_m: f64,
+    /// Where it came down (where it was at the time guard, without a landing), east of the
+    /// pad, m.
+    pub landing_east_m: f64,
+    /// The same, north of the pad, m.
+    pub landing_north_m: f64,
     /// Each dropped stage's landing (staged rockets), in the order they dropped.
     pub stage_landings: Vec<StageLanding>,
     /// Evaluations of the equations of motion the flight took (its cost).
@@ -88,6 +93,8 @@ impl Outcome {
             landing_speed_mps: flight.landing_speed_mps,
             downrange_m: flight.downrange_m,
             crossrange_m: flight.crossrange_m,
+            landing_east_m: 0.0,
+            landing_north_m: 0.0,
             stage_landings: flight
                 .stages
                 .iter()
@@ -360,6 +367,11 @@ impl<'a> MonteCarlo<'a> {
             outcome.downrange_m = -outcome.downrange_m;
             outcome.crossrange_m = -outcome.crossrange_m;
         }
+        (outcome.landing_east_m, outcome.landing_north_m) = crate::east_north_m(
+            outcome.downrange_m,
+            outcome.crossrange_m,
+            scenario.launch.heading_deg,
+        );
         Ok(outcome)
     }
 

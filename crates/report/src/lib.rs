@@ -41,7 +41,9 @@ pub use flight::{
 };
 pub use guide::{guide_html, guide_table, guide_text, guide_values};
 pub use json::motor_json;
-pub use monte_carlo::{monte_carlo_json, monte_carlo_plot, monte_carlo_text};
+pub use monte_carlo::{
+    landing_geojson, landing_kml, monte_carlo_json, monte_carlo_plot, monte_carlo_text,
+};
 pub use motors::{
     Summary, Units, comparison_html, comparison_json, comparison_plot, comparison_table,
     comparison_values,
@@ -316,26 +318,45 @@ pub struct Histogram {
     pub values: Vec<f64>,
 }
 
-/// Histograms (30 bins each) side by side in a grid, and a scatter of points with equal
-/// axis scales (landing points: downrange and crossrange), one SVG.
+/// What the landing map of a Monte Carlo plot shows, east and north of the pad in metres.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct LandingMap {
+    /// The landing points.
+    pub points_m: Vec<(f64, f64)>,
+    /// Ellipses as (legend label, closed outline).
+    pub ellipses: Vec<(String, Vec<(f64, f64)>)>,
+    /// The nominal rocket's landing.
+    pub nominal_m: Option<(f64, f64)>,
+    /// The mean landing.
+    pub mean_m: Option<(f64, f64)>,
+    /// The surface wind, toward (east, north), m/s.
+    pub wind_mps: (f64, f64),
+    /// A keep-out radius about the pad, m.
+    pub radius_m: Option<f64>,
+}
+
+/// Histograms of Monte Carlo results in a grid, and the landing map beneath them: east to
+/// the right and north up at equal scales, the pad, the landings, the ellipses, the nominal
+/// and mean landings, a keep-out circle and an arrow the way the wind blows.
 ///
 /// ```
-/// use thrust_report::{Histogram, plot_dispersion};
+/// use thrust_report::{Histogram, LandingMap, plot_dispersion};
 /// let h = Histogram { label: "apogee (m)".into(), values: vec![70.0, 71.0, 71.5, 73.0] };
-/// let svg = plot_dispersion("Monte Carlo", &[h], "downrange (m)", "crossrange (m)", &[(1.0, 2.0), (-3.0, 0.5)])?;
-/// assert!(svg.contains("apogee (m)") && svg.contains("crossrange (m)"));
+/// let map = LandingMap { points_m: vec![(1.0, 2.0), (-3.0, 0.5)], wind_mps: (3.0, 0.0),
+///     ..LandingMap::default() };
+/// let svg = plot_dispersion("Monte Carlo", &[h], &map)?;
+/// assert!(svg.contains("apogee (m)") && svg.contains("north of the pad (m)"));
 /// # Ok::<(), thrust_report::ReportError>(())
 /// ```
 pub fn plot_dispersion(
     title: &str,
     histograms: &[Histogram],
-    scatter_x_label: &str,
-    scatter_y_label: &str,
-    scatter: &[(f64, f64)],
+    map: &LandingMap,
 ) -> Result<String, ReportError> {
     let columns = 2usize;
     let rows = histograms.len().div_ceil(columns).max(1);
-    let height = 60 + 300 * u32::try_from(rows).unwrap_or(1) + 500;
+    let map_height = 620u32;
+    let height = 60 + 300 * u32::try_from(rows).unwrap_or(1) + map_height;
     let mut svg = String::new();
     {
         let root = SVGBackend::with_string(&mut svg, (900, height)).into_drawing_area();
@@ -344,91 +365,232 @@ pub fn plot_dispersion(
         let (top, bottom) = root.split_vertically(300 * u32::try_from(rows).unwrap_or(1));
         let cells = top.split_evenly((rows, columns));
         for (histogram, area) in histograms.iter().zip(cells.iter()) {
-            let finite: Vec<f64> = histogram
-                .values
-                .iter()
-                .copied()
-                .filter(|v| v.is_finite())
-                .collect();
-            let low = finite.iter().copied().fold(f64::INFINITY, f64::min);
-            let high = finite.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-            let (low, high) = if low < high {
-                (low, high)
-            } else if low.is_finite() {
-                (low - 0.5, low + 0.5)
-            } else {
-                (0.0, 1.0)
-            };
-            let bins = 30usize;
-            let width = (high - low) / bins as f64;
-            let mut counts = vec![0u32; bins];
-            for v in &finite {
-                let bin = (((v - low) / width) as usize).min(bins - 1);
-                counts[bin] += 1;
-            }
-            let top_count = counts.iter().copied().max().unwrap_or(1).max(1);
-            let mut chart = ChartBuilder::on(area)
-                .margin(10)
-                .x_label_area_size(40)
-                .y_label_area_size(50)
-                .build_cartesian_2d(low..high, 0u32..(top_count + top_count / 10 + 1))
-                .map_err(plot_error)?;
-            chart
-                .configure_mesh()
-                .x_desc(histogram.label.as_str())
-                .y_desc("samples")
-                .x_labels(6)
-                .draw()
-                .map_err(plot_error)?;
-            chart
-                .draw_series(counts.iter().enumerate().map(|(i, &count)| {
-                    let x0 = low + i as f64 * width;
-                    Rectangle::new([(x0, 0), (x0 + width, count)], COLOURS[0].mix(0.7).filled())
-                }))
-                .map_err(plot_error)?;
+            draw_histogram(histogram, area)?;
         }
-        let finite: Vec<(f64, f64)> = scatter
-            .iter()
-            .copied()
-            .filter(|(x, y)| x.is_finite() && y.is_finite())
-            .collect();
-        let reach = finite
-            .iter()
-            .map(|(x, y)| x.abs().max(y.abs()))
-            .fold(0.0, f64::max)
-            .max(1.0)
-            * 1.1;
-        // Equal scales on both axes and the pad at the centre: a true picture of the field.
-        let (left, right) = bottom.split_horizontally(200);
-        let _ = left;
-        let (square, _) = right.split_horizontally(500);
-        let mut chart = ChartBuilder::on(&square)
-            .margin(10)
-            .x_label_area_size(40)
-            .y_label_area_size(60)
-            .build_cartesian_2d(-reach..reach, -reach..reach)
-            .map_err(plot_error)?;
-        chart
-            .configure_mesh()
-            .x_desc(scatter_x_label)
-            .y_desc(scatter_y_label)
-            .draw()
-            .map_err(plot_error)?;
-        chart
-            .draw_series(
-                finite
-                    .iter()
-                    .map(|&(x, y)| Circle::new((x, y), 2, COLOURS[1].mix(0.5).filled())),
-            )
-            .map_err(plot_error)?;
-        chart
-            .draw_series(std::iter::once(TriangleMarker::new(
-                (0.0, 0.0),
-                6,
-                BLACK.filled(),
-            )))
-            .map_err(plot_error)?;
+        draw_landing_map(map, &bottom)?;
         root.present().map_err(plot_error)?;
     }
     Ok(svg)
+}
+
+fn draw_histogram<DB: DrawingBackend>(
+    histogram: &Histogram,
+    area: &DrawingArea<DB, plotters::coord::Shift>,
+) -> Result<(), ReportError> {
+    let finite: Vec<f64> = histogram
+        .values
+        .iter()
+        .copied()
+        .filter(|v| v.is_finite())
+        .collect();
+    let low = finite.iter().copied().fold(f64::INFINITY, f64::min);
+    let high = finite.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    let (low, high) = if low < high {
+        (low, high)
+    } else if low.is_finite() {
+        (low - 0.5, low + 0.5)
+    } else {
+        (0.0, 1.0)
+    };
+    let bins = 30usize;
+    let width = (high - low) / bins as f64;
+    let mut counts = vec![0u32; bins];
+    for v in &finite {
+        let bin = (((v - low) / width) as usize).min(bins - 1);
+        counts[bin] += 1;
+    }
+    let top_count = counts.iter().copied().max().unwrap_or(1).max(1);
+    let mut chart = ChartBuilder::on(area)
+        .margin(10)
+        .x_label_area_size(40)
+        .y_label_area_size(50)
+        .build_cartesian_2d(low..high, 0u32..(top_count + top_count / 10 + 1))
+        .map_err(plot_error)?;
+    chart
+        .configure_mesh()
+        .x_desc(histogram.label.as_str())
+        .y_desc("samples")
+        .x_labels(6)
+        .draw()
+        .map_err(plot_error)?;
+    chart
+        .draw_series(counts.iter().enumerate().map(|(i, &count)| {
+            let x0 = low + i as f64 * width;
+            Rectangle::new([(x0, 0), (x0 + width, count)], COLOURS[0].mix(0.7).filled())
+        }))
+        .map_err(plot_error)?;
+    Ok(())
+}
+
+fn draw_landing_map<DB: DrawingBackend>(
+    map: &LandingMap,
+    area: &DrawingArea<DB, plotters::coord::Shift>,
+) -> Result<(), ReportError> {
+    let finite = |p: &(f64, f64)| p.0.is_finite() && p.1.is_finite();
+    // Everything drawn, the pad included, inside a square of equal scales.
+    let mut extent: Vec<(f64, f64)> = vec![(0.0, 0.0)];
+    extent.extend(map.points_m.iter().copied().filter(finite));
+    extent.extend(
+        map.ellipses
+            .iter()
+            .flat_map(|e| e.1.iter().copied())
+            .filter(finite),
+    );
+    extent.extend(
+        map.nominal_m
+            .iter()
+            .chain(map.mean_m.iter())
+            .copied()
+            .filter(finite),
+    );
+    if let Some(r) = map.radius_m.filter(|r| r.is_finite()) {
+        extent.extend([(r, r), (-r, -r)]);
+    }
+    let (min_e, max_e, min_n, max_n) = extent.iter().fold(
+        (
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+        ),
+        |(a, b, c, d), p| (a.min(p.0), b.max(p.0), c.min(p.1), d.max(p.1)),
+    );
+    let half = (0.5 * (max_e - min_e).max(max_n - min_n)).max(1.0) * 1.12;
+    let (mid_e, mid_n) = (0.5 * (min_e + max_e), 0.5 * (min_n + max_n));
+    let (east_range, north_range) = (mid_e - half..mid_e + half, mid_n - half..mid_n + half);
+    let (left, right) = area.split_horizontally(130);
+    let _ = left;
+    // 640 wide less the 60 of labels and 20 of margins: 560 square with the 620 high area.
+    let (square, _) = right.split_horizontally(640);
+    let mut chart = ChartBuilder::on(&square)
+        .margin(10)
+        .x_label_area_size(40)
+        .y_label_area_size(60)
+        .build_cartesian_2d(east_range, north_range)
+        .map_err(plot_error)?;
+    chart
+        .configure_mesh()
+        .x_desc("east of the pad (m)")
+        .y_desc("north of the pad (m)")
+        .draw()
+        .map_err(plot_error)?;
+    chart
+        .draw_series(
+            map.points_m
+                .iter()
+                .filter(|p| finite(p))
+                .map(|&p| Circle::new(p, 2, COLOURS[1].mix(0.45).filled())),
+        )
+        .map_err(plot_error)?
+        .label("landings")
+        .legend(|(x, y)| Circle::new((x + 10, y), 3, COLOURS[1].filled()));
+    for (k, (label, outline)) in map.ellipses.iter().enumerate() {
+        let colour = COLOURS[(k + 2) % COLOURS.len()];
+        chart
+            .draw_series(LineSeries::new(
+                outline.iter().copied(),
+                colour.stroke_width(2),
+            ))
+            .map_err(plot_error)?
+            .label(label.as_str())
+            .legend(move |(x, y)| {
+                PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2))
+            });
+    }
+    if let Some(r) = map.radius_m.filter(|r| r.is_finite() && *r > 0.0) {
+        let circle: Vec<(f64, f64)> = (0..=120)
+            .map(|k| {
+                let a = std::f64::consts::TAU * f64::from(k) / 120.0;
+                (r * a.sin(), r * a.cos())
+            })
+            .collect();
+        chart
+            .draw_series(LineSeries::new(circle, BLACK.mix(0.6).stroke_width(1)))
+            .map_err(plot_error)?
+            .label(format!("{r:.0} m radius"))
+            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK.mix(0.6)));
+    }
+    chart
+        .draw_series(std::iter::once(TriangleMarker::new(
+            (0.0, 0.0),
+            7,
+            BLACK.filled(),
+        )))
+        .map_err(plot_error)?
+        .label("pad")
+        .legend(|(x, y)| TriangleMarker::new((x + 10, y), 5, BLACK.filled()));
+    if let Some(nominal) = map.nominal_m.filter(finite) {
+        chart
+            .draw_series(std::iter::once(Cross::new(
+                nominal,
+                7,
+                BLACK.stroke_width(3),
+            )))
+            .map_err(plot_error)?
+            .label("nominal landing")
+            .legend(|(x, y)| Cross::new((x + 10, y), 5, BLACK.stroke_width(3)));
+    }
+    if let Some(mean) = map.mean_m.filter(finite) {
+        let colour = COLOURS[0];
+        chart
+            .draw_series(std::iter::once(Rectangle::new(
+                [
+                    (mean.0 - 0.012 * half, mean.1 - 0.012 * half),
+                    (mean.0 + 0.012 * half, mean.1 + 0.012 * half),
+                ],
+                colour.filled(),
+            )))
+            .map_err(plot_error)?
+            .label("mean landing")
+            .legend(move |(x, y)| {
+                Rectangle::new([(x + 6, y - 4), (x + 14, y + 4)], colour.filled())
+            });
+    }
+    // The wind arrow, in the top-left corner, pointing the way the wind blows.
+    let speed = map.wind_mps.0.hypot(map.wind_mps.1);
+    if speed > 0.0 && speed.is_finite() {
+        let (ue, un) = (map.wind_mps.0 / speed, map.wind_mps.1 / speed);
+        let length = 0.16 * half;
+        let centre = (mid_e - 0.78 * half, mid_n + 0.72 * half);
+        let tail = (centre.0 - 0.5 * length * ue, centre.1 - 0.5 * length * un);
+        let head = (centre.0 + 0.5 * length * ue, centre.1 + 0.5 * length * un);
+        let barb = 0.35 * length;
+        let side = |turn: f64| {
+            let (s, c) = turn.sin_cos();
+            let (be, bn) = (-(ue * c - un * s), -(ue * s + un * c));
+            (head.0 + barb * be, head.1 + barb * bn)
+        };
+        let colour = RGBColor(40, 40, 160);
+        chart
+            .draw_series(std::iter::once(PathElement::new(
+                vec![tail, head],
+                colour.stroke_width(3),
+            )))
+            .map_err(plot_error)?;
+        chart
+            .draw_series(std::iter::once(Polygon::new(
+                vec![head, side(0.45), side(-0.45)],
+                colour.filled(),
+            )))
+            .map_err(plot_error)?;
+        let from = (-map.wind_mps.0)
+            .atan2(-map.wind_mps.1)
+            .to_degrees()
+            .rem_euclid(360.0);
+        chart
+            .draw_series(std::iter::once(Text::new(
+                format!("wind {speed:.1} m/s from {from:.0}°"),
+                (mid_e - 0.95 * half, mid_n + 0.9 * half),
+                ("sans-serif", 14).into_font().color(&colour),
+            )))
+            .map_err(plot_error)?;
+    }
+    chart
+        .configure_series_labels()
+        .position(SeriesLabelPosition::LowerRight)
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK.mix(0.3))
+        .draw()
+        .map_err(plot_error)?;
+    Ok(())
 }

@@ -1,9 +1,11 @@
 //! A Monte Carlo run as a report: the JSON of `thrust mc`, its text table and the plot of
 //! its histograms and landing points.
 
-use crate::{Histogram, ReportError, plot_dispersion};
+use crate::{Histogram, LandingMap, ReportError, plot_dispersion};
 use serde_json::{Value, json};
-use thrust_design::{MonteCarlo, Outcome, Perturbation, Run, Spread, Statistics};
+use thrust_design::{
+    LandingZone, MonteCarlo, Outcome, Perturbation, Run, Spread, Statistics, latitude_longitude_deg,
+};
 use thrust_sim::Drag;
 
 fn statistics_json(values: &[f64]) -> Value {
@@ -154,9 +156,49 @@ fn inputs_json(mc: &MonteCarlo<'_>, draws: &[Vec<Perturbation>], j: usize) -> Va
     Value::Object(object)
 }
 
-/// The JSON of `thrust mc`: counts, the statistics of each result, the nominal flight and
-/// each declared input's spread with the values drawn.
-pub fn monte_carlo_json(mc: &MonteCarlo<'_>, run: &Run, nominal: &Outcome, seed: u64) -> Value {
+/// The landing zone as JSON: mean and nominal landings, the ellipses, the share beyond a
+/// radius, the wind and the pad.
+fn landing_zone_json(zone: &LandingZone) -> Value {
+    let ellipses: Vec<Value> = zone
+        .ellipses
+        .iter()
+        .map(|e| {
+            json!({
+                "probability": e.probability,
+                "center_east_m": e.center_east_m,
+                "center_north_m": e.center_north_m,
+                "semi_major_m": e.semi_major_m,
+                "semi_minor_m": e.semi_minor_m,
+                "major_axis_azimuth_deg": e.major_axis_azimuth_deg,
+                "fraction_inside": e.fraction_inside,
+            })
+        })
+        .collect();
+    json!({
+        "landings": zone.points_m.len(),
+        "mean_east_m": zone.mean_m.map(|m| m.0),
+        "mean_north_m": zone.mean_m.map(|m| m.1),
+        "nominal_east_m": zone.nominal_m.0,
+        "nominal_north_m": zone.nominal_m.1,
+        "ellipses": ellipses,
+        "radius_m": zone.beyond_radius.map(|b| b.0),
+        "probability_beyond_radius": zone.beyond_radius.map(|b| b.1),
+        "wind_east_mps": zone.wind_mps.0,
+        "wind_north_mps": zone.wind_mps.1,
+        "pad_latitude_deg": zone.pad_deg.map(|p| p.0),
+        "pad_longitude_deg": zone.pad_deg.map(|p| p.1),
+    })
+}
+
+/// The JSON of `thrust mc`: counts, the statistics of each result, the nominal flight, the
+/// landing zone and each declared input's spread with the values drawn.
+pub fn monte_carlo_json(
+    mc: &MonteCarlo<'_>,
+    run: &Run,
+    nominal: &Outcome,
+    seed: u64,
+    zone: &LandingZone,
+) -> Value {
     let flown = run.flown();
     let failed = run.outcomes.len() - flown.len();
     let column =
@@ -176,11 +218,16 @@ pub fn monte_carlo_json(mc: &MonteCarlo<'_>, run: &Run, nominal: &Outcome, seed:
         "landing_speed_mps": statistics_json(&column(|o| o.landing_speed_mps)),
         "downrange_m": statistics_json(&column(|o| o.landing_distance_m.map(|_| o.downrange_m))),
         "crossrange_m": statistics_json(&column(|o| o.landing_distance_m.map(|_| o.crossrange_m))),
+        "landing_east_m": statistics_json(&column(|o| o.landing_distance_m.map(|_| o.landing_east_m))),
+        "landing_north_m": statistics_json(&column(|o| o.landing_distance_m.map(|_| o.landing_north_m))),
+        "landing_zone": landing_zone_json(zone),
         "nominal": {
             "apogee_m": nominal.apogee_m,
             "max_speed_mps": nominal.max_speed_mps,
             "landing_distance_m": nominal.downrange_m.hypot(nominal.crossrange_m),
             "landing_speed_mps": nominal.landing_speed_mps,
+            "landing_east_m": nominal.landing_east_m,
+            "landing_north_m": nominal.landing_north_m,
         },
         "inputs": inputs_json(mc, &run.draws, 0),
     });
@@ -227,8 +274,9 @@ pub fn monte_carlo_json(mc: &MonteCarlo<'_>, run: &Run, nominal: &Outcome, seed:
 }
 
 /// The four histograms (apogee, max speed, landing distance and speed) and the landing
-/// points, downrange along the heading and crossrange to its right.
-pub fn monte_carlo_plot(title: &str, run: &Run) -> Result<String, ReportError> {
+/// map: east to the right, north up, metres from the pad, with the wind, the nominal and
+/// mean landings and the ellipses.
+pub fn monte_carlo_plot(title: &str, run: &Run, zone: &LandingZone) -> Result<String, ReportError> {
     let flown = run.flown();
     let column =
         |f: fn(&Outcome) -> Option<f64>| -> Vec<f64> { flown.iter().filter_map(f).collect() };
@@ -242,18 +290,117 @@ pub fn monte_carlo_plot(title: &str, run: &Run) -> Result<String, ReportError> {
         label: label.into(),
         values,
     });
-    let points: Vec<(f64, f64)> = flown
-        .iter()
-        .filter(|o| o.landing_distance_m.is_some())
-        .map(|o| (o.downrange_m, o.crossrange_m))
-        .collect();
-    plot_dispersion(
-        title,
-        &histograms,
-        "downrange (m)",
-        "crossrange (m, right of the heading)",
-        &points,
-    )
+    let map = LandingMap {
+        points_m: zone.points_m.clone(),
+        ellipses: zone
+            .ellipses
+            .iter()
+            .map(|e| {
+                (
+                    format!(
+                        "{:.0} % ellipse ({:.1} % of landings inside)",
+                        100.0 * e.probability,
+                        100.0 * e.fraction_inside
+                    ),
+                    e.outline(120),
+                )
+            })
+            .collect(),
+        nominal_m: Some(zone.nominal_m),
+        mean_m: zone.mean_m,
+        wind_mps: zone.wind_mps,
+        radius_m: zone.beyond_radius.map(|b| b.0),
+    };
+    plot_dispersion(title, &histograms, &map)
+}
+
+/// The landing zone as GeoJSON (RFC 7946): the pad, each landing as a Point, the nominal and
+/// mean landings, each ellipse as a Polygon (a closed ring, counter-clockwise); `None` when
+/// the rocket file gives no pad position.
+pub fn landing_geojson(zone: &LandingZone) -> Option<Value> {
+    let (latitude, longitude) = zone.pad_deg?;
+    let at = |(east, north): (f64, f64)| {
+        let (lat, lon) = latitude_longitude_deg(latitude, longitude, east, north);
+        json!([lon, lat])
+    };
+    let point = |position: (f64, f64), properties: Value| json!({"type": "Feature", "geometry": {"type": "Point", "coordinates": at(position)}, "properties": properties});
+    let mut features = vec![point((0.0, 0.0), json!({"kind": "pad"}))];
+    features.push(point(zone.nominal_m, json!({"kind": "nominal_landing"})));
+    if let Some(mean) = zone.mean_m {
+        features.push(point(mean, json!({"kind": "mean_landing"})));
+    }
+    for e in &zone.ellipses {
+        let ring: Vec<Value> = e.outline(72).into_iter().map(at).collect();
+        features.push(json!({
+            "type": "Feature",
+            "geometry": {"type": "Polygon", "coordinates": [ring]},
+            "properties": {
+                "kind": "ellipse",
+                "probability": e.probability,
+                "fraction_inside": e.fraction_inside,
+                "semi_major_m": e.semi_major_m,
+                "semi_minor_m": e.semi_minor_m,
+                "major_axis_azimuth_deg": e.major_axis_azimuth_deg,
+            },
+        }));
+    }
+    for (index, &landing) in zone.points_m.iter().enumerate() {
+        features.push(point(landing, json!({"kind": "landing", "sample": index})));
+    }
+    Some(json!({"type": "FeatureCollection", "features": features}))
+}
+
+/// The landing zone as KML for Google Earth: the pad, the nominal and mean landings, the
+/// ellipses as outlined polygons, the landings in a folder; `None` without a pad position.
+pub fn landing_kml(name: &str, zone: &LandingZone) -> Option<String> {
+    let (latitude, longitude) = zone.pad_deg?;
+    let at = |(east, north): (f64, f64)| {
+        let (lat, lon) = latitude_longitude_deg(latitude, longitude, east, north);
+        format!("{lon:.8},{lat:.8},0")
+    };
+    let placemark = |label: &str, style: &str, position: (f64, f64)| {
+        format!(
+            "<Placemark><name>{}</name><styleUrl>#{style}</styleUrl><Point><coordinates>{}</coordinates></Point></Placemark>\n",
+            crate::html_escape(label),
+            at(position)
+        )
+    };
+    let mut kml = String::from(
+        "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<kml xmlns=\"http://www.opengis.net/kml/2.2\">\n<Document>\n",
+    );
+    kml.push_str(&format!("<name>{}</name>\n", crate::html_escape(name)));
+    for (id, colour) in [
+        ("e50", "ff00c000"),
+        ("e95", "ff00a5ff"),
+        ("e99", "ff0000ff"),
+    ] {
+        kml.push_str(&format!(
+            "<Style id=\"{id}\"><LineStyle><color>{colour}</color><width>2</width></LineStyle><PolyStyle><color>33{}</color></PolyStyle></Style>\n",
+            &colour[2..]
+        ));
+    }
+    kml.push_str("<Style id=\"pad\"><IconStyle><color>ff000000</color></IconStyle></Style>\n");
+    kml.push_str("<Style id=\"landing\"><IconStyle><scale>0.4</scale></IconStyle></Style>\n");
+    kml.push_str(&placemark("pad", "pad", (0.0, 0.0)));
+    kml.push_str(&placemark("nominal landing", "pad", zone.nominal_m));
+    if let Some(mean) = zone.mean_m {
+        kml.push_str(&placemark("mean landing", "pad", mean));
+    }
+    for (e, style) in zone.ellipses.iter().zip(["e50", "e95", "e99"]) {
+        let ring: Vec<String> = e.outline(72).into_iter().map(at).collect();
+        kml.push_str(&format!(
+            "<Placemark><name>{:.0} % ellipse ({:.1} % of landings inside)</name><styleUrl>#{style}</styleUrl><Polygon><outerBoundaryIs><LinearRing><coordinates>{}</coordinates></LinearRing></outerBoundaryIs></Polygon></Placemark>\n",
+            100.0 * e.probability,
+            100.0 * e.fraction_inside,
+            ring.join(" ")
+        ));
+    }
+    kml.push_str("<Folder><name>landings</name>\n");
+    for (index, &landing) in zone.points_m.iter().enumerate() {
+        kml.push_str(&placemark(&format!("sample {index}"), "landing", landing));
+    }
+    kml.push_str("</Folder>\n</Document>\n</kml>\n");
+    Some(kml)
 }
 
 /// The run as a table of statistics for a terminal.
@@ -301,6 +448,35 @@ pub fn monte_carlo_text(report: &Value) -> String {
             stage["name"].as_str().unwrap_or("stage"),
             v("mean"),
             v("p95")
+        ));
+    }
+    let zone = &report["landing_zone"];
+    if let (Some(east), Some(north)) = (zone["mean_east_m"].as_f64(), zone["mean_north_m"].as_f64())
+    {
+        text.push_str(&format!(
+            "  mean landing {east:.1} m east, {north:.1} m north of the pad (nominal {:.1} m east, {:.1} m north)\n",
+            zone["nominal_east_m"].as_f64().unwrap_or(f64::NAN),
+            zone["nominal_north_m"].as_f64().unwrap_or(f64::NAN),
+        ));
+    }
+    for e in zone["ellipses"].as_array().into_iter().flatten() {
+        let v = |field: &str| e[field].as_f64().unwrap_or(f64::NAN);
+        text.push_str(&format!(
+            "  {:>2.0} % ellipse: {:.1} × {:.1} m (semi-axes), major axis {:.0}° from north, {:.1} % of landings inside\n",
+            100.0 * v("probability"),
+            v("semi_major_m"),
+            v("semi_minor_m"),
+            v("major_axis_azimuth_deg"),
+            100.0 * v("fraction_inside"),
+        ));
+    }
+    if let (Some(radius), Some(p)) = (
+        zone["radius_m"].as_f64(),
+        zone["probability_beyond_radius"].as_f64(),
+    ) {
+        text.push_str(&format!(
+            "  lands beyond {radius:.0} m of the pad: {:.2} % of samples\n",
+            100.0 * p
         ));
     }
     if let Some(half) = report["apogee_ci95_half_width_m"].as_f64() {
