@@ -15,6 +15,7 @@ mod curve;
 mod sim;
 // guide and mc: the guide against single runs, Monte Carlo reproducibility.
 mod landing;
+mod shards;
 mod sweeps;
 // drag files, soundings, flight logs.
 mod flights;

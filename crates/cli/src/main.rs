@@ -57,6 +57,8 @@ enum Command {
     Guide(GuideArgs),
     /// Monte Carlo dispersion over the spreads of the rocket file's dispersion table.
     Mc(McArgs),
+    /// The shards of a Monte Carlo run (mc --shard I/N) merged into the whole run's report.
+    McMerge(McMergeArgs),
 }
 
 #[derive(Args)]
@@ -106,14 +108,6 @@ struct McArgs {
     /// Worker threads (default: one per core).
     #[arg(long)]
     threads: Option<usize>,
-    #[arg(long, value_enum, default_value = "text")]
-    format: TextOrJson,
-    /// Histograms and the landing scatter to this SVG file.
-    #[arg(long)]
-    plot: Option<PathBuf>,
-    /// Replace an existing different plot file.
-    #[arg(long)]
-    force: bool,
     /// User library folder for motor names.
     #[arg(long)]
     library: Option<PathBuf>,
@@ -124,6 +118,34 @@ struct McArgs {
     /// descent stepped to the ground) instead of at Monte Carlo's settings: a reference run.
     #[arg(long)]
     full_integration: bool,
+    /// Fly only slice I of N of the run (1-based, as 2/8) and write every sample's values as
+    /// JSON to standard output, for thrust mc-merge.
+    #[arg(long, value_parser = mc::parse_shard)]
+    shard: Option<(usize, usize)>,
+    #[command(flatten)]
+    output: McOutputArgs,
+}
+
+#[derive(Args)]
+struct McMergeArgs {
+    /// The shard files (JSON from mc --shard), in any order.
+    #[arg(required = true)]
+    shards: Vec<PathBuf>,
+    /// User library folder for motor names.
+    #[arg(long)]
+    library: Option<PathBuf>,
+    #[command(flatten)]
+    output: McOutputArgs,
+}
+
+/// Where a Monte Carlo run's report goes (mc and mc-merge).
+#[derive(Args)]
+struct McOutputArgs {
+    #[arg(long, value_enum, default_value = "text")]
+    format: TextOrJson,
+    /// Histograms and the landing map to this SVG file.
+    #[arg(long)]
+    plot: Option<PathBuf>,
     /// The landing zone as GeoJSON to this file (needs [launch] latitude_deg, longitude_deg).
     #[arg(long)]
     geojson: Option<PathBuf>,
@@ -133,6 +155,22 @@ struct McArgs {
     /// Report the probability of landing farther than this from the pad, m.
     #[arg(long = "radius-m")]
     radius_m: Option<f64>,
+    /// Replace existing different output files.
+    #[arg(long)]
+    force: bool,
+}
+
+impl McOutputArgs {
+    fn outputs(&self) -> mc::McOutputs<'_> {
+        mc::McOutputs {
+            format: self.format,
+            plot: self.plot.as_deref(),
+            geojson: self.geojson.as_deref(),
+            kml: self.kml.as_deref(),
+            radius_m: self.radius_m,
+            force: self.force,
+        }
+    }
 }
 
 #[derive(Args)]
@@ -623,17 +661,17 @@ fn main() -> ExitCode {
                 seed: args.seed,
                 until_ci_m: args.until_ci,
                 threads: args.threads,
-                format: args.format,
-                plot: args.plot.as_deref(),
-                force: args.force,
                 library: library.as_deref(),
                 simulation: args.simulation.as_deref(),
                 full_integration: args.full_integration,
-                geojson: args.geojson.as_deref(),
-                kml: args.kml.as_deref(),
-                radius_m: args.radius_m,
+                shard: args.shard,
+                outputs: args.output.outputs(),
             };
             mc::mc(&args.rocket, &options)
+        }
+        Command::McMerge(args) => {
+            let library = thrust_library::user_library_dir(args.library.as_deref()).ok();
+            mc::mc_merge(&args.shards, library.as_deref(), &args.output.outputs())
         }
         Command::Ork(args) => sim::ork(&args.design, args.format),
         Command::Aero(args) => sim::aero(

@@ -1,15 +1,28 @@
-//! `thrust mc`: Monte Carlo dispersion of a one-motor rocket over the spreads of its
-//! `[dispersion]` table.
+//! `thrust mc`: Monte Carlo dispersion of a rocket over the spreads of its `[dispersion]`
+//! table, whole or as one shard of a run; `thrust mc-merge`: the shards' run as one.
 
 use crate::output::progress;
 use crate::{TextOrJson, emit};
 use anyhow::{Context, Result, anyhow, bail};
-use std::path::Path;
-use thrust_design::{LandingZone, MonteCarlo, Overrides, Perturbation, prepare};
+use std::path::{Path, PathBuf};
+use thrust_design::{
+    LandingZone, MonteCarlo, Overrides, Perturbation, Run, Scenario, Shard, ShardRun, fnv1a64_hex,
+    full_integration_settings, prepare, shard_range,
+};
 use thrust_library::write_atomically;
 use thrust_report::{
     landing_geojson, landing_kml, monte_carlo_json, monte_carlo_plot, monte_carlo_text,
 };
+
+/// Where a run's results go.
+pub struct McOutputs<'a> {
+    pub format: TextOrJson,
+    pub plot: Option<&'a Path>,
+    pub geojson: Option<&'a Path>,
+    pub kml: Option<&'a Path>,
+    pub radius_m: Option<f64>,
+    pub force: bool,
+}
 
 /// What `thrust mc` was asked.
 pub struct McOptions<'a> {
@@ -17,16 +30,82 @@ pub struct McOptions<'a> {
     pub seed: u64,
     pub until_ci_m: Option<f64>,
     pub threads: Option<usize>,
-    pub format: TextOrJson,
-    pub plot: Option<&'a Path>,
-    pub force: bool,
     pub library: Option<&'a Path>,
     pub simulation: Option<&'a str>,
     /// Fly each sample as `thrust sim` would instead of at Monte Carlo's settings.
     pub full_integration: bool,
-    pub geojson: Option<&'a Path>,
-    pub kml: Option<&'a Path>,
-    pub radius_m: Option<f64>,
+    /// Fly only this (1-based) shard of this many, and write its samples' values.
+    pub shard: Option<(usize, usize)>,
+    pub outputs: McOutputs<'a>,
+}
+
+/// Parses `I/N` (1 ≤ I ≤ N).
+pub fn parse_shard(text: &str) -> Result<(usize, usize), String> {
+    let parsed = text
+        .split_once('/')
+        .and_then(|(i, n)| Some((i.trim().parse().ok()?, n.trim().parse().ok()?)));
+    match parsed {
+        Some((i, n)) if i >= 1 && i <= n => Ok((i, n)),
+        _ => Err(format!(
+            "\"{text}\": give the shard as I/N with 1 ≤ I ≤ N, as 2/8"
+        )),
+    }
+}
+
+fn check_outputs(outputs: &McOutputs<'_>) -> Result<()> {
+    if let Some(r) = outputs.radius_m
+        && !(r.is_finite() && r > 0.0)
+    {
+        bail!("--radius-m must be above 0 m");
+    }
+    Ok(())
+}
+
+/// The rocket prepared, and its Monte Carlo at the settings asked.
+fn monte_carlo<'a>(
+    rocket_file: &Path,
+    prepared: &'a Scenario,
+    full_integration: bool,
+) -> Result<MonteCarlo<'a>> {
+    let mut mc =
+        MonteCarlo::new(prepared).map_err(|e| anyhow!("{}: {e}", rocket_file.display()))?;
+    if full_integration {
+        mc.settings = full_integration_settings(&prepared.settings);
+    }
+    Ok(mc)
+}
+
+fn prepared(
+    rocket_file: &Path,
+    library: Option<&Path>,
+    simulation: Option<&str>,
+    outputs: &McOutputs<'_>,
+) -> Result<Scenario> {
+    let library = thrust_library::Library { user_dir: library };
+    let sim_options = Overrides {
+        simulation,
+        motor: None,
+        integrator: None,
+        dt_s: None,
+        rtol: None,
+        resolver: &library,
+    };
+    let prepared = prepare(rocket_file, &sim_options)?;
+    let pad_known = prepared.spec.latitude_deg.is_some() && prepared.spec.longitude_deg.is_some();
+    for (asked, flag) in [(outputs.geojson, "--geojson"), (outputs.kml, "--kml")] {
+        if asked.is_some() && !pad_known {
+            return Err(no_pad(rocket_file, flag));
+        }
+    }
+    Ok(prepared)
+}
+
+fn worker_pool(threads: Option<usize>) -> Result<rayon::ThreadPool> {
+    let mut builder = rayon::ThreadPoolBuilder::new();
+    if let Some(threads) = threads {
+        builder = builder.num_threads(threads.max(1));
+    }
+    builder.build().context("cannot start the worker threads")
 }
 
 pub fn mc(rocket_file: &Path, options: &McOptions<'_>) -> Result<bool> {
@@ -38,108 +117,165 @@ pub fn mc(rocket_file: &Path, options: &McOptions<'_>) -> Result<bool> {
     {
         bail!("--until-ci must be above 0 m");
     }
-    if let Some(r) = options.radius_m
-        && !(r.is_finite() && r > 0.0)
-    {
-        bail!("--radius-m must be above 0 m");
-    }
-    let library = thrust_library::Library {
-        user_dir: options.library,
-    };
-    let sim_options = Overrides {
-        simulation: options.simulation,
-        motor: None,
-        integrator: None,
-        dt_s: None,
-        rtol: None,
-        resolver: &library,
-    };
-    let prepared = prepare(rocket_file, &sim_options)?;
-    let pad_known = prepared.spec.latitude_deg.is_some() && prepared.spec.longitude_deg.is_some();
-    for (asked, flag) in [(options.geojson, "--geojson"), (options.kml, "--kml")] {
-        if asked.is_some() && !pad_known {
-            return Err(no_pad(rocket_file, flag));
+    check_outputs(&options.outputs)?;
+    if options.shard.is_some() {
+        let outputs = &options.outputs;
+        if options.until_ci_m.is_some() {
+            bail!("--shard excludes --until-ci: a shard cannot know when the whole run is done");
+        }
+        if outputs.plot.is_some() || outputs.geojson.is_some() || outputs.kml.is_some() {
+            bail!(
+                "a shard writes its samples only: make the plot and the maps with thrust mc-merge"
+            );
         }
     }
-    let mut nominal =
-        MonteCarlo::new(&prepared).map_err(|e| anyhow!("{}: {e}", rocket_file.display()))?;
-    if options.full_integration {
-        nominal.settings = thrust_sim::Settings {
-            record: false,
-            maxima: false,
-            ..prepared.settings
-        };
-    }
-    if nominal.is_nominal() {
+    let prepared = prepared(
+        rocket_file,
+        options.library,
+        options.simulation,
+        &options.outputs,
+    )?;
+    let mc = monte_carlo(rocket_file, &prepared, options.full_integration)?;
+    if mc.is_nominal() {
         eprintln!(
             "{}: no [dispersion] table: every sample is the nominal flight",
             rocket_file.display()
         );
     }
-    let nominal_flight = nominal
-        .fly(&Perturbation::default())
-        .map_err(|e| anyhow!("{}: {e}", rocket_file.display()))?;
-    let pool = {
-        let mut builder = rayon::ThreadPoolBuilder::new();
-        if let Some(threads) = options.threads {
-            builder = builder.num_threads(threads.max(1));
-        }
-        builder.build().context("cannot start the worker threads")?
+    let pool = worker_pool(options.threads)?;
+    let range = match options.shard {
+        Some((i, n)) => shard_range(options.samples, i, n)
+            .ok_or_else(|| anyhow!("shard {i}/{n} does not exist"))?,
+        None => 0..options.samples,
     };
     let started = std::time::Instant::now();
-    let bar = progress(options.samples, 10_000, "flying");
+    let bar = progress(range.len(), 10_000, "flying");
+    let first = range.start;
     let flown = |index: usize| {
         if let Some(bar) = &bar
             && index.is_multiple_of(256)
         {
-            bar.set_position(index as u64);
+            bar.set_position((index - first) as u64);
         }
     };
-    let run =
-        pool.install(|| nominal.run(options.samples, options.seed, options.until_ci_m, &flown));
+    let run = pool.install(|| match options.shard {
+        Some(_) => mc.run_range(range.clone(), options.seed, &flown),
+        None => mc.run(options.samples, options.seed, options.until_ci_m, &flown),
+    });
     if let Some(bar) = bar {
         bar.finish_and_clear();
     }
     let elapsed = started.elapsed().as_secs_f64();
-    let flown = run.flown();
-    let evaluations = flown.iter().map(|o| o.evaluations).sum::<u64>() as f64;
+    let landed = run.flown();
+    let evaluations = landed.iter().map(|o| o.evaluations).sum::<u64>() as f64;
     eprintln!(
         "{} flights in {elapsed:.3} s ({:.0} flights/s, {} threads; {:.0} evaluations a flight)",
         run.outcomes.len(),
         run.outcomes.len() as f64 / elapsed.max(1e-9),
         pool.current_num_threads(),
-        evaluations / flown.len().max(1) as f64
+        evaluations / landed.len().max(1) as f64
     );
-    let zone = LandingZone::of(&nominal, &run, &nominal_flight, options.radius_m);
-    let report = monte_carlo_json(&nominal, &run, &nominal_flight, options.seed, &zone);
-    match options.format {
+    if let Some((shard, shards)) = options.shard {
+        let bytes = std::fs::read(rocket_file)
+            .with_context(|| format!("cannot read {}", rocket_file.display()))?;
+        let absolute = std::path::absolute(rocket_file)
+            .with_context(|| format!("cannot resolve {}", rocket_file.display()))?;
+        let header = ShardRun {
+            rocket: absolute.to_string_lossy().into_owned(),
+            rocket_fnv1a64: fnv1a64_hex(&bytes),
+            seed: options.seed,
+            samples: options.samples,
+            shards,
+            full_integration: options.full_integration,
+            simulation: options.simulation.map(str::to_string),
+        };
+        let shard = Shard::new(header, shard, range, run);
+        emit(&format!("{}\n", serde_json::to_string(&shard)?));
+        return Ok(true);
+    }
+    publish(
+        rocket_file,
+        &prepared,
+        &mc,
+        &run,
+        options.seed,
+        &options.outputs,
+    )?;
+    Ok(true)
+}
+
+/// `thrust mc-merge`: the shards' samples in sample order, reported as the whole run.
+pub fn mc_merge(
+    files: &[PathBuf],
+    library: Option<&Path>,
+    outputs: &McOutputs<'_>,
+) -> Result<bool> {
+    check_outputs(outputs)?;
+    let mut shards = Vec::with_capacity(files.len());
+    for file in files {
+        let text = std::fs::read_to_string(file)
+            .with_context(|| format!("cannot read {}", file.display()))?;
+        let shard: Shard = serde_json::from_str(&text)
+            .map_err(|e| anyhow!("{}: not a thrust mc shard: {e}", file.display()))?;
+        shards.push(shard);
+    }
+    let (header, run) = Shard::merge(shards)?;
+    let rocket_file = PathBuf::from(&header.rocket);
+    let bytes = std::fs::read(&rocket_file).with_context(|| {
+        format!(
+            "cannot read {}, the rocket the shards flew",
+            rocket_file.display()
+        )
+    })?;
+    if fnv1a64_hex(&bytes) != header.rocket_fnv1a64 {
+        bail!(
+            "{}: the rocket file changed since the shards were flown",
+            rocket_file.display()
+        );
+    }
+    let prepared = prepared(&rocket_file, library, header.simulation.as_deref(), outputs)?;
+    let mc = monte_carlo(&rocket_file, &prepared, header.full_integration)?;
+    publish(&rocket_file, &prepared, &mc, &run, header.seed, outputs)?;
+    Ok(true)
+}
+
+/// The report of a run: its statistics (text or JSON), and the plot and maps asked for.
+fn publish(
+    rocket_file: &Path,
+    prepared: &Scenario,
+    mc: &MonteCarlo<'_>,
+    run: &Run,
+    seed: u64,
+    outputs: &McOutputs<'_>,
+) -> Result<()> {
+    let nominal_flight = mc
+        .fly(&Perturbation::default())
+        .map_err(|e| anyhow!("{}: {e}", rocket_file.display()))?;
+    let zone = LandingZone::of(mc, run, &nominal_flight, outputs.radius_m);
+    let report = monte_carlo_json(mc, run, &nominal_flight, seed, &zone);
+    match outputs.format {
         TextOrJson::Json => emit(&format!("{}\n", serde_json::to_string_pretty(&report)?)),
         TextOrJson::Text => emit(&monte_carlo_text(&report)),
     }
-    if let Some(path) = options.plot {
-        let title = format!(
-            "{}: {} samples, seed {}",
-            prepared.spec.name.as_deref().unwrap_or("rocket"),
-            run.outcomes.len(),
-            options.seed
-        );
-        let svg = monte_carlo_plot(&title, &run, &zone)?;
-        write_atomically(path, svg.as_bytes(), options.force)?;
+    let name = prepared.spec.name.as_deref().unwrap_or("rocket");
+    if let Some(path) = outputs.plot {
+        let title = format!("{name}: {} samples, seed {seed}", run.outcomes.len());
+        let svg = monte_carlo_plot(&title, run, &zone)?;
+        write_atomically(path, svg.as_bytes(), outputs.force)?;
         eprintln!("{}: plot written", path.display());
     }
-    let name = prepared.spec.name.as_deref().unwrap_or("rocket");
-    if let Some(path) = options.geojson {
+    if let Some(path) = outputs.geojson {
         let geojson = landing_geojson(&zone).ok_or_else(|| no_pad(rocket_file, "--geojson"))?;
         let text = format!("{}\n", serde_json::to_string_pretty(&geojson)?);
-        write_atomically(path, text.as_bytes(), options.force)?;
+        write_atomically(path, text.as_bytes(), outputs.force)?;
         eprintln!("{}: landing zone written (GeoJSON)", path.display());
     }
-    if let Some(path) = options.kml {
+    if let Some(path) = outputs.kml {
         let kml = landing_kml(name, &zone).ok_or_else(|| no_pad(rocket_file, "--kml"))?;
-        write_atomically(path, kml.as_bytes(), options.force)?;
+        write_atomically(path, kml.as_bytes(), outputs.force)?;
         eprintln!("{}: landing zone written (KML)", path.display());
     }
-    Ok(true)
+    Ok(())
 }
 
 /// The error of a map asked of a rocket file without the pad's position.

@@ -78,7 +78,7 @@ pub struct Dispersion {
 }
 
 /// One sample's offsets from the nominal inputs.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize, serde::Deserialize)]
 pub struct Perturbation {
     /// Added to the dry mass, kg.
     pub dry_mass_kg: f64,

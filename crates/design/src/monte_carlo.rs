@@ -47,7 +47,7 @@ pub fn monte_carlo_settings(flight: &Settings) -> Settings {
 }
 
 /// Where a dropped stage of a sample came down.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct StageLanding {
     /// The stage's name.
     pub name: String,
@@ -58,7 +58,7 @@ pub struct StageLanding {
 }
 
 /// What one sample gives.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Outcome {
     /// Apogee, m.
     pub apogee_m: f64,
@@ -210,6 +210,23 @@ fn perturbed_conditions(scenario: &Scenario, p: &Perturbation) -> (Environment, 
         }
     }
     (environment, launch, flipped)
+}
+
+/// How a reference Monte Carlo run flies a sample (`--full-integration`): as `thrust sim`
+/// does, the file's integrator and tolerances, the descent stepped, nothing recorded.
+///
+/// ```
+/// use thrust_sim::Settings;
+/// let full = thrust_design::full_integration_settings(&Settings::default());
+/// assert_eq!((full.rtol, full.steady_descent, full.record), (1e-8, false, false));
+/// ```
+pub fn full_integration_settings(flight: &Settings) -> Settings {
+    Settings {
+        record: false,
+        maxima: false,
+        steady_descent: false,
+        ..*flight
+    }
 }
 
 /// The nominal rocket, and everything a sample varies.
@@ -396,19 +413,7 @@ impl<'a> MonteCarlo<'a> {
                 Some(_) => (start + BATCH).min(samples),
                 None => samples,
             };
-            let batch: Vec<(Vec<Perturbation>, Result<Outcome, SimError>)> = (start..end)
-                .into_par_iter()
-                .map(|index| {
-                    let draws = self.draws(seed, index as u64);
-                    let outcome = self.fly_stages(&draws);
-                    flown(index);
-                    (draws, outcome)
-                })
-                .collect();
-            for (draw, outcome) in batch {
-                run.draws.push(draw);
-                run.outcomes.push(outcome);
-            }
+            run.extend(self.run_range(start..end, seed, flown));
             if let Some(target) = until_ci_m {
                 let apogees: Vec<f64> = run
                     .outcomes
@@ -423,9 +428,40 @@ impl<'a> MonteCarlo<'a> {
         }
         run
     }
+
+    /// Flies samples `range` of `seed` (the same samples, draw for draw, as those indices of a
+    /// whole run), calling `flown(index)` as they finish.
+    pub fn run_range(
+        &self,
+        range: std::ops::Range<usize>,
+        seed: u64,
+        flown: &(dyn Fn(usize) + Sync),
+    ) -> Run {
+        let batch: Vec<(Vec<Perturbation>, Result<Outcome, SimError>)> = range
+            .into_par_iter()
+            .map(|index| {
+                let draws = self.draws(seed, index as u64);
+                let outcome = self.fly_stages(&draws);
+                flown(index);
+                (draws, outcome)
+            })
+            .collect();
+        let (draws, outcomes) = batch.into_iter().unzip();
+        Run {
+            draws,
+            outcomes,
+            stopped_by_ci: false,
+        }
+    }
 }
 
 impl Run {
+    /// `other`'s samples after these.
+    pub fn extend(&mut self, other: Run) {
+        self.draws.extend(other.draws);
+        self.outcomes.extend(other.outcomes);
+    }
+
     /// The samples that flew.
     pub fn flown(&self) -> Vec<Outcome> {
         self.outcomes
@@ -433,4 +469,229 @@ impl Run {
             .filter_map(|o| o.as_ref().ok().cloned())
             .collect()
     }
+}
+
+/// The samples of shard `shard` (1-based) of `shards` in a run of `samples`: an even slice,
+/// the slices in order covering every sample once.
+///
+/// ```
+/// use thrust_design::shard_range;
+/// assert_eq!(shard_range(10, 1, 3), Some(0..3));
+/// assert_eq!(shard_range(10, 3, 3), Some(6..10));
+/// assert_eq!(shard_range(10, 4, 3), None);
+/// ```
+pub fn shard_range(samples: usize, shard: usize, shards: usize) -> Option<std::ops::Range<usize>> {
+    if shards == 0 || shard == 0 || shard > shards {
+        return None;
+    }
+    let edge = |k: usize| ((samples as u128 * k as u128) / shards as u128) as usize;
+    Some(edge(shard - 1)..edge(shard))
+}
+
+/// Which run a shard belongs to: every shard of one run says the same.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct ShardRun {
+    /// The rocket file as `mc` was given it, made absolute.
+    pub rocket: String,
+    /// FNV-1a 64 of the rocket file's bytes, hex: a changed file is refused.
+    pub rocket_fnv1a64: String,
+    /// The seed.
+    pub seed: u64,
+    /// The whole run's sample count.
+    pub samples: usize,
+    /// How many shards it is cut into.
+    pub shards: usize,
+    /// Flown at `thrust sim`'s settings (`--full-integration`).
+    pub full_integration: bool,
+    /// The OpenRocket simulation taken, if any.
+    pub simulation: Option<String>,
+}
+
+/// One sample's draws and what it gave (or why it failed).
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct ShardSample {
+    /// Its index in the whole run.
+    pub index: usize,
+    /// Its offsets, one per stage.
+    pub draws: Vec<Perturbation>,
+    /// What it gave, if it flew.
+    pub outcome: Option<Outcome>,
+    /// Why it did not.
+    pub error: Option<String>,
+}
+
+/// What `mc --shard I/N` writes: the run it belongs to, which slice, every sample's values.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Shard {
+    /// `thrust-mc-shard/1`.
+    pub format: String,
+    /// The run.
+    pub run: ShardRun,
+    /// This shard's number, 1-based.
+    pub shard: usize,
+    /// Its samples, in order.
+    pub values: Vec<ShardSample>,
+}
+
+/// The format tag of a shard file.
+pub const SHARD_FORMAT: &str = "thrust-mc-shard/1";
+
+/// Why shards do not make one run.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ShardError {
+    /// Not a shard file of this version.
+    #[error("not a thrust mc shard (format {0:?}, expected {SHARD_FORMAT:?})")]
+    Format(String),
+    /// Shards of different runs.
+    #[error("shard {shard} belongs to another run than shard {first} ({what} differs)")]
+    Mismatch {
+        /// The first shard's number.
+        first: usize,
+        /// The odd one's.
+        shard: usize,
+        /// The setting that differs.
+        what: &'static str,
+    },
+    /// A shard given twice, or missing.
+    #[error("shard {0} of {1} is {2}")]
+    Coverage(usize, usize, &'static str),
+    /// A shard whose samples are not its slice.
+    #[error("shard {0} does not hold samples {1}..{2} in order")]
+    Slice(usize, usize, usize),
+}
+
+impl Shard {
+    /// Shard `shard` of `run`, holding `flown` (its slice's samples, in order).
+    pub fn new(run: ShardRun, shard: usize, range: std::ops::Range<usize>, flown: Run) -> Shard {
+        let values = range
+            .zip(flown.draws.into_iter().zip(flown.outcomes))
+            .map(|(index, (draws, outcome))| {
+                let (outcome, error) = match outcome {
+                    Ok(o) => (Some(o), None),
+                    Err(e) => (None, Some(e.to_string())),
+                };
+                ShardSample {
+                    index,
+                    draws,
+                    outcome,
+                    error,
+                }
+            })
+            .collect();
+        Shard {
+            format: SHARD_FORMAT.to_string(),
+            run,
+            shard,
+            values,
+        }
+    }
+
+    /// The whole run from all its shards, in any order: every shard of the same run, each
+    /// once, each holding exactly its slice; the samples then in sample order.
+    pub fn merge(mut shards: Vec<Shard>) -> Result<(ShardRun, Run), ShardError> {
+        let Some(first) = shards.first() else {
+            return Err(ShardError::Coverage(1, 1, "missing"));
+        };
+        let header = first.run.clone();
+        let first_number = first.shard;
+        for shard in &shards {
+            if shard.format != SHARD_FORMAT {
+                return Err(ShardError::Format(shard.format.clone()));
+            }
+            let r = &shard.run;
+            let what = if r.rocket_fnv1a64 != header.rocket_fnv1a64 || r.rocket != header.rocket {
+                Some("the rocket file")
+            } else if r.seed != header.seed {
+                Some("the seed")
+            } else if r.samples != header.samples {
+                Some("the sample count")
+            } else if r.shards != header.shards {
+                Some("the shard count")
+            } else if r.full_integration != header.full_integration
+                || r.simulation != header.simulation
+            {
+                Some("the integration")
+            } else {
+                None
+            };
+            if shard.shard == 0 || shard.shard > header.shards {
+                return Err(ShardError::Coverage(
+                    shard.shard,
+                    header.shards,
+                    "out of range",
+                ));
+            }
+            if let Some(what) = what {
+                return Err(ShardError::Mismatch {
+                    first: first_number,
+                    shard: shard.shard,
+                    what,
+                });
+            }
+        }
+        shards.sort_by_key(|s| s.shard);
+        for (k, shard) in shards.iter().enumerate() {
+            if shard.shard != k + 1 {
+                let (number, what) = if shard.shard <= k {
+                    (shard.shard, "given twice")
+                } else {
+                    (k + 1, "missing")
+                };
+                return Err(ShardError::Coverage(number, header.shards, what));
+            }
+        }
+        if shards.len() != header.shards {
+            return Err(ShardError::Coverage(
+                shards.len() + 1,
+                header.shards,
+                "missing",
+            ));
+        }
+        let mut run = Run {
+            draws: Vec::with_capacity(header.samples),
+            outcomes: Vec::with_capacity(header.samples),
+            stopped_by_ci: false,
+        };
+        for shard in shards {
+            let Some(range) = shard_range(header.samples, shard.shard, header.shards) else {
+                return Err(ShardError::Coverage(
+                    shard.shard,
+                    header.shards,
+                    "out of range",
+                ));
+            };
+            let in_order = shard.values.len() == range.len()
+                && shard
+                    .values
+                    .iter()
+                    .zip(range.clone())
+                    .all(|(v, i)| v.index == i);
+            if !in_order {
+                return Err(ShardError::Slice(shard.shard, range.start, range.end));
+            }
+            for value in shard.values {
+                run.draws.push(value.draws);
+                run.outcomes.push(match value.outcome {
+                    Some(o) => Ok(o),
+                    None => Err(SimError::Input(value.error.unwrap_or_default())),
+                });
+            }
+        }
+        Ok((header, run))
+    }
+}
+
+/// FNV-1a 64 of `bytes`, as 16 hex digits: the fingerprint a shard keeps of its rocket file.
+///
+/// ```
+/// // The published test vector: FNV-1a 64 of "a".
+/// assert_eq!(thrust_design::fnv1a64_hex(b"a"), "af63dc4c8601ec8c");
+/// ```
+pub fn fnv1a64_hex(bytes: &[u8]) -> String {
+    let mut hash: u64 = 0xcbf2_9ce4_8422_2325;
+    for &b in bytes {
+        hash ^= u64::from(b);
+        hash = hash.wrapping_mul(0x0000_0100_0000_01b3);
+    }
+    format!("{hash:016x}")
 }
