@@ -116,3 +116,29 @@ fn a_dual_deploy_descent_by_quadrature_opens_the_main_at_its_height() {
     assert!((speed_a - speed_b).abs() < 1e-3 * speed_b);
     assert!(a.evaluations < b.evaluations);
 }
+
+#[test]
+fn six_dof_and_staged_descents_by_quadrature_land_where_the_stepped_ones_do() {
+    // The 6-DOF model (a point mass under its canopy) and a two-stage rocket whose booster
+    // is flown on to its own landing: the shortcut against every step, same tolerance.
+    for name in ["alpha_parts_c6.toml", "two_stage_c6.toml"] {
+        let prepared = scenario(name);
+        let shortcut = MonteCarlo::new(&prepared).expect("a Monte Carlo of the example");
+        let mut stepped = MonteCarlo::new(&prepared).expect("a Monte Carlo of the example");
+        stepped.settings.steady_descent = false;
+        let runs = [&shortcut, &stepped].map(|mc| mc.run(40, 3, None, &|_| {}).flown());
+        for (a, b) in runs[0].iter().zip(&runs[1]) {
+            assert!(
+                (a.apogee_m - b.apogee_m).abs() <= 1e-9 * b.apogee_m,
+                "{name}"
+            );
+            let miss = (a.downrange_m - b.downrange_m).hypot(a.crossrange_m - b.crossrange_m);
+            assert!(miss < 0.1, "{name}: landing points {miss} m apart");
+            for (x, y) in a.stage_landings.iter().zip(&b.stage_landings) {
+                let (x, y) = (x.landing_distance_m.unwrap(), y.landing_distance_m.unwrap());
+                assert!((x - y).abs() < 0.1, "{name}: a dropped stage {x} vs {y} m");
+            }
+            assert!(a.evaluations < b.evaluations, "{name}");
+        }
+    }
+}

@@ -293,12 +293,8 @@ impl FlightReport {
             warnings,
             stability: thrust_design::stability(scenario, &flight),
             positions: (spec.flight_model == FlightModel::SixDof).then(|| {
-                let h = spec.heading_deg.to_radians();
                 let east_north = |down: f64, cross: f64| {
-                    (
-                        down * h.sin() + cross * h.cos(),
-                        down * h.cos() - cross * h.sin(),
-                    )
+                    thrust_design::east_north_m(down, cross, spec.heading_deg)
                 };
                 let apogee = east_north(flight.apogee_downrange_m, flight.apogee_crossrange_m);
                 let landing = east_north(flight.downrange_m, flight.crossrange_m);

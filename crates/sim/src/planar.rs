@@ -642,10 +642,12 @@ fn finish(
         flight.stats.accepted += flown.stats.accepted;
         flight.stats.rejected += flown.stats.rejected;
         flight.stats.evaluations += flown.stats.evaluations;
-        let crossrange_m = if flown.landing.is_some() {
-            flown.drift_m.1
+        // The drift under a canopy that the state does not carry (the steady descent's
+        // along the heading too), as for the top stage.
+        let (drift_along_m, crossrange_m) = if flown.landing.is_some() {
+            flown.drift_m
         } else {
-            0.0
+            (0.0, 0.0)
         };
         flight.stages.push(StageFlight {
             name: stages[drop.stage].name.clone(),
@@ -653,7 +655,7 @@ fn finish(
             apogee_m: flown.apogee.map_or(flown.end.1.altitude_m, |a| a.1),
             landing_time_s: flown.landing.map(|l| l.0),
             landing_speed_mps: flown.landing.map(|l| l.1),
-            downrange_m: flown.end.1.downrange_m,
+            downrange_m: flown.end.1.downrange_m + drift_along_m,
             crossrange_m,
             events: flown.events,
         });

@@ -5,7 +5,9 @@
 //! gravity; wind from any direction, by height. On the rail the rocket slides without turning;
 //! under a canopy it is a point mass. Mass, CG and inertia fall with the propellant.
 
-use crate::engine::{self, Dynamics, Evaluation, Happenings, Kinematics, Mode};
+use crate::engine::{
+    self, Dynamics, Evaluation, Happenings, Kinematics, Mode, SteadyFall, terminal_speed_mps,
+};
 use crate::environment::gravity_mps2;
 use crate::flight::{Attitude, Environment, Flight, Launch, Sample, Settings, SimError};
 use crate::vector::{V3, add, cross, dot, norm, scale, sub};
@@ -470,6 +472,45 @@ impl Dynamics<14> for SixDof<'_> {
     fn drift_mps(&self, _y: &RigidState) -> (f64, f64) {
         // The state carries the horizontal motion under a canopy itself.
         (0.0, 0.0)
+    }
+
+    fn steady_fall(&self, mode: &Mode, t: f64, altitude_m: f64) -> Option<SteadyFall> {
+        // Under a canopy the body is a point mass: weight against its drag and the canopies'.
+        let mut canopies = 0.0;
+        let mut any = false;
+        for (i, device) in self.rocket.recovery.iter().enumerate() {
+            if mode.is_deployed(i) {
+                canopies += device.drag_area_m2;
+                any = true;
+            }
+        }
+        if !any {
+            return None;
+        }
+        let environment = self.environment;
+        let altitude_asl = environment.site_altitude_m + altitude_m;
+        let air = environment.atmosphere.air(altitude_asl);
+        let g = gravity_mps2(environment.body, environment.gravity, altitude_asl);
+        let (rocket, area) = (self.rocket, self.rocket.reference_area_m2);
+        let descent_mps = terminal_speed_mps(
+            self.mass_at(t).mass_kg * g,
+            air.density_kgpm3,
+            air.speed_of_sound_mps,
+            |mach| rocket.drag.cd(mach) * area + canopies,
+        )?;
+        let wind = self.wind(altitude_m);
+        Some(SteadyFall {
+            descent_mps,
+            drift_mps: self.plane(wind[0], wind[1]),
+        })
+    }
+
+    fn settled(&self, y: &RigidState, altitude_m: f64, fall: &SteadyFall) -> RigidState {
+        let wind = self.wind(altitude_m);
+        let mut settled = *y;
+        settled.position_m[2] = altitude_m;
+        settled.velocity_mps = [wind[0], wind[1], -fall.descent_mps];
+        settled
     }
 
     fn pad_times(&self) -> Vec<f64> {
