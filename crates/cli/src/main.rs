@@ -146,7 +146,7 @@ struct McOutputArgs {
     /// Histograms and the landing map to this SVG file.
     #[arg(long)]
     plot: Option<PathBuf>,
-    /// The landing zone as GeoJSON to this file (needs [launch] latitude_deg, longitude_deg).
+    /// The landing zone as GeoJSON to this file (needs the pad's latitude_deg and longitude_deg under launch).
     #[arg(long)]
     geojson: Option<PathBuf>,
     /// The landing zone as KML for Google Earth to this file (needs the pad's position).
