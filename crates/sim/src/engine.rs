@@ -734,15 +734,20 @@ const GAUSS_4: [(f64, f64); 4] = [
 /// it, so four nodes integrate 1/v and the wind's drift far below a millimetre.
 const PANEL_M: f64 = 250.0;
 
-/// How close to its steady fall a state must be before the rest is integrated over height:
-/// every velocity component within this fraction of the descent speed. The rest of the
-/// transient is added to first order (see [`fall_steadily`]); what is left is of the
-/// fraction's square times v²/g: millimetres for a model rocket, decimetres for a drogue at
-/// 30 m/s.
-const STEADY_FRACTION: f64 = 5e-2;
+/// How close to its steady fall a state must be before the rest is integrated over height.
+/// The rest of the transient is added to first order (see [`fall_steadily`]); what that
+/// leaves out is about offset²/g (the first-order term offset · v/g, times the linearisation's
+/// relative error offset/v). So every velocity component must lie within √(g · this) of the
+/// steady fall's, and within [`STEADY_FRACTION`] of its speed for the linearisation to hold:
+/// 0.7 m/s for 5 cm.
+const STEADY_MISS_M: f64 = 0.05;
 
-/// The descent from `(t, y)` by quadrature over height, when every velocity is within
-/// [`STEADY_FRACTION`] of the steady fall and nothing but an altitude deployment waits on the
+/// The largest offset from the steady fall, as a fraction of its speed, that the first-order
+/// correction is trusted with.
+const STEADY_FRACTION: f64 = 0.25;
+
+/// The descent from `(t, y)` by quadrature over height, when every velocity is close enough
+/// to the steady fall's ([`STEADY_MISS_M`]) and nothing but an altitude deployment waits on the
 /// way down: dt = dh / v(h), drift = wind(h) dh / v(h), panels cut at the sounding's levels.
 /// `None` leaves the descent to the stepper.
 fn fall_steadily<const N: usize, D: Dynamics<N>>(
@@ -760,18 +765,21 @@ fn fall_steadily<const N: usize, D: Dynamics<N>>(
         .abs()
         .max((here.horizontal_velocity_mps - steady.horizontal_velocity_mps).abs())
         .max((here.crossrange_velocity_mps - steady.crossrange_velocity_mps).abs());
-    if !(top > 0.0 && off <= STEADY_FRACTION * fall.descent_mps) {
+    let g_here = gravity_mps2(
+        environment.body,
+        environment.gravity,
+        environment.site_altitude_m + top,
+    );
+    let allowed = (STEADY_MISS_M * g_here)
+        .sqrt()
+        .min(STEADY_FRACTION * fall.descent_mps);
+    if !(top > 0.0 && off <= allowed) {
         return None;
     }
     // The transient's remainder, linearised about the steady fall (drag ∝ v², so a
     // horizontal offset decays at g/v and a vertical one at 2g/v): it carries the body a
     // further offset · v/g sideways and offset · v/(2g) down.
-    let g = gravity_mps2(
-        environment.body,
-        environment.gravity,
-        environment.site_altitude_m + top,
-    );
-    let decay_s = fall.descent_mps / g;
+    let decay_s = fall.descent_mps / g_here;
     let lead_m = (
         (here.horizontal_velocity_mps - steady.horizontal_velocity_mps) * decay_s,
         (here.crossrange_velocity_mps - steady.crossrange_velocity_mps) * decay_s,
