@@ -142,3 +142,39 @@ fn six_dof_and_staged_descents_by_quadrature_land_where_the_stepped_ones_do() {
         }
     }
 }
+
+#[test]
+fn a_staged_rockets_statistics_match_its_full_integration() {
+    // Two motors, a booster flown on to its own landing: Monte Carlo's settings against the
+    // file's (rtol 1e-8, the descents stepped), 2,000 samples. (At rtol 1e-3 the mean apogee
+    // is 0.15 % high: the reason for 1e-4.)
+    let prepared = scenario("two_stage_c6.toml");
+    let fast = MonteCarlo::new(&prepared).expect("a Monte Carlo of the example");
+    let mut full = MonteCarlo::new(&prepared).expect("a Monte Carlo of the example");
+    full.settings = thrust_design::full_integration_settings(&prepared.settings);
+    let runs = [&fast, &full].map(|mc| mc.run(2000, 4, None, &|_| {}).flown());
+    let quantities: [(&str, Quantity); 3] = [
+        ("apogee_m", |o| Some(o.apogee_m)),
+        ("landing_distance_m", |o| o.landing_distance_m),
+        ("booster landing_distance_m", |o| {
+            o.stage_landings.first().and_then(|s| s.landing_distance_m)
+        }),
+    ];
+    for (name, f) in quantities {
+        let (a, b) = (
+            Statistics::of(&column(&runs[0], f)),
+            Statistics::of(&column(&runs[1], f)),
+        );
+        for (what, x, y) in [
+            ("mean", a.mean, b.mean),
+            ("p50", a.p50, b.p50),
+            ("p95", a.p95, b.p95),
+        ] {
+            let tolerance = (1e-3 * y.abs()).clamp(0.05, 1.0);
+            assert!(
+                (x - y).abs() <= tolerance,
+                "{name} {what}: Monte Carlo {x}, full integration {y}"
+            );
+        }
+    }
+}
