@@ -127,3 +127,17 @@ fn a_shard_takes_neither_a_confidence_target_nor_a_plot() {
         run.stderr
     );
 }
+
+#[test]
+fn a_shard_claiming_an_impossible_run_is_refused_without_allocating_it() {
+    let sandbox = Sandbox::new();
+    let rocket = repo("examples/alpha_a8_dispersion.toml");
+    let files = shard_files(&sandbox, "big", &rocket, &["--samples", "20"], 1);
+    let text = std::fs::read_to_string(&files[0]).unwrap();
+    let forged = text.replacen("\"samples\":20", "\"samples\":18446744073709551615", 1);
+    assert_ne!(forged, text);
+    let file = sandbox.write("forged.json", &forged);
+    let run = sandbox.run(&["mc-merge", file.to_str().unwrap()]);
+    assert_eq!(run.code, Some(1), "{}", run.stderr);
+    assert!(run.stderr.contains("is not one mc makes"), "{}", run.stderr);
+}

@@ -6,8 +6,8 @@ use crate::{TextOrJson, emit};
 use anyhow::{Context, Result, anyhow, bail};
 use std::path::{Path, PathBuf};
 use thrust_design::{
-    LandingZone, MonteCarlo, Overrides, Perturbation, Run, Scenario, Shard, ShardRun, fnv1a64_hex,
-    full_integration_settings, prepare, shard_range,
+    LandingZone, MAX_SAMPLES, MonteCarlo, Overrides, Perturbation, Run, Scenario, Shard, ShardRun,
+    fnv1a64_hex, full_integration_settings, prepare, shard_range,
 };
 use thrust_library::write_atomically;
 use thrust_report::{
@@ -109,7 +109,7 @@ fn worker_pool(threads: Option<usize>) -> Result<rayon::ThreadPool> {
 }
 
 pub fn mc(rocket_file: &Path, options: &McOptions<'_>) -> Result<bool> {
-    if options.samples == 0 || options.samples > 10_000_000 {
+    if options.samples == 0 || options.samples > MAX_SAMPLES {
         bail!("--samples must lie between 1 and 10,000,000");
     }
     if let Some(m) = options.until_ci_m

@@ -38,9 +38,9 @@ pub use landing::{
     fraction_beyond, landing_ellipses, latitude_longitude_deg,
 };
 pub use monte_carlo::{
-    BATCH, MONTE_CARLO_RTOL, MonteCarlo, Outcome, Run, SHARD_FORMAT, Shard, ShardError, ShardRun,
-    ShardSample, StageLanding, fnv1a64_hex, full_integration_settings, monte_carlo_settings,
-    offset_drag, perturbed_vehicle, shard_range,
+    BATCH, MAX_SAMPLES, MONTE_CARLO_RTOL, MonteCarlo, Outcome, Run, SHARD_FORMAT, Shard,
+    ShardError, ShardRun, ShardSample, StageLanding, fnv1a64_hex, full_integration_settings,
+    monte_carlo_settings, offset_drag, perturbed_vehicle, shard_range,
 };
 pub use rocket::{
     BUILD_UP_MAX_MACH, MotorPlacement, MotorSource, MotorSpec, PropulsionSpec, RocketFileError,

@@ -11,6 +11,9 @@ use thrust_sim::{
 /// Samples flown between two checks of a confidence target.
 pub const BATCH: usize = 1000;
 
+/// The most samples one run may ask for.
+pub const MAX_SAMPLES: usize = 10_000_000;
+
 /// The tolerance (rtol = atol) a Monte Carlo sample is flown at. Its statistics agree with
 /// flights at 1e-10 to far better than 0.1 % and 1 m (a test), while the spreads themselves
 /// move the results by percents.
@@ -555,6 +558,11 @@ pub enum ShardError {
     /// A shard given twice, or missing.
     #[error("shard {0} of {1} is {2}")]
     Coverage(usize, usize, &'static str),
+    /// Sample or shard counts no run has.
+    #[error(
+        "a run of {0} samples in {1} shards is not one mc makes (at most 10,000,000 samples, no more shards than samples)"
+    )]
+    Counts(usize, usize),
     /// A shard whose samples are not its slice.
     #[error("shard {0} does not hold samples {1}..{2} in order")]
     Slice(usize, usize, usize),
@@ -594,6 +602,9 @@ impl Shard {
         };
         let header = first.run.clone();
         let first_number = first.shard;
+        if header.samples > MAX_SAMPLES || header.shards > header.samples.max(1) {
+            return Err(ShardError::Counts(header.samples, header.shards));
+        }
         for shard in &shards {
             if shard.format != SHARD_FORMAT {
                 return Err(ShardError::Format(shard.format.clone()));

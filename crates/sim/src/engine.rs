@@ -803,6 +803,10 @@ fn fall_steadily<const N: usize, D: Dynamics<N>>(
         }
     }
     let (bottom, opens) = floor;
+    if top.is_nan() || top <= bottom {
+        // The transient's remainder reaches the ground (or the next deployment) first.
+        return None;
+    }
     let site = environment.site_altitude_m;
     let mut cuts: Vec<f64> = vec![top, bottom];
     if let Atmosphere::Sounding(sounding) = &environment.atmosphere {
