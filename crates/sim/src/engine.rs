@@ -11,7 +11,7 @@ use crate::flight::{
     flight_path_deg, specific_energy_jpkg,
 };
 use crate::integrator::{Breakpoints, Control, StepStats, Stepped, Stepper};
-use crate::vehicle::{Deploy, RecoveryDevice};
+use crate::vehicle::{Deploy, Drag, RecoveryDevice};
 
 /// What the engine reads off any model's state: position and velocity in the launch plane.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -211,6 +211,27 @@ pub fn terminal_speed_mps(
         }
     }
     Some(speed)
+}
+
+/// The steady descent speed at `altitude_m` above the site of `mass_kg` under open canopies
+/// of `canopies_m2` (C_D·area) with its body's `drag` on `reference_area_m2`, m/s: the one
+/// rule every model's [`Dynamics::steady_fall`] applies.
+pub(crate) fn canopy_descent_mps(
+    environment: &Environment,
+    altitude_m: f64,
+    mass_kg: f64,
+    (drag, reference_area_m2): (&Drag, f64),
+    canopies_m2: f64,
+) -> Option<f64> {
+    let altitude_asl = environment.site_altitude_m + altitude_m;
+    let air = environment.atmosphere.air(altitude_asl);
+    let g = gravity_mps2(environment.body, environment.gravity, altitude_asl);
+    terminal_speed_mps(
+        mass_kg * g,
+        air.density_kgpm3,
+        air.speed_of_sound_mps,
+        |mach| drag.cd(mach) * reference_area_m2 + canopies_m2,
+    )
 }
 
 /// What a breakpoint or a crossing changes: events, the mode, deployments.

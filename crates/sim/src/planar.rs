@@ -8,7 +8,7 @@
 //! exactly (a landing reserve is then exactly what is left at cut-off).
 
 use crate::engine::{
-    self, Dynamics, Evaluation, Happenings, Kinematics, Mode, SteadyFall, Track, terminal_speed_mps,
+    self, Dynamics, Evaluation, Happenings, Kinematics, Mode, SteadyFall, Track, canopy_descent_mps,
 };
 use crate::environment::gravity_mps2;
 use crate::flight::{
@@ -350,10 +350,7 @@ impl Dynamics<4> for Planar<'_> {
             match &stage.propulsion {
                 StagePropulsion::Motors { propulsion, .. } => {
                     let tau = t - timeline.ignition_s;
-                    tau <= 0.0
-                        || tau >= propulsion.burnout_s()
-                        || !propulsion.curve_times().contains(&tau)
-                        || propulsion.bends_at(tau)
+                    tau <= 0.0 || tau >= propulsion.burnout_s() || propulsion.continuous_at(tau)
                 }
                 StagePropulsion::Liquid { .. } => t > timeline.burnout_s,
                 StagePropulsion::Unpowered => true,
@@ -362,10 +359,6 @@ impl Dynamics<4> for Planar<'_> {
     }
 
     fn steady_fall(&self, mode: &Mode, t: f64, altitude_m: f64) -> Option<SteadyFall> {
-        let environment = self.environment;
-        let altitude_asl = environment.site_altitude_m + altitude_m;
-        let air = environment.atmosphere.air(altitude_asl);
-        let g = gravity_mps2(environment.body, environment.gravity, altitude_asl);
         let Stack { low, high } = self.stack;
         let mass: f64 = (low..high)
             .map(|j| self.stages[j].mass_kg(&self.timelines[j], t))
@@ -376,11 +369,12 @@ impl Dynamics<4> for Planar<'_> {
             .map(|(_, device)| device.drag_area_m2)
             .sum();
         let airframe = &self.stages[low].airframe;
-        let descent_mps = terminal_speed_mps(
-            mass * g,
-            air.density_kgpm3,
-            air.speed_of_sound_mps,
-            |mach| airframe.drag.cd(mach) * airframe.reference_area_m2 + canopies,
+        let descent_mps = canopy_descent_mps(
+            self.environment,
+            altitude_m,
+            mass,
+            (&airframe.drag, airframe.reference_area_m2),
+            canopies,
         )?;
         Some(SteadyFall {
             descent_mps,

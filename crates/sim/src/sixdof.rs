@@ -6,7 +6,7 @@
 //! under a canopy it is a point mass. Mass, CG and inertia fall with the propellant.
 
 use crate::engine::{
-    self, Dynamics, Evaluation, Happenings, Kinematics, Mode, SteadyFall, terminal_speed_mps,
+    self, Dynamics, Evaluation, Happenings, Kinematics, Mode, SteadyFall, canopy_descent_mps,
 };
 use crate::environment::gravity_mps2;
 use crate::flight::{Attitude, Environment, Flight, Launch, Sample, Settings, SimError};
@@ -487,16 +487,12 @@ impl Dynamics<14> for SixDof<'_> {
         if !any {
             return None;
         }
-        let environment = self.environment;
-        let altitude_asl = environment.site_altitude_m + altitude_m;
-        let air = environment.atmosphere.air(altitude_asl);
-        let g = gravity_mps2(environment.body, environment.gravity, altitude_asl);
-        let (rocket, area) = (self.rocket, self.rocket.reference_area_m2);
-        let descent_mps = terminal_speed_mps(
-            self.mass_at(t).mass_kg * g,
-            air.density_kgpm3,
-            air.speed_of_sound_mps,
-            |mach| rocket.drag.cd(mach) * area + canopies,
+        let descent_mps = canopy_descent_mps(
+            self.environment,
+            altitude_m,
+            self.mass_at(t).mass_kg,
+            (&self.rocket.drag, self.rocket.reference_area_m2),
+            canopies,
         )?;
         let wind = self.wind(altitude_m);
         Some(SteadyFall {

@@ -210,13 +210,13 @@ impl Propulsion {
         self.motor.points.iter().map(|p| p.time_s).collect()
     }
 
-    /// True when `time_s` is a point inside the curve where the thrust only bends (one point
-    /// at that time, before burnout): the forces are continuous through it.
-    pub(crate) fn bends_at(&self, time_s: f64) -> bool {
+    /// True when the thrust is continuous through `time_s` inside the burn: no step there
+    /// (at most one curve point at that time, where it only bends), no ejection charge.
+    pub(crate) fn continuous_at(&self, time_s: f64) -> bool {
         let points = &self.motor.points;
         time_s > 0.0
             && time_s < self.burnout_s()
-            && points.iter().filter(|p| p.time_s == time_s).count() == 1
+            && points.iter().filter(|p| p.time_s == time_s).count() <= 1
             && self.ejection_s() != Some(time_s)
     }
 

@@ -2,7 +2,7 @@
 //! only. The flight itself (events, recovery, maxima) is the engine's.
 
 use crate::engine::{
-    self, Dynamics, Evaluation, Happenings, Kinematics, Mode, SteadyFall, terminal_speed_mps,
+    self, Dynamics, Evaluation, Happenings, Kinematics, Mode, SteadyFall, canopy_descent_mps,
 };
 use crate::environment::gravity_mps2;
 use crate::flight::{Environment, Flight, Launch, Sample, Settings, SimError, along_heading};
@@ -160,25 +160,21 @@ impl Dynamics<2> for Vertical<'_> {
     }
 
     fn continuous_at(&self, t: f64) -> bool {
-        self.propulsion.bends_at(t)
+        self.propulsion.continuous_at(t)
     }
 
     fn steady_fall(&self, mode: &Mode, t: f64, altitude_m: f64) -> Option<SteadyFall> {
-        let environment = self.environment;
-        let altitude_asl = environment.site_altitude_m + altitude_m;
-        let air = environment.atmosphere.air(altitude_asl);
-        let g = gravity_mps2(environment.body, environment.gravity, altitude_asl);
-        let mass = self.vehicle.dry_mass_kg + self.propulsion.mass_kg(t);
-        let canopies: f64 = (self.vehicle.recovery.iter().enumerate())
+        let vehicle = self.vehicle;
+        let canopies: f64 = (vehicle.recovery.iter().enumerate())
             .filter(|(index, _)| mode.is_deployed(*index))
             .map(|(_, device)| device.drag_area_m2)
             .sum();
-        let vehicle = self.vehicle;
-        let descent_mps = terminal_speed_mps(
-            mass * g,
-            air.density_kgpm3,
-            air.speed_of_sound_mps,
-            |mach| vehicle.drag.cd(mach) * vehicle.reference_area_m2 + canopies,
+        let descent_mps = canopy_descent_mps(
+            self.environment,
+            altitude_m,
+            vehicle.dry_mass_kg + self.propulsion.mass_kg(t),
+            (&vehicle.drag, vehicle.reference_area_m2),
+            canopies,
         )?;
         Some(SteadyFall {
             descent_mps,
