@@ -14,6 +14,7 @@
 #![deny(missing_docs)]
 #![deny(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
+mod descent;
 mod drag_table;
 pub mod engine;
 mod environment;

@@ -1,0 +1,217 @@
+//! A canopy's steady fall: the speed where weight and drag balance, and the rest of a
+//! descent integrated over height once the body has settled into it (the engine's
+//! `Settings::steady_descent`).
+
+use crate::engine::{Dynamics, Mode};
+use crate::environment::{Atmosphere, gravity_mps2};
+use crate::flight::{Environment, Settings};
+use crate::vehicle::{Deploy, Drag};
+
+/// A body's steady fall under its canopies at one height: weight and drag balanced, carried
+/// along by the wind.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SteadyFall {
+    /// Descent speed, m/s.
+    pub descent_mps: f64,
+    /// Ground velocity along the launch heading and across it to the right (the wind's), m/s.
+    pub drift_mps: (f64, f64),
+}
+
+/// The air speed at which `weight_n` is held by the drag of `drag_area_m2(mach)` in air of
+/// `density_kgpm3` (and speed of sound `speed_of_sound_mps`, where there is one), m/s;
+/// `None` when nothing holds it (no air, no drag area).
+///
+/// ```
+/// // 1 N on 0.1 m² in sea-level air: √(2·1 / (1.225·0.1)) ≈ 4.04 m/s.
+/// let v = thrust_sim::engine::terminal_speed_mps(1.0, 1.225, Some(340.0), |_| 0.1).unwrap();
+/// assert!((v - (2.0f64 / 0.1225).sqrt()).abs() < 1e-12);
+/// ```
+pub fn terminal_speed_mps(
+    weight_n: f64,
+    density_kgpm3: f64,
+    speed_of_sound_mps: Option<f64>,
+    drag_area_m2: impl Fn(Option<f64>) -> f64,
+) -> Option<f64> {
+    let mut speed = 0.0f64;
+    // The drag area changes little with Mach at a canopy's speeds: a few fixed-point passes.
+    for _ in 0..8 {
+        let area = drag_area_m2(speed_of_sound_mps.map(|a| speed / a));
+        let next = (2.0 * weight_n / (density_kgpm3 * area)).sqrt();
+        if !next.is_finite() || next <= 0.0 {
+            return None;
+        }
+        let settled = (next - speed).abs() <= 1e-13 * next;
+        speed = next;
+        if settled {
+            break;
+        }
+    }
+    Some(speed)
+}
+
+/// The steady descent speed at `altitude_m` above the site of `mass_kg` under open canopies
+/// of `canopies_m2` (C_D·area) with its body's `drag` on `reference_area_m2`, m/s: the one
+/// rule every model's [`Dynamics::steady_fall`] applies.
+pub(crate) fn canopy_descent_mps(
+    environment: &Environment,
+    altitude_m: f64,
+    mass_kg: f64,
+    (drag, reference_area_m2): (&Drag, f64),
+    canopies_m2: f64,
+) -> Option<f64> {
+    let altitude_asl = environment.site_altitude_m + altitude_m;
+    let air = environment.atmosphere.air(altitude_asl);
+    let g = gravity_mps2(environment.body, environment.gravity, altitude_asl);
+    terminal_speed_mps(
+        mass_kg * g,
+        air.density_kgpm3,
+        air.speed_of_sound_mps,
+        |mach| drag.cd(mach) * reference_area_m2 + canopies_m2,
+    )
+}
+
+/// The end of a steady fall: when and where the body gets there, the drift on the way, the
+/// highest ground speed met, and the device whose deployment height it reached (`None`: the
+/// ground).
+pub(crate) struct Fell<S> {
+    pub t: f64,
+    pub y: S,
+    pub drift_m: (f64, f64),
+    pub max_speed_mps: f64,
+    pub opens: Option<usize>,
+}
+
+/// Gauss–Legendre nodes and weights on [-1, 1], four points (exact for degree-7
+/// polynomials).
+const GAUSS_4: [(f64, f64); 4] = [
+    (-0.861_136_311_594_052_6, 0.347_854_845_137_453_85),
+    (-0.339_981_043_584_856_3, 0.652_145_154_862_546_2),
+    (0.339_981_043_584_856_3, 0.652_145_154_862_546_2),
+    (0.861_136_311_594_052_6, 0.347_854_845_137_453_85),
+];
+
+/// Longest height interval of one quadrature panel, m: the density changes by about 3 % over
+/// it, so four nodes integrate 1/v and the wind's drift far below a millimetre.
+const PANEL_M: f64 = 250.0;
+
+/// How close to its steady fall a state must be before the rest is integrated over height.
+/// The rest of the transient is added to first order (see [`fall_steadily`]); what that
+/// leaves out is about offset²/g (the first-order term offset · v/g, times the linearisation's
+/// relative error offset/v). So every velocity component must lie within √(g · this) of the
+/// steady fall's, and within [`STEADY_FRACTION`] of its speed for the linearisation to hold:
+/// 0.7 m/s for 5 cm.
+const STEADY_MISS_M: f64 = 0.05;
+
+/// The largest offset from the steady fall, as a fraction of its speed, that the first-order
+/// correction is trusted with.
+const STEADY_FRACTION: f64 = 0.25;
+
+/// The descent from `(t, y)` by quadrature over height, when every velocity is close enough
+/// to the steady fall's ([`STEADY_MISS_M`]) and nothing but an altitude deployment waits on the
+/// way down: dt = dh / v(h), drift = wind(h) dh / v(h), panels cut at the sounding's levels.
+/// `None` leaves the descent to the stepper.
+pub(crate) fn fall_steadily<const N: usize, D: Dynamics<N>>(
+    model: &D,
+    mode: &Mode,
+    (t, y): (f64, &D::State),
+    environment: &Environment,
+    settings: &Settings,
+) -> Option<Fell<D::State>> {
+    let here = model.kinematics(y);
+    let top = here.altitude_m;
+    let fall = model.steady_fall(mode, t, top)?;
+    let steady = model.kinematics(&model.settled(y, top, &fall));
+    let off = (here.vertical_velocity_mps - steady.vertical_velocity_mps)
+        .abs()
+        .max((here.horizontal_velocity_mps - steady.horizontal_velocity_mps).abs())
+        .max((here.crossrange_velocity_mps - steady.crossrange_velocity_mps).abs());
+    let g_here = gravity_mps2(
+        environment.body,
+        environment.gravity,
+        environment.site_altitude_m + top,
+    );
+    let allowed = (STEADY_MISS_M * g_here)
+        .sqrt()
+        .min(STEADY_FRACTION * fall.descent_mps);
+    if !(top > 0.0 && off <= allowed) {
+        return None;
+    }
+    // The transient's remainder, linearised about the steady fall (drag ∝ v², so a
+    // horizontal offset decays at g/v and a vertical one at 2g/v): it carries the body a
+    // further offset · v/g sideways and offset · v/(2g) down.
+    let decay_s = fall.descent_mps / g_here;
+    let lead_m = (
+        (here.horizontal_velocity_mps - steady.horizontal_velocity_mps) * decay_s,
+        (here.crossrange_velocity_mps - steady.crossrange_velocity_mps) * decay_s,
+    );
+    let top = top + (here.vertical_velocity_mps - steady.vertical_velocity_mps) * 0.5 * decay_s;
+    // The next deployment on the way down: an altitude rule; any other rule still waiting
+    // is judged on the state, so the stepper keeps the descent.
+    let mut floor = (0.0, None);
+    for (index, device) in model.devices() {
+        if mode.is_deployed(index) {
+            continue;
+        }
+        match device.deploy {
+            Deploy::Altitude(height) if height < top => {
+                if height > floor.0 {
+                    floor = (height, Some(index));
+                }
+            }
+            Deploy::Altitude(_) | Deploy::Ejection | Deploy::Apogee => {}
+            Deploy::Trigger { .. } => return None,
+        }
+    }
+    let (bottom, opens) = floor;
+    if top.is_nan() || top <= bottom {
+        // The transient's remainder reaches the ground (or the next deployment) first.
+        return None;
+    }
+    let site = environment.site_altitude_m;
+    let mut cuts: Vec<f64> = vec![top, bottom];
+    if let Atmosphere::Sounding(sounding) = &environment.atmosphere {
+        cuts.extend(
+            sounding
+                .levels()
+                .iter()
+                .map(|level| level.height_asl_m - site)
+                .filter(|&h| h > bottom && h < top),
+        );
+    }
+    cuts.sort_by(|a, b| b.total_cmp(a));
+    let (mut elapsed, mut drift, mut max_speed) = (0.0, lead_m, here.speed_mps());
+    for pair in cuts.windows(2) {
+        let (upper, lower) = (pair[0], pair[1]);
+        let panels = ((upper - lower) / PANEL_M).ceil().max(1.0) as usize;
+        let width = (upper - lower) / panels as f64;
+        for panel in 0..panels {
+            let middle = upper - (panel as f64 + 0.5) * width;
+            for (node, weight) in GAUSS_4 {
+                let h = middle + 0.5 * width * node;
+                let fall = model.steady_fall(mode, t, h)?;
+                let dh = 0.5 * width * weight;
+                elapsed += dh / fall.descent_mps;
+                drift.0 += dh * fall.drift_mps.0 / fall.descent_mps;
+                drift.1 += dh * fall.drift_mps.1 / fall.descent_mps;
+            }
+            let lower_edge = upper - (panel as f64 + 1.0) * width;
+            let fall = model.steady_fall(mode, t, lower_edge)?;
+            max_speed = max_speed.max(
+                model
+                    .kinematics(&model.settled(y, lower_edge, &fall))
+                    .speed_mps(),
+            );
+        }
+    }
+    if !elapsed.is_finite() || t + elapsed > settings.max_time_s {
+        return None;
+    }
+    let end = model.steady_fall(mode, t, bottom)?;
+    Some(Fell {
+        t: t + elapsed,
+        y: model.settled(y, bottom, &end),
+        drift_m: drift,
+        max_speed_mps: max_speed,
+        opens,
+    })
+}
