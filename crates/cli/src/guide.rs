@@ -3,11 +3,10 @@
 use crate::compare::class_range;
 use crate::emit;
 use crate::output::progress;
-use anyhow::{Result, anyhow};
+use anyhow::Result;
 use std::path::Path;
-use thrust_design::{Overrides, guide_candidates, guide_stage, prepare};
+use thrust_design::{GuideRequest, RocketSource, guide_rocket};
 use thrust_library::write_atomically;
-use thrust_library::{Library, scan_library};
 use thrust_report::{guide_html, guide_text, guide_values};
 
 /// How `thrust guide` prints its ranking.
@@ -33,44 +32,27 @@ pub struct GuideOptions<'a> {
 
 pub fn guide(rocket_file: &Path, options: &GuideOptions<'_>) -> Result<bool> {
     let classes = options.class.map(class_range).transpose()?;
-    // The file's own motor only gives the mount: found among the bundled motors first (a
-    // big library such as a whole corpus makes short names ambiguous), else in the library.
-    let (bundled, library) = (
-        Library { user_dir: None },
-        Library {
-            user_dir: options.library,
-        },
-    );
-    let sim_options = |resolver| Overrides {
+    let request = GuideRequest {
+        library: options.library,
+        classes,
+        stage: options.stage,
         simulation: options.simulation,
-        motor: None,
-        integrator: None,
-        dt_s: None,
-        rtol: None,
-        resolver,
     };
-    let prepared = prepare(rocket_file, &sim_options(&bundled))
-        .or_else(|_| prepare(rocket_file, &sim_options(&library)))?;
-    let scan = scan_library(options.library);
-    let in_file = |e: thrust_design::ScenarioError| anyhow!("{}: {e}", rocket_file.display());
-    let stage = guide_stage(&prepared, options.stage).map_err(in_file)?;
-    let candidates = guide_candidates(&prepared, stage, &scan.motors, classes).map_err(in_file)?;
-    let bar = progress(candidates.motors.len(), 50, "flying");
-    let flown = || {
-        if let Some(bar) = &bar {
+    let bar = std::sync::OnceLock::new();
+    let flown = |total: usize| {
+        if let Some(bar) = bar.get_or_init(|| progress(total, 50, "flying")) {
             bar.inc(1);
         }
     };
-    let mut guide = thrust_design::guide(&prepared, &candidates, &flown);
+    let (mut guide, skipped) = guide_rocket(RocketSource::File(rocket_file), &request, &flown)?;
     if !options.verdicts.is_empty() {
         guide
             .entries
             .retain(|e| options.verdicts.iter().any(|v| v == e.verdict.name()));
     }
-    if let Some(bar) = bar {
+    if let Some(Some(bar)) = bar.get() {
         bar.finish_and_clear();
     }
-    let skipped = scan.skipped.len();
     if skipped > 0 {
         eprintln!("{skipped} files skipped (they do not parse)");
     }

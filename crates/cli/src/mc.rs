@@ -6,12 +6,13 @@ use crate::{TextOrJson, emit};
 use anyhow::{Context, Result, anyhow, bail};
 use std::path::{Path, PathBuf};
 use thrust_design::{
-    LandingZone, MAX_SAMPLES, MonteCarlo, Overrides, Perturbation, Run, Scenario, Shard, ShardRun,
-    fnv1a64_hex, full_integration_settings, prepare, shard_range,
+    MonteCarlo, Overrides, Run, Scenario, Shard, ShardRun, check_sample_count, fnv1a64_hex,
+    full_integration_settings, prepare, shard_range,
 };
 use thrust_library::write_atomically;
 use thrust_report::{
-    landing_geojson, landing_kml, monte_carlo_json, monte_carlo_plot, monte_carlo_text,
+    MonteCarloReport, landing_geojson, landing_kml, monte_carlo_plot, monte_carlo_report,
+    monte_carlo_text,
 };
 
 /// Where a run's results go.
@@ -109,9 +110,7 @@ fn worker_pool(threads: Option<usize>) -> Result<rayon::ThreadPool> {
 }
 
 pub fn mc(rocket_file: &Path, options: &McOptions<'_>) -> Result<bool> {
-    if options.samples == 0 || options.samples > MAX_SAMPLES {
-        bail!("--samples must lie between 1 and 10,000,000");
-    }
+    check_sample_count(options.samples)?;
     if let Some(m) = options.until_ci_m
         && (m.is_nan() || m <= 0.0)
     {
@@ -248,11 +247,9 @@ fn publish(
     seed: u64,
     outputs: &McOutputs<'_>,
 ) -> Result<()> {
-    let nominal_flight = mc
-        .fly(&Perturbation::default())
-        .map_err(|e| anyhow!("{}: {e}", rocket_file.display()))?;
-    let zone = LandingZone::of(mc, run, &nominal_flight, outputs.radius_m);
-    let report = monte_carlo_json(mc, run, &nominal_flight, seed, &zone);
+    let MonteCarloReport { json: report, zone } =
+        monte_carlo_report(mc, run, seed, outputs.radius_m)
+            .map_err(|e| anyhow!("{}: {e}", rocket_file.display()))?;
     match outputs.format {
         TextOrJson::Json => emit(&format!("{}\n", serde_json::to_string_pretty(&report)?)),
         TextOrJson::Text => emit(&monte_carlo_text(&report)),

@@ -4,7 +4,7 @@ use crate::{TextOrJson, emit};
 use anyhow::{Context, Result, anyhow, bail};
 use serde_json::json;
 use std::path::Path;
-use thrust_design::{Overrides, flight_warnings, prepare};
+use thrust_design::{Overrides, prepare};
 use thrust_library::write_atomically;
 use thrust_report::{FlightReport, Units};
 
@@ -35,9 +35,7 @@ pub fn sim(rocket_file: &Path, options: &Overrides<'_>, outputs: &SimOutputs<'_>
     if outputs.csv_step_s.is_nan() || outputs.csv_step_s <= 0.0 {
         bail!("--csv-step must be above 0 s");
     }
-    let flight = prepared.fly_explained(&rocket_file.display().to_string())?;
-    let warnings = flight_warnings(&prepared, &flight);
-    let mut report = FlightReport::new(&prepared, flight, warnings);
+    let mut report = FlightReport::fly(&prepared, &rocket_file.display().to_string())?;
     if let Some(compare) = &outputs.compare {
         let origin = compare.log.display().to_string();
         let bytes = std::fs::read(compare.log).with_context(|| format!("{origin}: cannot read"))?;
@@ -86,9 +84,6 @@ pub fn aero(
     force: bool,
     library: Option<&Path>,
 ) -> Result<bool> {
-    if !(0.0..=5.0).contains(&mach) {
-        bail!("--mach lies between 0 and 5");
-    }
     let resolver = thrust_library::Library { user_dir: library };
     let options = Overrides {
         simulation,
@@ -99,14 +94,9 @@ pub fn aero(
         resolver: &resolver,
     };
     let prepared = prepare(rocket_file, &options)?;
-    let (Some(figures), Some(Some(airframe))) = (
-        thrust_design::aero_figures(&prepared, mach),
-        prepared.spec.stacks.first(),
-    ) else {
-        bail!(
-            "{}: thrust aero needs a rocket described by [[part]] tables (nose, body, fins...)",
-            rocket_file.display()
-        );
+    let figures = thrust_design::aero_report(&prepared, mach, &rocket_file.display().to_string())?;
+    let Some(Some(airframe)) = prepared.spec.stacks.first() else {
+        bail!("{}: no airframe", rocket_file.display());
     };
     match format {
         TextOrJson::Json => emit(&format!("{}\n", serde_json::to_string_pretty(&figures)?)),

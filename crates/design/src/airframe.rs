@@ -493,6 +493,25 @@ pub struct AeroFigures {
 /// The highest Mach of `thrust aero`'s table.
 pub const AERO_TABLE_MAX_MACH: f64 = 2.0;
 
+/// The figures of `thrust aero` for `scenario` (named `origin` in errors) at `mach`: an
+/// error for a Mach number outside 0–5 or a rocket not described by parts.
+pub fn aero_report(
+    scenario: &Scenario,
+    mach: f64,
+    origin: &str,
+) -> Result<AeroFigures, crate::ScenarioError> {
+    if !(0.0..=5.0).contains(&mach) {
+        return Err(crate::ScenarioError::Invalid(
+            "--mach lies between 0 and 5".into(),
+        ));
+    }
+    aero_figures(scenario, mach).ok_or_else(|| {
+        crate::ScenarioError::Invalid(format!(
+            "{origin}: thrust aero needs a rocket described by [[part]] tables (nose, body, fins...)"
+        ))
+    })
+}
+
 /// The figures of `thrust aero` for `scenario` at `mach`; `None` unless it is described by
 /// parts.
 pub fn aero_figures(scenario: &Scenario, mach: f64) -> Option<AeroFigures> {

@@ -13,6 +13,58 @@ use thrust_interp::{AnyThrust, ImpulseClass, ModelKind, MotorStatistics};
 use thrust_library::LoadedMotor;
 use thrust_sim::{Deploy, Propulsion, SimError, Stage, StagePropulsion, Stop};
 
+/// What a guide over a library is asked.
+pub struct GuideRequest<'a> {
+    /// The user library's folder (the bundled motors are always searched).
+    pub library: Option<&'a std::path::Path>,
+    /// The impulse classes to fly, lowest and highest.
+    pub classes: Option<(ImpulseClass, ImpulseClass)>,
+    /// In a staged rocket, the stage whose motor is replaced (see [`guide_stage`]).
+    pub stage: Option<&'a str>,
+    /// An OpenRocket design's stored simulation to take.
+    pub simulation: Option<&'a str>,
+}
+
+/// The guide of the rocket of `source` over the bundled motors and the library of
+/// `request`, and how many library files were skipped because they do not parse; `flown`
+/// is called after each motor with the count of motors to fly (for progress).
+pub fn guide_rocket(
+    source: crate::RocketSource<'_>,
+    request: &GuideRequest<'_>,
+    flown: &(dyn Fn(usize) + Sync),
+) -> Result<(Guide, usize), ScenarioError> {
+    // The file's own motor only gives the mount: found among the bundled motors first (a
+    // big library such as a whole corpus makes short names ambiguous), else in the library.
+    let (bundled, library) = (
+        thrust_library::Library { user_dir: None },
+        thrust_library::Library {
+            user_dir: request.library,
+        },
+    );
+    let options = |resolver| crate::Overrides {
+        simulation: request.simulation,
+        motor: None,
+        integrator: None,
+        dt_s: None,
+        rtol: None,
+        resolver,
+    };
+    let scenario = crate::prepare_from(source, &[], &options(&bundled))
+        .or_else(|_| crate::prepare_from(source, &[], &options(&library)))?;
+    let origin = match source {
+        crate::RocketSource::File(path) => path.display().to_string(),
+        crate::RocketSource::Text { origin, .. } => origin.to_string(),
+    };
+    let in_file = |e: ScenarioError| ScenarioError::Invalid(format!("{origin}: {e}"));
+    let scan = thrust_library::scan_library(request.library);
+    let stage = guide_stage(&scenario, request.stage).map_err(in_file)?;
+    let candidates =
+        guide_candidates(&scenario, stage, &scan.motors, request.classes).map_err(in_file)?;
+    let total = candidates.motors.len();
+    let guide = guide(&scenario, &candidates, &|| flown(total));
+    Ok((guide, scan.skipped.len()))
+}
+
 /// A delay further than this from the optimum opens the parachute too far from apogee, s.
 pub const MAX_DELAY_ERROR_S: f64 = 1.0;
 

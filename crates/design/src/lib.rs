@@ -9,6 +9,7 @@ mod checks;
 mod data_files;
 mod dispersion;
 mod guide;
+mod keys;
 mod landing;
 mod monte_carlo;
 pub mod ork;
@@ -18,8 +19,8 @@ mod scenario;
 pub use airframe::{
     AERO_TABLE_MAX_MACH, AeroFigures, DEFAULT_AERO_MACH, MAX_STABILITY_CAL, MIN_STABILITY_CAL,
     MachFigures, MotorBody, PartFigures, RocketBody, STABILITY_MIN_SPEED_MPS, Stability,
-    StateFigures, aero_figures, rigid_rocket, rocket_body, stability, stability_warnings,
-    thrusting_area_m2,
+    StateFigures, aero_figures, aero_report, rigid_rocket, rocket_body, stability,
+    stability_warnings, thrusting_area_m2,
 };
 pub use checks::{
     DANGER_RAIL_EXIT_SPEED_MPS, DANGER_THRUST_TO_WEIGHT, EJECTION_DANGER_S, EJECTION_WARNING_S,
@@ -30,17 +31,18 @@ pub use checks::{
 pub use data_files::{DataFiles, Folder, InMemory, MAX_DATA_FILE_BYTES};
 pub use dispersion::{Dispersion, Perturbation, SampleRng, Spread, Statistics};
 pub use guide::{
-    Candidates, Guide, GuideEntry, Judged, MAX_DELAY_ERROR_S, Verdict, assess, fits_mount, guide,
-    guide_candidates, guide_stage, judge,
+    Candidates, Guide, GuideEntry, GuideRequest, Judged, MAX_DELAY_ERROR_S, Verdict, assess,
+    fits_mount, guide, guide_candidates, guide_rocket, guide_stage, judge,
 };
+pub use keys::{KeySetting, KeyValue, set_keys};
 pub use landing::{
     LANDING_PROBABILITIES, LandingEllipse, LandingZone, chi_square_2_quantile, east_north_m,
     fraction_beyond, landing_ellipses, latitude_longitude_deg,
 };
 pub use monte_carlo::{
     BATCH, MAX_SAMPLES, MONTE_CARLO_RTOL, MonteCarlo, Outcome, Run, SHARD_FORMAT, Shard,
-    ShardError, ShardRun, ShardSample, StageLanding, fnv1a64_hex, full_integration_settings,
-    monte_carlo_settings, offset_drag, perturbed_vehicle, shard_range,
+    ShardError, ShardRun, ShardSample, StageLanding, check_sample_count, fnv1a64_hex,
+    full_integration_settings, monte_carlo_settings, offset_drag, perturbed_vehicle, shard_range,
 };
 pub use rocket::{
     BUILD_UP_MAX_MACH, MotorPlacement, MotorSource, MotorSpec, PropulsionSpec, RocketFileError,
@@ -48,5 +50,6 @@ pub use rocket::{
     read_rocket_file_in, read_rocket_file_with,
 };
 pub use scenario::{
-    OpenRocketRun, Overrides, Scenario, ScenarioError, StageMotor, fly_single, prepare,
+    OpenRocketRun, Overrides, RocketSource, Scenario, ScenarioError, StageMotor, fly_single,
+    prepare, prepare_from,
 };

@@ -14,6 +14,21 @@ pub const BATCH: usize = 1000;
 /// The most samples one run may ask for.
 pub const MAX_SAMPLES: usize = 10_000_000;
 
+/// An error unless `samples` lies between 1 and [`MAX_SAMPLES`].
+///
+/// ```
+/// assert!(thrust_design::check_sample_count(1000).is_ok());
+/// assert!(thrust_design::check_sample_count(0).is_err());
+/// ```
+pub fn check_sample_count(samples: usize) -> Result<(), ScenarioError> {
+    if samples == 0 || samples > MAX_SAMPLES {
+        return Err(ScenarioError::Invalid(
+            "--samples must lie between 1 and 10,000,000".into(),
+        ));
+    }
+    Ok(())
+}
+
 /// The tolerance (rtol = atol) a Monte Carlo sample is flown at. Its statistics agree with
 /// flights at 1e-10 to far better than 0.1 % and 1 m (a test), while the spreads themselves
 /// move the results by percents.

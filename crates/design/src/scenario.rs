@@ -411,13 +411,67 @@ fn resolve_delay(
     }
 }
 
+/// Where a rocket to fly comes from.
+#[derive(Debug, Clone, Copy)]
+pub enum RocketSource<'a> {
+    /// A rocket file (`.toml`) or an OpenRocket design (`.ork`) on disk; its data files
+    /// and motor files resolve against its folder.
+    File(&'a Path),
+    /// A rocket file's text: `origin` names it in messages (as `<text>`), its data files and
+    /// motor files resolve against `base_dir`.
+    Text {
+        /// The rocket file.
+        text: &'a str,
+        /// Its name in messages.
+        origin: &'a str,
+        /// The folder its relative paths start from.
+        base_dir: &'a Path,
+    },
+}
+
 /// Reads the rocket file at `rocket_file` and makes it ready to fly with `options`.
 pub fn prepare(rocket_file: &Path, options: &Overrides<'_>) -> Result<Scenario, ScenarioError> {
-    let origin = rocket_file.display().to_string();
-    let rocket_dir = rocket_file.parent().unwrap_or(Path::new("."));
-    let (text, conversion) = if crate::ork::is_ork_path(rocket_file) {
-        let bytes = std::fs::read(rocket_file)
-            .map_err(|e| invalid(format!("{origin}: cannot read: {e}")))?;
+    prepare_from(RocketSource::File(rocket_file), &[], options)
+}
+
+/// Reads the rocket of `source`, sets the keys of `keys` in its text (see
+/// [`crate::set_keys`]; an unknown key is an error that names it), and makes it ready to
+/// fly with `options`.
+///
+/// ```
+/// use thrust_design::{KeyValue, Overrides, RocketSource, prepare_from};
+/// let library = thrust_library::Library { user_dir: None };
+/// let options = Overrides { motor: None, integrator: None, dt_s: None, rtol: None, resolver: &library, simulation: None };
+/// let text = "[rocket]\ndry_mass_kg = 0.034\ndiameter_m = 0.0248\ncd = 0.45\n[motor]\nname = \"C6-5\"\n";
+/// let source = RocketSource::Text { text, origin: "<text>", base_dir: std::path::Path::new(".") };
+/// let scenario = prepare_from(source, &[("rocket.cd".into(), KeyValue::Float(0.6))], &options)?;
+/// assert_eq!(scenario.stages[0].airframe.drag, thrust_sim::Drag::Constant(0.6));
+/// let typo = prepare_from(source, &[("rocket.cdd".into(), KeyValue::Float(0.6))], &options);
+/// assert!(typo.is_err_and(|e| e.to_string().starts_with("overrides: `rocket.cdd` is no key")));
+/// # Ok::<(), thrust_design::ScenarioError>(())
+/// ```
+pub fn prepare_from(
+    source: RocketSource<'_>,
+    keys: &[crate::KeySetting],
+    options: &Overrides<'_>,
+) -> Result<Scenario, ScenarioError> {
+    let (origin, rocket_dir, is_ork) = match source {
+        RocketSource::File(path) => (
+            path.display().to_string(),
+            path.parent().unwrap_or(Path::new(".")),
+            crate::ork::is_ork_path(path),
+        ),
+        RocketSource::Text {
+            origin, base_dir, ..
+        } => (origin.to_string(), base_dir, false),
+    };
+    let (text, conversion) = if is_ork {
+        let bytes = match source {
+            RocketSource::File(path) => {
+                std::fs::read(path).map_err(|e| invalid(format!("{origin}: cannot read: {e}")))?
+            }
+            RocketSource::Text { text, .. } => text.as_bytes().to_vec(),
+        };
         let conversion = crate::ork::read_ork(&bytes)
             .and_then(|design| design.to_toml(options.simulation))
             .map_err(|e| invalid(format!("{origin}: {e}")))?;
@@ -428,16 +482,23 @@ pub fn prepare(rocket_file: &Path, options: &Overrides<'_>) -> Result<Scenario, 
                 "{origin}: --simulation picks a stored simulation of an OpenRocket design (.ork)"
             )));
         }
-        let text = std::fs::read_to_string(rocket_file)
-            .map_err(|e| invalid(format!("{origin}: cannot read: {e}")))?;
+        let text = match source {
+            RocketSource::File(path) => std::fs::read_to_string(path)
+                .map_err(|e| invalid(format!("{origin}: cannot read: {e}")))?,
+            RocketSource::Text { text, .. } => text.to_string(),
+        };
         (text, None)
     };
-    let mut spec = read_rocket_file_in(&text, Some(rocket_dir)).map_err(|error| {
+    let edited = crate::set_keys(&text, keys)?;
+    let mut spec = read_rocket_file_in(&edited, Some(rocket_dir)).map_err(|error| {
+        if let Some(message) = crate::keys::added_key_refused(&text, keys, &error.message) {
+            return invalid(message);
+        }
         ScenarioError::RocketFile {
-            origin: if conversion.is_some() {
-                format!("{origin} (as converted: thrust convert {origin} --to toml)")
-            } else {
-                origin.clone()
+            origin: match (conversion.is_some(), keys.is_empty()) {
+                (true, _) => format!("{origin} (as converted: thrust convert {origin} --to toml)"),
+                (false, false) => format!("{origin} (with overrides)"),
+                (false, true) => origin.clone(),
             },
             error,
         }

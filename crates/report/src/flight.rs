@@ -3,7 +3,7 @@
 
 use crate::{Panel, ReportError, Series, SeriesStyle, Units, plot_curves, plot_panels};
 use serde::Serialize;
-use thrust_design::{PropulsionSpec, Scenario};
+use thrust_design::{PropulsionSpec, Scenario, ScenarioError};
 use thrust_parser::Diagnostic;
 use thrust_sim::{
     Body, Comparison, EventKind, Flight, FlightLog, FlightModel, G0_MPS2, GravityModel, Guidance,
@@ -223,7 +223,56 @@ pub struct FlightReport {
     pub body: Body,
 }
 
+/// A flight's recorded samples as columns (the CSV's, named the same), NaN where the CSV
+/// leaves a cell empty (no Mach number in vacuum, no attitude under a canopy).
+#[derive(Debug, Clone, PartialEq)]
+pub struct SampleColumns {
+    /// Each column's name, as the CSV's header gives it.
+    pub names: Vec<&'static str>,
+    /// Each column's values, one per row.
+    pub values: Vec<Vec<f64>>,
+}
+
+impl SampleColumns {
+    /// The rows' count.
+    pub fn rows(&self) -> usize {
+        self.values.first().map_or(0, Vec::len)
+    }
+}
+
+const SAMPLE_COLUMNS: [&str; 12] = [
+    "t_s",
+    "altitude_m",
+    "speed_mps",
+    "acceleration_mps2",
+    "mass_kg",
+    "thrust_n",
+    "drag_n",
+    "mach",
+    "dynamic_pressure_pa",
+    "downrange_m",
+    "horizontal_velocity_mps",
+    "vertical_velocity_mps",
+];
+
+const ATTITUDE_COLUMNS: [&str; 6] = [
+    "angle_of_attack_deg",
+    "pitch_deg",
+    "yaw_deg",
+    "roll_rate_degps",
+    "pitch_rate_degps",
+    "yaw_rate_degps",
+];
+
 impl FlightReport {
+    /// Flies `scenario` (errors name `origin`) and reports the flight with its warnings: what
+    /// `thrust sim` prints.
+    pub fn fly(scenario: &Scenario, origin: &str) -> Result<FlightReport, ScenarioError> {
+        let flight = scenario.fly_explained(origin)?;
+        let warnings = thrust_design::flight_warnings(scenario, &flight);
+        Ok(FlightReport::new(scenario, flight, warnings))
+    }
+
     /// The report of `flight`, flown from `scenario`, with `warnings`.
     pub fn new(scenario: &Scenario, flight: Flight, warnings: Vec<Diagnostic>) -> FlightReport {
         let spec = &scenario.spec;
@@ -529,35 +578,36 @@ impl FlightReport {
     /// (elevation) and yaw (azimuth from north), and the roll, pitch and yaw rates (empty
     /// under a canopy). Empty but for the header unless flown with `record`.
     pub fn csv(&self, step_s: f64) -> String {
+        let columns = self.sample_columns(step_s);
+        let mut text = columns.names.join(",");
+        text.push('\n');
+        for row in 0..columns.rows() {
+            for (i, column) in columns.values.iter().enumerate() {
+                if i > 0 {
+                    text.push(',');
+                }
+                if !column[row].is_nan() {
+                    text.push_str(&column[row].to_string());
+                }
+            }
+            text.push('\n');
+        }
+        text
+    }
+
+    /// The samples every `step_s` (and at every event) as the CSV's columns: what
+    /// [`FlightReport::csv`] writes and the Python package's `Flight.samples` holds.
+    pub fn sample_columns(&self, step_s: f64) -> SampleColumns {
         let flight = &self.flight;
         let six_dof = flight.samples.iter().any(|s| s.attitude.is_some());
-        let mut text = String::from(
-            "t_s,altitude_m,speed_mps,acceleration_mps2,mass_kg,thrust_n,drag_n,mach,dynamic_pressure_pa,downrange_m,horizontal_velocity_mps,vertical_velocity_mps",
-        );
-        text.push_str(if six_dof {
-            ",angle_of_attack_deg,pitch_deg,yaw_deg,roll_rate_degps,pitch_rate_degps,yaw_rate_degps\n"
-        } else {
-            "\n"
-        });
-        for s in flight.resample(step_s) {
-            let mach = s.mach.map(|m| m.to_string()).unwrap_or_default();
-            let angle = match (six_dof, s.attitude) {
-                (false, _) => String::new(),
-                (true, None) => ",,,,,".into(),
-                (true, Some(a)) => format!(
-                    ",{},{},{},{},{},{}",
-                    a.angle_of_attack_deg()
-                        .map(|angle| angle.to_string())
-                        .unwrap_or_default(),
-                    a.pitch_deg(),
-                    a.yaw_deg(),
-                    a.roll_rate_degps(),
-                    a.pitch_rate_degps(),
-                    a.yaw_rate_degps()
-                ),
-            };
-            text.push_str(&format!(
-                "{},{},{},{},{},{},{},{mach},{},{},{},{}{angle}\n",
+        let mut names = SAMPLE_COLUMNS.to_vec();
+        if six_dof {
+            names.extend(ATTITUDE_COLUMNS);
+        }
+        let samples = flight.resample(step_s);
+        let mut values = vec![Vec::with_capacity(samples.len()); names.len()];
+        for s in &samples {
+            let mut row = vec![
                 s.t_s,
                 s.altitude_m,
                 s.horizontal_velocity_mps.hypot(s.vertical_velocity_mps),
@@ -565,13 +615,30 @@ impl FlightReport {
                 s.mass_kg,
                 s.thrust_n,
                 s.drag_n,
+                s.mach.unwrap_or(f64::NAN),
                 s.dynamic_pressure_pa,
                 s.downrange_m,
                 s.horizontal_velocity_mps,
-                s.vertical_velocity_mps
-            ));
+                s.vertical_velocity_mps,
+            ];
+            if six_dof {
+                match s.attitude {
+                    None => row.extend([f64::NAN; 6]),
+                    Some(a) => row.extend([
+                        a.angle_of_attack_deg().unwrap_or(f64::NAN),
+                        a.pitch_deg(),
+                        a.yaw_deg(),
+                        a.roll_rate_degps(),
+                        a.pitch_rate_degps(),
+                        a.yaw_rate_degps(),
+                    ]),
+                }
+            }
+            for (column, value) in values.iter_mut().zip(row) {
+                column.push(value);
+            }
         }
-        text
+        SampleColumns { names, values }
     }
 
     /// Stacked panels against time with the events marked: altitude, speed and acceleration

@@ -36,13 +36,14 @@ pub use diagnostics::{
     diagnostic_json, diagnostic_line, rocket_file_error_text, serialize_diagnostics,
 };
 pub use flight::{
-    ComparisonReport, FlightReport, GuidanceInput, Inputs, MotorInput, PropulsionInput, StageInput,
-    Stats,
+    ComparisonReport, FlightReport, GuidanceInput, Inputs, MotorInput, PropulsionInput,
+    SampleColumns, StageInput, Stats,
 };
 pub use guide::{guide_html, guide_table, guide_text, guide_values};
 pub use json::motor_json;
 pub use monte_carlo::{
-    landing_geojson, landing_kml, monte_carlo_json, monte_carlo_plot, monte_carlo_text,
+    MonteCarloReport, landing_geojson, landing_kml, monte_carlo_json, monte_carlo_plot,
+    monte_carlo_report, monte_carlo_text,
 };
 pub use motors::{
     Summary, Units, comparison_html, comparison_json, comparison_plot, comparison_table,

@@ -190,6 +190,28 @@ fn landing_zone_json(zone: &LandingZone) -> Value {
     })
 }
 
+/// A Monte Carlo run reported: the JSON of `thrust mc` and the landing zone it gave.
+pub struct MonteCarloReport {
+    /// The JSON of `thrust mc --format json`.
+    pub json: Value,
+    /// The landing points' zone (for the plot and the maps).
+    pub zone: LandingZone,
+}
+
+/// The report of `run`, flown by `mc` from `seed`, with the nominal flight flown for it and
+/// the probability of landing beyond `radius_m` when one is given.
+pub fn monte_carlo_report(
+    mc: &MonteCarlo<'_>,
+    run: &Run,
+    seed: u64,
+    radius_m: Option<f64>,
+) -> Result<MonteCarloReport, thrust_sim::SimError> {
+    let nominal = mc.fly(&Perturbation::default())?;
+    let zone = LandingZone::of(mc, run, &nominal, radius_m);
+    let json = monte_carlo_json(mc, run, &nominal, seed, &zone);
+    Ok(MonteCarloReport { json, zone })
+}
+
 /// The JSON of `thrust mc`: counts, the statistics of each result, the nominal flight, the
 /// landing zone and each declared input's spread with the values drawn.
 pub fn monte_carlo_json(

@@ -1,0 +1,166 @@
+//! Keys of a rocket file set by their TOML path (`rocket.cd = 0.5`) without writing a file:
+//! what the Python package's `overrides` and the page's form change. The edited text keeps
+//! every line it does not touch, so a later error's position still points at the input.
+
+use crate::ScenarioError;
+use toml_edit::{DocumentMut, Item, Table, Value};
+
+/// A value given to a rocket-file key.
+#[derive(Debug, Clone, PartialEq)]
+pub enum KeyValue {
+    /// `true` or `false`.
+    Bool(bool),
+    /// A whole number.
+    Integer(i64),
+    /// A number.
+    Float(f64),
+    /// Text (a motor name, a file, a model).
+    Text(String),
+    /// An array of values.
+    List(Vec<KeyValue>),
+}
+
+impl KeyValue {
+    fn to_toml(&self) -> Result<Value, String> {
+        Ok(match self {
+            KeyValue::Bool(b) => Value::from(*b),
+            KeyValue::Integer(i) => Value::from(*i),
+            KeyValue::Float(x) if x.is_finite() => Value::from(*x),
+            KeyValue::Float(x) => return Err(format!("{x} is no number a rocket file can hold")),
+            KeyValue::Text(text) => Value::from(text.as_str()),
+            KeyValue::List(values) => {
+                let mut array = toml_edit::Array::new();
+                for value in values {
+                    array.push(value.to_toml()?);
+                }
+                Value::Array(array)
+            }
+        })
+    }
+}
+
+/// One key to set: its dotted TOML path (a number picks one table of an array of tables
+/// from 0, `part.1.length_m`) and its value.
+pub type KeySetting = (String, KeyValue);
+
+/// The rocket file `text` with each key of `settings` set (created where missing, its
+/// tables too). Whether a key is one a rocket file knows is told when the result is read
+/// ([`crate::prepare_from`] names the override).
+///
+/// ```
+/// use thrust_design::{KeyValue, set_keys};
+/// let text = "[rocket]\ndry_mass_kg = 0.034 # weighed\ncd = 0.45\n";
+/// let edited = set_keys(text, &[("rocket.cd".into(), KeyValue::Float(0.5))])?;
+/// assert_eq!(edited, "[rocket]\ndry_mass_kg = 0.034 # weighed\ncd = 0.5\n");
+/// assert!(set_keys(text, &[("rocket.dry_mass_kg.x".into(), KeyValue::Integer(1))]).is_err());
+/// # Ok::<(), thrust_design::ScenarioError>(())
+/// ```
+pub fn set_keys(text: &str, settings: &[KeySetting]) -> Result<String, ScenarioError> {
+    if settings.is_empty() {
+        return Ok(text.to_string());
+    }
+    let mut document: DocumentMut = text.parse().map_err(|e: toml_edit::TomlError| {
+        ScenarioError::Invalid(format!(
+            "the rocket file is no TOML, so no key can be set in it: {}",
+            e.message()
+        ))
+    })?;
+    for (path, value) in settings {
+        let refused = |why: &str| ScenarioError::Invalid(format!("overrides: `{path}`: {why}"));
+        let segments: Vec<&str> = path.split('.').collect();
+        let Some((leaf, tables)) = segments.split_last() else {
+            return Err(refused("an empty path"));
+        };
+        if segments.iter().any(|s| s.trim().is_empty()) {
+            return Err(refused("an empty segment; give a path like rocket.cd"));
+        }
+        let value = value.to_toml().map_err(|e| refused(&e))?;
+        let mut table: &mut Table = document.as_table_mut();
+        let mut segment_index = 0;
+        while segment_index < tables.len() {
+            let name = tables[segment_index];
+            let item = table
+                .entry(name)
+                .or_insert_with(|| Item::Table(Table::new()));
+            table = match item {
+                Item::Table(inner) => inner,
+                Item::ArrayOfTables(array) => {
+                    let count = array.len();
+                    let index = tables
+                        .get(segment_index + 1)
+                        .and_then(|s| s.parse::<usize>().ok())
+                        .ok_or_else(|| {
+                            refused(&format!(
+                                "[[{name}]] holds {count} tables: pick one by its number from 0, as {name}.0"
+                            ))
+                        })?;
+                    segment_index += 1;
+                    array.get_mut(index).ok_or_else(|| {
+                        refused(&format!(
+                            "[[{name}]] holds {count} tables, numbered 0 to {}",
+                            count.saturating_sub(1)
+                        ))
+                    })?
+                }
+                _ => return Err(refused(&format!("`{name}` is a value, not a table"))),
+            };
+            segment_index += 1;
+        }
+        match table.get_mut(leaf) {
+            Some(Item::Value(old)) => {
+                // Keep the comment written after the old value.
+                let decor = old.decor().clone();
+                *old = value;
+                *old.decor_mut() = decor;
+            }
+            Some(_) => return Err(refused(&format!("`{leaf}` is a table, not a value"))),
+            None => {
+                table.insert(leaf, Item::Value(value));
+            }
+        }
+    }
+    Ok(document.to_string())
+}
+
+/// The override that a reading error blames, when it refuses a key the overrides added.
+pub(crate) fn added_key_refused(
+    original: &str,
+    settings: &[KeySetting],
+    message: &str,
+) -> Option<String> {
+    let refused = message.strip_prefix("unknown key `")?.split('`').next()?;
+    let original: Option<DocumentMut> = original.parse().ok();
+    settings
+        .iter()
+        .map(|(path, _)| path)
+        .find(|path| {
+            path.rsplit('.').next() == Some(refused)
+                && original.as_ref().is_none_or(|doc| !has_path(doc, path))
+        })
+        .map(|path| format!("overrides: `{path}` is no key of a rocket file: {message}"))
+}
+
+fn has_path(document: &DocumentMut, path: &str) -> bool {
+    let mut table: &Table = document.as_table();
+    let mut segments = path.split('.').peekable();
+    while let Some(segment) = segments.next() {
+        let last = segments.peek().is_none();
+        match table.get(segment) {
+            None => return false,
+            Some(_) if last => return true,
+            Some(Item::Table(inner)) => table = inner,
+            Some(Item::ArrayOfTables(array)) => {
+                match segments.next().and_then(|s| s.parse::<usize>().ok()) {
+                    Some(index) if segments.peek().is_none() => return index < array.len(),
+                    Some(index) => match array.get(index) {
+                        Some(inner) => table = inner,
+                        None => return false,
+                    },
+                    None => return false,
+                }
+            }
+            Some(_) => return false,
+        }
+    }
+    false
+}
