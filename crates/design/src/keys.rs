@@ -164,3 +164,78 @@ fn has_path(document: &DocumentMut, path: &str) -> bool {
     }
     false
 }
+
+#[cfg(test)]
+#[allow(clippy::panic)]
+mod tests {
+    use super::*;
+
+    fn set(text: &str, path: &str, value: KeyValue) -> Result<String, String> {
+        set_keys(text, &[(path.into(), value)]).map_err(|e| e.to_string())
+    }
+
+    const ROCKET: &str = "name = \"A\"\n\n[rocket]\ncd = 0.45   # guessed\n\n[[part]]\nkind = \"nose\"\n\n[[part]]\nkind = \"fins\"\ncount = 3\n\n[launch]\nrail_length_m = 1.0\n";
+
+    #[test]
+    fn a_value_is_replaced_in_place_and_other_lines_are_kept() {
+        let edited = set(ROCKET, "rocket.cd", KeyValue::Float(0.5)).unwrap_or_default();
+        assert_eq!(
+            edited,
+            ROCKET.replace("cd = 0.45   # guessed", "cd = 0.5   # guessed")
+        );
+        let edited = set(ROCKET, "part.1.count", KeyValue::Integer(4)).unwrap_or_default();
+        assert_eq!(edited, ROCKET.replace("count = 3", "count = 4"));
+        let edited = set(ROCKET, "name", KeyValue::Text("B".into())).unwrap_or_default();
+        assert!(edited.starts_with("name = \"B\"\n\n[rocket]\n"), "{edited}");
+    }
+
+    #[test]
+    fn missing_keys_and_tables_are_created() {
+        let edited = set(ROCKET, "launch.elevation_deg", KeyValue::Integer(85)).unwrap_or_default();
+        let table: toml::Table = toml::from_str(&edited).unwrap_or_default();
+        assert_eq!(table["launch"]["elevation_deg"].as_integer(), Some(85));
+        assert_eq!(table["launch"]["rail_length_m"].as_float(), Some(1.0));
+        let edited = set(ROCKET, "wind.speed_mps", KeyValue::Float(3.0)).unwrap_or_default();
+        let table: toml::Table = toml::from_str(&edited).unwrap_or_default();
+        assert_eq!(table["wind"]["speed_mps"].as_float(), Some(3.0));
+        let list = KeyValue::List(vec![KeyValue::Float(1.0), KeyValue::Bool(true)]);
+        let edited = set(ROCKET, "rocket.x", list).unwrap_or_default();
+        assert!(edited.contains("x = [1.0, true]"), "{edited}");
+    }
+
+    #[test]
+    fn paths_that_cannot_be_set_are_refused_with_why() {
+        let refused = |path: &str| set(ROCKET, path, KeyValue::Integer(1)).unwrap_err();
+        assert!(refused("part.2.count").contains("[[part]] holds 2 tables, numbered 0 to 1"));
+        assert!(refused("part.count").contains("pick one by its number from 0"));
+        assert!(refused("rocket.cd.x").contains("`cd` is a value, not a table"));
+        assert!(refused("rocket").contains("`rocket` is a table, not a value"));
+        assert!(refused("rocket..cd").contains("an empty segment"));
+        let nan = set(ROCKET, "rocket.cd", KeyValue::Float(f64::NAN)).unwrap_err();
+        assert!(nan.contains("no number a rocket file can hold"), "{nan}");
+        let not_toml = set("[rocket\n", "rocket.cd", KeyValue::Integer(1)).unwrap_err();
+        assert!(not_toml.contains("no TOML"), "{not_toml}");
+    }
+
+    #[test]
+    fn an_unknown_key_is_blamed_on_the_override_that_added_it() {
+        let settings = [("rocket.cdd".to_string(), KeyValue::Float(0.5))];
+        let message = "unknown key `cdd`, expected one of `cd`";
+        let blamed = added_key_refused(ROCKET, &settings, message).unwrap_or_default();
+        assert!(blamed.starts_with("overrides: `rocket.cdd` is no key of a rocket file"));
+        // A key already in the file is not the override's fault.
+        let settings = [("rocket.cd".to_string(), KeyValue::Float(0.5))];
+        assert_eq!(
+            added_key_refused(ROCKET, &settings, "unknown key `cd`, ..."),
+            None
+        );
+        assert!(has_path(
+            &ROCKET.parse().unwrap_or_default(),
+            "part.1.count"
+        ));
+        assert!(!has_path(
+            &ROCKET.parse().unwrap_or_default(),
+            "part.2.count"
+        ));
+    }
+}
