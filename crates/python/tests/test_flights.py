@@ -181,3 +181,10 @@ def test_an_override_in_an_array_of_tables_equals_an_edited_file(cli, tmp_path):
     assert flown.report["apogee_m"] == edited_flight["apogee_m"]
     # Four fins pull the centre of pressure aft.
     assert expected["cp_m"] > three["cp_m"]
+
+
+def test_an_openrocket_design_flies_like_thrust_sim(cli):
+    design = "tests/ork/A simple model rocket (format 1.0).ork"
+    expected = json.loads(cli("sim", design, "--format", "json"))
+    assert expected["apogee_m"] > 50
+    assert_same(thrust.simulate(pathlib.Path(design)).report, expected)
