@@ -167,7 +167,8 @@ fn csv_time_series_and_imperial_text() {
             "dynamic_pressure_pa",
             "downrange_m",
             "horizontal_velocity_mps",
-            "vertical_velocity_mps"
+            "vertical_velocity_mps",
+            "crossrange_m"
         ]
     );
     let rows: Vec<Vec<f64>> = reader
@@ -187,6 +188,39 @@ fn csv_time_series_and_imperial_text() {
     assert!(rows.windows(2).all(|w| w[1][0] > w[0][0]));
     // Mass falls from lift-off to burnout mass and stays.
     assert!((rows.last().unwrap()[4] - (0.034 + 0.01635 - 0.0033)).abs() < 1e-12);
+}
+
+#[test]
+fn the_csv_track_drifts_with_the_canopy_to_the_landing_point() {
+    // A 1-DOF Alpha under its parachute in a west wind: the state holds no horizontal
+    // position, so the drift is the engine's; the rows carry it down to the landing.
+    let sandbox = Sandbox::new();
+    let csv_path = sandbox.path("drift.csv");
+    let example = repo("examples/alpha_a8_dispersion.toml");
+    let run = sandbox.run(&["sim", &example, "--csv", &csv_path.display().to_string()]);
+    assert_eq!(run.code, Some(0), "{}", run.stderr);
+    let json = sandbox.json(&["sim", &example, "--format", "json"]);
+    let mut reader = csv::Reader::from_path(&csv_path).unwrap();
+    let header = reader.headers().unwrap().clone();
+    let column = |name: &str| header.iter().position(|h| h == name).unwrap();
+    let (down, cross) = (column("downrange_m"), column("crossrange_m"));
+    let rows: Vec<Vec<f64>> = reader
+        .records()
+        .map(|r| r.unwrap().iter().map(|v| v.parse().unwrap()).collect())
+        .collect();
+    let last = rows.last().unwrap();
+    let crossrange = number(&json, "crossrange_m");
+    assert!(crossrange > 30.0, "{crossrange}");
+    assert!((last[cross] - crossrange).abs() < 1e-9);
+    assert!((last[down] - number(&json, "downrange_m")).abs() < 1e-9);
+    // Nothing drifts before the parachute opens; it grows steadily after.
+    let ejection = number(&json, "ejection_time_s");
+    assert!(
+        rows.iter()
+            .filter(|r| r[0] < ejection)
+            .all(|r| r[cross] == 0.0)
+    );
+    assert!(rows.windows(2).all(|w| w[1][cross] >= w[0][cross]));
 }
 
 fn rocket(sandbox: &Sandbox, body: &str) -> String {

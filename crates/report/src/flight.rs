@@ -240,7 +240,7 @@ impl SampleColumns {
     }
 }
 
-const SAMPLE_COLUMNS: [&str; 12] = [
+const SAMPLE_COLUMNS: [&str; 13] = [
     "t_s",
     "altitude_m",
     "speed_mps",
@@ -253,6 +253,7 @@ const SAMPLE_COLUMNS: [&str; 12] = [
     "downrange_m",
     "horizontal_velocity_mps",
     "vertical_velocity_mps",
+    "crossrange_m",
 ];
 
 const ATTITUDE_COLUMNS: [&str; 6] = [
@@ -620,6 +621,7 @@ impl FlightReport {
                 s.downrange_m,
                 s.horizontal_velocity_mps,
                 s.vertical_velocity_mps,
+                s.crossrange_m,
             ];
             if six_dof {
                 match s.attitude {

@@ -434,7 +434,8 @@ pub fn run<const N: usize, D: Dynamics<N>>(
     let (mut max_acceleration, mut max_mach, mut max_descent) = (0.0f64, None::<f64>, None::<f64>);
     let (mut t, mut y) = (t0, y0);
     if settings.record {
-        track.samples.push(model.evaluate(&mode, t, &y, t).sample);
+        let sample = model.evaluate(&mode, t, &y, t).sample;
+        track.samples.push(drifted(sample, track.drift_m));
     }
     let site = environment.site_altitude_m;
     let mark_count = model.altitude_marks().len();
@@ -598,7 +599,7 @@ pub fn run<const N: usize, D: Dynamics<N>>(
             max_descent = Some(max_descent.map_or(descent, |m| m.max(descent)));
         }
         if let (true, Some(now)) = (settings.record, now) {
-            track.samples.push(now.sample);
+            track.samples.push(drifted(now.sample, track.drift_m));
         }
         let deployed_before = mode.deployed;
         let mut happenings = Happenings {
@@ -660,7 +661,8 @@ pub fn run<const N: usize, D: Dynamics<N>>(
         if settings.record && (mode.deployed != deployed_before || reshaped) {
             // A device opened or a stage dropped: the sample above is the left limit, this
             // the right one, so interpolation never spans the change.
-            track.samples.push(model.evaluate(&mode, t, &y, t).sample);
+            let sample = model.evaluate(&mode, t, &y, t).sample;
+            track.samples.push(drifted(sample, track.drift_m));
         }
     }
     track.end = (t, model.kinematics(&y));
@@ -746,6 +748,14 @@ pub fn check_settings(settings: &Settings) -> Result<(), SimError> {
         }
     }
     Ok(())
+}
+
+/// A recorded sample placed where the rocket is: the drift under a canopy so far (which the
+/// point-mass models' states do not carry) added to its position.
+fn drifted(mut sample: Sample, drift_m: (f64, f64)) -> Sample {
+    sample.downrange_m += drift_m.0;
+    sample.crossrange_m += drift_m.1;
+    sample
 }
 
 /// The [`Flight`] of a track flown from `t0`, after the `opening` events (ignition,
@@ -940,6 +950,7 @@ mod tests {
                     mach: None,
                     dynamic_pressure_pa: 0.0,
                     downrange_m: 0.0,
+                    crossrange_m: 0.0,
                     horizontal_velocity_mps: 0.0,
                     attitude: None,
                 },

@@ -274,6 +274,9 @@ pub struct Sample {
     pub downrange_m: f64,
     /// Horizontal velocity in the launch plane (3-DOF; 0 in 1-DOF), m/s.
     pub horizontal_velocity_mps: f64,
+    /// Distance across the launch plane, to the right of the heading (the drift under a
+    /// canopy in every model, the flight's own in 6-DOF), m.
+    pub crossrange_m: f64,
     /// Where the rocket points and how it turns (6-DOF only, off a canopy).
     pub attitude: Option<Attitude>,
 }
@@ -597,6 +600,7 @@ impl Flight {
             mach: a.mach.zip(b.mach).map(|(x, y)| lerp(x, y)),
             dynamic_pressure_pa: lerp(a.dynamic_pressure_pa, b.dynamic_pressure_pa),
             downrange_m: lerp(a.downrange_m, b.downrange_m),
+            crossrange_m: lerp(a.crossrange_m, b.crossrange_m),
             horizontal_velocity_mps: lerp(a.horizontal_velocity_mps, b.horizontal_velocity_mps),
             attitude: a.attitude.zip(b.attitude).map(|(x, y)| {
                 let lerp3 = |p: [f64; 3], q: [f64; 3]| {

@@ -226,6 +226,7 @@ impl Dynamics<4> for Planar<'_> {
                 mach,
                 dynamic_pressure_pa: q,
                 downrange_m: x,
+                crossrange_m: 0.0,
                 horizontal_velocity_mps: u,
                 attitude: None,
             },

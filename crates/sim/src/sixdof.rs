@@ -391,7 +391,7 @@ impl Dynamics<14> for SixDof<'_> {
         } else {
             acceleration[2]
         };
-        let (down, _) = self.plane(p[0], p[1]);
+        let (down, cross) = self.plane(p[0], p[1]);
         let (down_v, _) = self.plane(v[0], v[1]);
         Evaluation {
             derivative: RigidState {
@@ -412,6 +412,7 @@ impl Dynamics<14> for SixDof<'_> {
                 mach,
                 dynamic_pressure_pa: dynamic,
                 downrange_m: down,
+                crossrange_m: cross,
                 horizontal_velocity_mps: down_v,
                 attitude: (!canopy).then(|| {
                     let turn = if on_rail {

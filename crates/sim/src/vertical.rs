@@ -111,6 +111,7 @@ impl Dynamics<2> for Vertical<'_> {
                 mach,
                 dynamic_pressure_pa: q,
                 downrange_m: 0.0,
+                crossrange_m: 0.0,
                 horizontal_velocity_mps: 0.0,
                 attitude: None,
             },
