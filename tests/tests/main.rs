@@ -24,5 +24,7 @@ mod golden;
 mod openrocket;
 // OpenRocket designs: load, fly beside the stored results, convert, hostile files.
 mod ork;
+// what a person sees: plots parsed back.
+mod plots;
 // the catalogue of dangerous and sound flights, each with its findings.
 mod dangerous_flights;

@@ -366,6 +366,35 @@ pub fn stability(scenario: &Scenario, flight: &Flight) -> Option<Stability> {
     })
 }
 
+/// The stability margin from lift-off to apogee at about `points` instants (the Mach number
+/// of the recorded flight at each), for a plot: `(time_s, margin_cal)`; `None` unless the
+/// rocket is described by parts and the flight was recorded.
+pub fn stability_series(
+    scenario: &Scenario,
+    flight: &Flight,
+    points: usize,
+) -> Option<Vec<(f64, f64)>> {
+    let body = rocket_body(scenario)?;
+    let start = flight.samples.first()?.t_s;
+    let apogee = flight
+        .events
+        .iter()
+        .find(|e| e.kind == EventKind::Apogee)
+        .map_or(flight.apogee_time_s, |e| e.time_s);
+    let step = (apogee - start).max(0.0) / points.max(1) as f64;
+    if step.is_nan() || step <= 0.0 {
+        return None;
+    }
+    let series = (0..=points.max(1))
+        .filter_map(|i| flight.sample_at(start + i as f64 * step))
+        .map(|s| {
+            let margin = margin_at(scenario, &body, flight, s.t_s, s.mach.unwrap_or(0.0));
+            (s.t_s, margin)
+        })
+        .collect();
+    Some(series)
+}
+
 /// `unstable` (danger), `marginal_stability` (warning) or `overstable` (note) by the margin
 /// at rail exit (at lift-off when the flight has no rail exit).
 pub fn stability_warnings(stability: &Stability) -> Vec<Diagnostic> {

@@ -20,7 +20,7 @@ pub use airframe::{
     AERO_TABLE_MAX_MACH, AeroFigures, DEFAULT_AERO_MACH, MAX_STABILITY_CAL, MIN_STABILITY_CAL,
     MachFigures, MotorBody, PartFigures, RocketBody, STABILITY_MIN_SPEED_MPS, Stability,
     StateFigures, aero_figures, aero_report, rigid_rocket, rocket_body, stability,
-    stability_warnings, thrusting_area_m2,
+    stability_series, stability_warnings, thrusting_area_m2,
 };
 pub use checks::{
     DANGER_RAIL_EXIT_SPEED_MPS, DANGER_THRUST_TO_WEIGHT, EJECTION_DANGER_S, EJECTION_WARNING_S,

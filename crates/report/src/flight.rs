@@ -221,6 +221,10 @@ pub struct FlightReport {
     /// The body flown from (for the specific energy of the plots).
     #[serde(skip)]
     pub body: Body,
+    /// The stability margin from lift-off to apogee (rockets described by parts, recorded
+    /// flights): `(time_s, margin_cal)`, for the plot.
+    #[serde(skip)]
+    pub stability_series: Option<Vec<(f64, f64)>>,
 }
 
 /// A flight's recorded samples as columns (the CSV's, named the same), NaN where the CSV
@@ -363,6 +367,7 @@ impl FlightReport {
             comparison: None,
             label: vehicle_label(scenario),
             body: scenario.environment.body,
+            stability_series: thrust_design::stability_series(scenario, &flight, 200),
             flight,
         }
     }
@@ -643,11 +648,19 @@ impl FlightReport {
         SampleColumns { names, values }
     }
 
-    /// Stacked panels against time with the events marked: altitude, speed and acceleration
-    /// for a vertical flight; altitude, speed, Mach, downrange, flight-path angle, mass, q and
-    /// specific energy in 3-DOF; in 6-DOF altitude, speed, the angle of attack, the axis'
-    /// pitch beside the flight path's, and the roll rate when the rocket spins (the attitude
-    /// panels end where a canopy opens).
+    /// True for a launch vehicle (10 kg or more at lift-off and an apogee of 10 km or more):
+    /// its plot keeps the orbital panels (tonnes, kilometres, specific energy).
+    pub fn is_launch_vehicle(&self) -> bool {
+        let liftoff_mass_kg = self.flight.samples.first().map_or(0.0, |s| s.mass_kg);
+        liftoff_mass_kg >= HOBBY_MAX_MASS_KG && self.flight.apogee_m >= HOBBY_MAX_APOGEE_M
+    }
+
+    /// Stacked panels against time with the events marked. A hobby rocket (under 10 kg or
+    /// below 10 km) gets altitude, speed and acceleration, Mach when it passes 0.3, its mass
+    /// in g or kg, the ground track (downrange and crossrange) when it drifts, the stability
+    /// margin when it is described by parts, and in 6-DOF the angle of attack, the pitch of
+    /// its axis beside the flight path's and its roll rate when it spins; a launch vehicle
+    /// gets altitude, speed, Mach, downrange, flight-path angle, mass, q and specific energy.
     pub fn plot(&self) -> Result<String, ReportError> {
         let flight = &self.flight;
         // About 2,000 points per curve: 10 ms for a model rocket, coarser for a long flight.
@@ -657,6 +670,10 @@ impl FlightReport {
             label: label.into(),
             points: samples.iter().map(|s| (s.t_s, f(s))).collect(),
             style: SeriesStyle::Line,
+        };
+        let panel = |y_label: &str, series: Vec<Series>| Panel {
+            y_label: y_label.into(),
+            series,
         };
         // Only the instants that have an attitude (a 6-DOF flight off its canopies).
         let attitude_series =
@@ -677,118 +694,173 @@ impl FlightReport {
                     .to_degrees()
             }
         };
-        let speed = Panel {
-            y_label: "speed (m/s)".into(),
-            series: vec![series("speed", &|s| {
-                s.horizontal_velocity_mps.hypot(s.vertical_velocity_mps)
-            })],
+        let speed = || {
+            panel(
+                "speed (m/s)",
+                vec![series("speed", &|s| {
+                    s.horizontal_velocity_mps.hypot(s.vertical_velocity_mps)
+                })],
+            )
         };
-        let panels = if self.inputs.flight_model == FlightModel::SixDof {
-            let mut panels = vec![
-                Panel {
-                    y_label: "altitude (m)".into(),
-                    series: vec![series("altitude", &|s| s.altitude_m)],
-                },
-                speed,
-                Panel {
-                    y_label: "angle of attack (deg)".into(),
-                    series: vec![attitude_series("angle of attack", &|a| {
-                        a.angle_of_attack_deg()
-                    })],
-                },
-                Panel {
-                    y_label: "pitch (deg)".into(),
-                    series: vec![
-                        attitude_series("axis", &|a| Some(a.pitch_deg())),
-                        Series {
-                            label: "flight path".into(),
-                            points: samples
-                                .iter()
-                                .filter(|s| s.attitude.is_some())
-                                .map(|s| (s.t_s, path_deg(s)))
-                                .collect(),
-                            style: SeriesStyle::Line,
-                        },
-                    ],
-                },
-            ];
-            let roll = attitude_series("roll rate", &|a| Some(a.roll_rate_degps()));
-            if roll.points.iter().any(|p| p.1.abs() > 1e-3) {
-                panels.push(Panel {
-                    y_label: "roll rate (deg/s)".into(),
-                    series: vec![roll],
-                });
-            }
-            panels
-        } else if self.inputs.flight_model == FlightModel::ThreeDof {
+        let max_mass_kg = samples.iter().map(|s| s.mass_kg).fold(0.0, f64::max);
+        let panels = if self.is_launch_vehicle() {
             let (body, site) = (self.body, self.inputs.site_altitude_m);
+            let (mass_label, mass_unit) = mass_unit(max_mass_kg);
             vec![
-                Panel {
-                    y_label: "altitude (km)".into(),
-                    series: vec![series("altitude", &|s| s.altitude_m / 1e3)],
-                },
-                speed,
-                Panel {
-                    y_label: "Mach".into(),
-                    series: vec![series("Mach", &|s| s.mach.unwrap_or(0.0))],
-                },
-                Panel {
-                    y_label: "downrange (km)".into(),
-                    series: vec![series("downrange", &|s| s.downrange_m / 1e3)],
-                },
-                Panel {
-                    y_label: "flight path (deg)".into(),
-                    series: vec![series("flight-path angle", &path_deg)],
-                },
-                Panel {
-                    y_label: "mass (t)".into(),
-                    series: vec![series("mass", &|s| s.mass_kg / 1e3)],
-                },
-                Panel {
-                    y_label: "dynamic pressure (kPa)".into(),
-                    series: vec![series("q", &|s| s.dynamic_pressure_pa / 1e3)],
-                },
-                Panel {
-                    y_label: "specific energy (MJ/kg)".into(),
-                    series: vec![series("v²/2 − μ/r", &|s| {
+                panel(
+                    "altitude (km)",
+                    vec![series("altitude", &|s| s.altitude_m / 1e3)],
+                ),
+                speed(),
+                panel("Mach", vec![series("Mach", &|s| s.mach.unwrap_or(0.0))]),
+                panel(
+                    "downrange (km)",
+                    vec![series("downrange", &|s| s.downrange_m / 1e3)],
+                ),
+                panel(
+                    "flight path (deg)",
+                    vec![series("flight-path angle", &path_deg)],
+                ),
+                panel(
+                    &format!("mass ({mass_label})"),
+                    vec![series("mass", &|s| s.mass_kg / mass_unit)],
+                ),
+                panel(
+                    "dynamic pressure (kPa)",
+                    vec![series("q", &|s| s.dynamic_pressure_pa / 1e3)],
+                ),
+                panel(
+                    "specific energy (MJ/kg)",
+                    vec![series("v²/2 − μ/r", &|s| {
                         thrust_sim::specific_energy_jpkg(
                             body,
                             site + s.altitude_m,
                             s.horizontal_velocity_mps.hypot(s.vertical_velocity_mps),
                         ) / 1e6
                     })],
-                },
+                ),
             ]
         } else {
-            vec![
-                Panel {
-                    y_label: "altitude (m)".into(),
-                    series: vec![series("altitude", &|s| s.altitude_m)],
-                },
-                Panel {
-                    y_label: "speed (m/s)".into(),
-                    series: vec![series("speed", &|s| s.vertical_velocity_mps.abs())],
-                },
-                Panel {
-                    y_label: "acceleration (m/s²)".into(),
-                    series: vec![series("acceleration", &|s| s.acceleration_mps2)],
-                },
-            ]
+            let (altitude_label, altitude_unit) = if flight.apogee_m >= HOBBY_MAX_APOGEE_M {
+                ("altitude (km)", 1e3)
+            } else {
+                ("altitude (m)", 1.0)
+            };
+            let mut panels = vec![
+                panel(
+                    altitude_label,
+                    vec![series("altitude", &|s| s.altitude_m / altitude_unit)],
+                ),
+                speed(),
+                panel(
+                    "acceleration (m/s²)",
+                    vec![series("acceleration", &|s| s.acceleration_mps2)],
+                ),
+            ];
+            if flight.max_mach.is_some_and(|m| m > 0.3) {
+                panels.push(panel(
+                    "Mach",
+                    vec![series("Mach", &|s| s.mach.unwrap_or(0.0))],
+                ));
+            }
+            let (mass_label, mass_unit) = mass_unit(max_mass_kg);
+            panels.push(panel(
+                &format!("mass ({mass_label})"),
+                vec![series("mass", &|s| s.mass_kg / mass_unit)],
+            ));
+            let drift_m = samples
+                .iter()
+                .map(|s| s.downrange_m.abs().max(s.crossrange_m.abs()))
+                .fold(0.0, f64::max);
+            if drift_m > GROUND_TRACK_MIN_M {
+                panels.push(panel(
+                    "ground track (m)",
+                    vec![
+                        series("downrange", &|s| s.downrange_m),
+                        series("crossrange (right)", &|s| s.crossrange_m),
+                    ],
+                ));
+            }
+            if let Some(margins) = &self.stability_series {
+                panels.push(panel(
+                    "stability margin (cal)",
+                    vec![Series {
+                        label: "margin".into(),
+                        points: margins.clone(),
+                        style: SeriesStyle::Line,
+                    }],
+                ));
+            }
+            if self.inputs.flight_model == FlightModel::SixDof {
+                // A panel of a quantity that never moves from its value says nothing.
+                let varies = |one: &Series| {
+                    let (low, high) = one
+                        .points
+                        .iter()
+                        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| {
+                            (lo.min(p.1), hi.max(p.1))
+                        });
+                    high - low > ATTITUDE_MIN_CHANGE
+                };
+                let angle = attitude_series("angle of attack", &|a| a.angle_of_attack_deg());
+                if varies(&angle) {
+                    panels.push(panel("angle of attack (deg)", vec![angle]));
+                }
+                let axis = attitude_series("axis", &|a| Some(a.pitch_deg()));
+                if varies(&axis) {
+                    let path = Series {
+                        label: "flight path".into(),
+                        points: samples
+                            .iter()
+                            .filter(|s| s.attitude.is_some())
+                            .map(|s| (s.t_s, path_deg(s)))
+                            .collect(),
+                        style: SeriesStyle::Line,
+                    };
+                    panels.push(panel("pitch (deg)", vec![axis, path]));
+                }
+                let roll = attitude_series("roll rate", &|a| Some(a.roll_rate_degps()));
+                if varies(&roll) {
+                    panels.push(panel("roll rate (deg/s)", vec![roll]));
+                }
+            }
+            panels
         };
         let markers: Vec<(f64, String)> = flight
             .events
             .iter()
             .filter(|e| !matches!(e.kind, EventKind::Ignition | EventKind::MaxQ))
             .map(|e| {
-                (
-                    e.time_s,
-                    e.device.clone().map_or(e.kind.name().to_string(), |d| {
-                        format!("{} {d}", e.kind.name())
-                    }),
-                )
+                let kind = e.kind.name().replace('_', " ");
+                let label = e
+                    .device
+                    .as_ref()
+                    .map_or(kind.clone(), |d| format!("{kind} {d}"));
+                (e.time_s, label)
             })
             .collect();
         plot_panels(&self.label, "time (s)", &panels, &markers)
+    }
+}
+
+/// A rocket lighter than this at lift-off gets the hobby plot, kg.
+pub const HOBBY_MAX_MASS_KG: f64 = 10.0;
+/// A rocket whose apogee stays below this gets the hobby plot, m.
+pub const HOBBY_MAX_APOGEE_M: f64 = 10_000.0;
+/// A 6-DOF attitude panel is drawn when its quantity changes by more than this (deg or
+/// deg/s).
+const ATTITUDE_MIN_CHANGE: f64 = 0.05;
+/// The hobby plot shows the ground track when the rocket drifts farther than this, m.
+const GROUND_TRACK_MIN_M: f64 = 0.5;
+
+/// The unit that keeps a mass's ticks readable: g below 1 kg, t from 1,000 kg.
+fn mass_unit(max_mass_kg: f64) -> (&'static str, f64) {
+    if max_mass_kg < 1.0 {
+        ("g", 1e-3)
+    } else if max_mass_kg < 1e3 {
+        ("kg", 1.0)
+    } else {
+        ("t", 1e3)
     }
 }
 
@@ -836,12 +908,19 @@ fn stage_inputs(scenario: &Scenario) -> Vec<StageInput> {
 }
 
 /// "Alpha on Estes C6" or "Launcher (2 stages)".
+/// "Alpha on Estes C6-5": the rocket's name (without the motor a name like "Alpha on C6-5"
+/// states, which `--motor` may have replaced) and the motor flown with its delay.
 fn vehicle_label(prepared: &Scenario) -> String {
     let name = prepared.spec.name.as_deref().unwrap_or("rocket");
     match (prepared.spec.single_motor(), prepared.first_motor()) {
-        (Some(_), Some(motor)) => {
-            let motor = &motor.loaded.parsed.value;
-            format!("{name} on {} {}", motor.manufacturer, motor.designation)
+        (Some(_), Some(flown)) => {
+            let rocket = name.split(" on ").next().unwrap_or(name).trim();
+            let motor = &flown.loaded.parsed.value;
+            let delay = flown.delay_s.map_or(String::new(), |d| format!("-{d}"));
+            format!(
+                "{rocket} on {} {}{delay}",
+                motor.manufacturer, motor.designation
+            )
         }
         _ => {
             let count = prepared.stages.len();

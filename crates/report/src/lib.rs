@@ -206,8 +206,9 @@ pub struct Panel {
     pub series: Vec<Series>,
 }
 
-/// Panels stacked over one time axis, with vertical event markers (labelled in the top
-/// panel); 900 px wide, 260 px a panel.
+/// Panels stacked over one time axis, with vertical event markers labelled in a strip above
+/// the panels (in the marker's colour, staggered into rows so that no two labels overlap and
+/// none leaves the canvas); 900 px wide, 260 px a panel (200 px from five panels on).
 ///
 /// ```
 /// use thrust_report::{Panel, Series, SeriesStyle, plot_panels};
@@ -234,13 +235,43 @@ pub fn plot_panels(
         })
         .fold(0.0, f64::max);
     let x_max = if x_max > 0.0 { x_max * 1.02 } else { 1.0 };
-    let height = 60 + 260 * u32::try_from(panels.len().max(1)).unwrap_or(1);
+    let panel_height: u32 = if panels.len() >= 5 { 200 } else { 260 };
+    let count = u32::try_from(panels.len().max(1)).unwrap_or(1);
+    let placed = place_labels(markers, x_max);
+    let rows = placed.iter().map(|l| l.row + 1).max().unwrap_or(0);
+    let strip_height = if rows == 0 {
+        0
+    } else {
+        MARKER_ROW_PX * rows + 6
+    };
+    let height = TITLE_PX + strip_height + panel_height * count;
     let mut svg = String::new();
     {
-        let root = SVGBackend::with_string(&mut svg, (900, height)).into_drawing_area();
+        let root = SVGBackend::with_string(&mut svg, (PANEL_WIDTH_PX, height)).into_drawing_area();
         root.fill(&WHITE).map_err(plot_error)?;
-        let root = root.titled(title, ("sans-serif", 22)).map_err(plot_error)?;
-        let areas = root.split_evenly((panels.len().max(1), 1));
+        let (top, body) = root.split_vertically(TITLE_PX + strip_height);
+        top.draw(&Text::new(
+            title.to_string(),
+            (PANEL_WIDTH_PX as i32 / 2, 8),
+            ("sans-serif", 22).into_font().into_text_style(&top).pos(
+                plotters::style::text_anchor::Pos::new(
+                    plotters::style::text_anchor::HPos::Center,
+                    plotters::style::text_anchor::VPos::Top,
+                ),
+            ),
+        ))
+        .map_err(plot_error)?;
+        for label in &placed {
+            let colour = COLOURS[(label.index + 3) % COLOURS.len()];
+            let y = (TITLE_PX + MARKER_ROW_PX * label.row + 2) as i32;
+            top.draw(&Text::new(
+                label.text.clone(),
+                (label.x_px, y),
+                ("sans-serif", MARKER_FONT_PX).into_font().color(&colour),
+            ))
+            .map_err(plot_error)?;
+        }
+        let areas = body.split_evenly((panels.len().max(1), 1));
         for (index, (panel, area)) in panels.iter().zip(areas.iter()).enumerate() {
             let values = panel
                 .series
@@ -252,20 +283,28 @@ pub fn plot_panels(
                 (lo.min(v), hi.max(v))
             });
             let (low, high) = if low <= high { (low, high) } else { (0.0, 1.0) };
-            let pad = ((high - low) * 0.08).max(1e-9);
+            // A flat series gets a range around its value that ticks can tell apart.
+            let pad = ((high - low) * 0.08).max(1e-6 * high.abs().max(low.abs()).max(1.0));
+            let last = index + 1 == panels.len();
             let mut chart = ChartBuilder::on(area)
-                .margin(10)
-                .x_label_area_size(if index + 1 == panels.len() { 40 } else { 20 })
-                .y_label_area_size(70)
+                .margin(PANEL_MARGIN_PX)
+                .x_label_area_size(if last { 40 } else { 20 })
+                .y_label_area_size(Y_LABEL_AREA_PX)
                 .build_cartesian_2d(0.0..x_max, (low - pad)..(high + pad))
                 .map_err(plot_error)?;
+            let (x_span, y_span) = (x_max, high - low + 2.0 * pad);
+            let x_ticks = move |v: &f64| tick_text(*v, x_span);
+            let y_ticks = move |v: &f64| tick_text(*v, y_span);
             let mut mesh = chart.configure_mesh();
-            mesh.y_desc(panel.y_label.as_str());
-            if index + 1 == panels.len() {
+            mesh.y_desc(panel.y_label.as_str())
+                .x_label_formatter(&x_ticks)
+                .y_label_formatter(&y_ticks)
+                .y_labels(6);
+            if last {
                 mesh.x_desc(x_label);
             }
             mesh.draw().map_err(plot_error)?;
-            for (k, (time, label)) in markers.iter().enumerate() {
+            for (k, (time, _)) in markers.iter().enumerate() {
                 let colour = COLOURS[(k + 3) % COLOURS.len()];
                 chart
                     .draw_series(std::iter::once(PathElement::new(
@@ -273,16 +312,6 @@ pub fn plot_panels(
                         colour.mix(0.6).stroke_width(1),
                     )))
                     .map_err(plot_error)?;
-                if index == 0 {
-                    let y = high + pad - (high - low + 2.0 * pad) * 0.06 * (1 + k % 5) as f64;
-                    chart
-                        .draw_series(std::iter::once(Text::new(
-                            label.clone(),
-                            (*time, y),
-                            ("sans-serif", 12),
-                        )))
-                        .map_err(plot_error)?;
-                }
             }
             for (k, one) in panel.series.iter().enumerate() {
                 let colour = COLOURS[k % COLOURS.len()];
@@ -308,6 +337,89 @@ pub fn plot_panels(
         root.present().map_err(plot_error)?;
     }
     Ok(svg)
+}
+
+const PANEL_WIDTH_PX: u32 = 900;
+const PANEL_MARGIN_PX: u32 = 10;
+const Y_LABEL_AREA_PX: u32 = 70;
+const TITLE_PX: u32 = 40;
+const MARKER_FONT_PX: u32 = 12;
+const MARKER_ROW_PX: u32 = 17;
+
+/// An event label's place in the strip above the panels.
+struct PlacedLabel {
+    /// The marker's index (its colour).
+    index: usize,
+    text: String,
+    /// The label's left edge, px.
+    x_px: i32,
+    /// Its row, from 0 at the top.
+    row: u32,
+}
+
+/// The labels of `markers` (time, text) over an axis from 0 to `x_max`: each starts at its
+/// marker's x (pulled left where it would leave the canvas) in the first row where it
+/// overlaps no other label, widths taken as 0.6 × the font size a character.
+fn place_labels(markers: &[(f64, String)], x_max: f64) -> Vec<PlacedLabel> {
+    let left = (PANEL_MARGIN_PX + Y_LABEL_AREA_PX) as f64;
+    let right = (PANEL_WIDTH_PX - PANEL_MARGIN_PX) as f64;
+    let mut order: Vec<usize> = (0..markers.len()).collect();
+    order.sort_by(|&a, &b| markers[a].0.total_cmp(&markers[b].0));
+    let mut rows: Vec<Vec<(f64, f64)>> = Vec::new();
+    let mut placed = Vec::with_capacity(markers.len());
+    for index in order {
+        let (time, text) = &markers[index];
+        let width = 0.6 * MARKER_FONT_PX as f64 * text.chars().count() as f64;
+        let x = left + (time / x_max).clamp(0.0, 1.0) * (right - left);
+        let x0 = x.min(PANEL_WIDTH_PX as f64 - 4.0 - width).max(2.0);
+        let span = (x0 - 3.0, x0 + width + 3.0);
+        let row = rows
+            .iter()
+            .position(|taken| taken.iter().all(|&(a, b)| span.1 <= a || span.0 >= b))
+            .unwrap_or(rows.len());
+        if row == rows.len() {
+            rows.push(Vec::new());
+        }
+        rows[row].push(span);
+        placed.push(PlacedLabel {
+            index,
+            text: text.clone(),
+            x_px: x0.round() as i32,
+            row: row as u32,
+        });
+    }
+    placed
+}
+
+/// A tick's value with the fewest decimals that still give it within a millionth of the
+/// axis' span (so `0.25` and `0.5`, never `0.30000000000000004` or two ticks reading
+/// alike), and `0` rather than `-0`.
+///
+/// ```
+/// # use thrust_report::tick_text;
+/// assert_eq!(tick_text(0.30000000000000004, 1.0), "0.3");
+/// assert_eq!(tick_text(0.25, 1.0), "0.25");
+/// assert_eq!(tick_text(-0.00000001, 1.0), "0");
+/// assert_eq!(tick_text(1500.0, 2000.0), "1500");
+/// ```
+pub fn tick_text(value: f64, span: f64) -> String {
+    let tolerance = (span.abs() * 1e-6).max(f64::MIN_POSITIVE);
+    let decimals = (0..=9)
+        .find(|&d| {
+            let scale = 10f64.powi(d);
+            ((value * scale).round() / scale - value).abs() <= tolerance
+        })
+        .unwrap_or(9);
+    let text = format!("{value:.*}", decimals as usize);
+    if text
+        .trim_start_matches('-')
+        .chars()
+        .all(|c| c == '0' || c == '.')
+    {
+        "0".into()
+    } else {
+        text
+    }
 }
 
 /// A labelled sample for a histogram.

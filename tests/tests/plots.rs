@@ -1,0 +1,235 @@
+//! What a person sees: the flight plots parsed back as SVG — tick labels that differ along
+//! each axis, event labels inside the canvas and clear of each other, and the layout chosen
+//! by what the flight is.
+
+use crate::util::{Sandbox, repo};
+
+/// One `<text>` element of an SVG: where it is anchored, its font size and its text.
+#[derive(Debug)]
+pub struct SvgText {
+    pub x: f64,
+    pub y: f64,
+    pub anchor: String,
+    pub font_size: f64,
+    pub rotated: bool,
+    pub text: String,
+}
+
+impl SvgText {
+    /// Its box, taken as 0.6 × the font size a character wide and 1.2 × it high, from the
+    /// top of the line (plotters writes `dy="0.76em"`: y is the top).
+    pub fn bounds(&self) -> (f64, f64, f64, f64) {
+        let width = 0.6 * self.font_size * self.text.chars().count() as f64;
+        let left = match self.anchor.as_str() {
+            "middle" => self.x - width / 2.0,
+            "end" => self.x - width,
+            _ => self.x,
+        };
+        (left, self.y, left + width, self.y + 1.2 * self.font_size)
+    }
+}
+
+fn attribute(tag: &str, name: &str) -> Option<String> {
+    let start = tag.find(&format!(" {name}=\""))? + name.len() + 3;
+    let end = tag[start..].find('"')? + start;
+    Some(tag[start..end].to_string())
+}
+
+/// The canvas size and every text element of `svg`.
+pub fn svg_texts(svg: &str) -> ((f64, f64), Vec<SvgText>) {
+    let head = &svg[..svg.find('>').unwrap()];
+    let size = (
+        attribute(head, "width").unwrap().parse().unwrap(),
+        attribute(head, "height").unwrap().parse().unwrap(),
+    );
+    let mut texts = Vec::new();
+    let mut rest = svg;
+    while let Some(start) = rest.find("<text") {
+        let tag_end = rest[start..].find('>').unwrap() + start;
+        let tag = &rest[start..tag_end];
+        let close = rest[tag_end..].find("</text>").unwrap() + tag_end;
+        let number = |name: &str| {
+            attribute(tag, name)
+                .unwrap_or_default()
+                .parse()
+                .unwrap_or(0.0)
+        };
+        texts.push(SvgText {
+            x: number("x"),
+            y: number("y"),
+            anchor: attribute(tag, "text-anchor").unwrap_or_else(|| "start".into()),
+            font_size: number("font-size"),
+            rotated: tag.contains("transform="),
+            text: rest[tag_end + 1..close]
+                .trim()
+                .replace("&amp;", "&")
+                .replace("&lt;", "<")
+                .replace("&gt;", ">"),
+        });
+        rest = &rest[close..];
+    }
+    (size, texts)
+}
+
+/// The tick labels of each axis (y: right-aligned at one x; x: centred at one y; a panel's
+/// axes told from the next one's by the rotated axis title between them) repeat no value.
+pub fn assert_distinct_ticks(texts: &[SvgText], what: &str) {
+    let mut axes: std::collections::BTreeMap<(String, i64, usize), Vec<&str>> = Default::default();
+    let mut panel = 0;
+    for t in texts {
+        if t.rotated {
+            panel += 1;
+            continue;
+        }
+        let key = match t.anchor.as_str() {
+            "end" => ("y".to_string(), t.x.round() as i64, panel),
+            "middle" => ("x".to_string(), t.y.round() as i64, panel),
+            _ => continue,
+        };
+        axes.entry(key).or_default().push(&t.text);
+    }
+    assert!(axes.len() >= 2, "{what}: no axes found");
+    for (axis, labels) in axes {
+        let mut seen = std::collections::BTreeSet::new();
+        for label in &labels {
+            assert!(
+                seen.insert(*label),
+                "{what}: axis {axis:?} repeats {label:?}: {labels:?}"
+            );
+        }
+    }
+}
+
+fn overlap(a: (f64, f64, f64, f64), b: (f64, f64, f64, f64)) -> bool {
+    a.0 < b.2 && b.0 < a.2 && a.1 < b.3 && b.1 < a.3
+}
+
+/// Flies `example` with `--plot` and checks its SVG; returns the axis labels (rotated texts).
+fn check_flight_plot(example: &str) -> Vec<String> {
+    let sandbox = Sandbox::new();
+    let plot = sandbox.path("flight.svg");
+    let rocket = repo(example);
+    let run = sandbox.run(&["sim", &rocket, "--plot", &plot.display().to_string()]);
+    assert_eq!(run.code, Some(0), "{example}: {}", run.stderr);
+    let svg = std::fs::read_to_string(&plot).unwrap();
+    let ((width, height), texts) = svg_texts(&svg);
+    assert_distinct_ticks(&texts, example);
+    // Every event the JSON lists (but ignition and max q, which are not marked) is labelled
+    // once, inside the canvas, clear of every other label.
+    let json = sandbox.json(&["sim", &rocket, "--format", "json"]);
+    let labels: Vec<&SvgText> = json["events"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|e| !matches!(e["name"].as_str(), Some("ignition" | "max_q")))
+        .map(|e| {
+            let kind = e["name"].as_str().unwrap().replace('_', " ");
+            let label = match e["device"].as_str() {
+                Some(device) => format!("{kind} {device}"),
+                None => kind,
+            };
+            let found: Vec<&SvgText> = texts.iter().filter(|t| t.text == label).collect();
+            assert!(!found.is_empty(), "{example}: no label {label:?}");
+            found[0]
+        })
+        .collect();
+    assert!(
+        labels.len() >= 5,
+        "{example}: {} event labels",
+        labels.len()
+    );
+    for (i, label) in labels.iter().enumerate() {
+        let b = label.bounds();
+        assert!(
+            b.0 >= 0.0 && b.1 >= 0.0 && b.2 <= width && b.3 <= height,
+            "{example}: {:?} leaves the canvas: {b:?}",
+            label.text
+        );
+        for other in &labels[i + 1..] {
+            assert!(
+                !overlap(b, other.bounds()),
+                "{example}: {:?} overlaps {:?}",
+                label.text,
+                other.text
+            );
+        }
+    }
+    texts
+        .into_iter()
+        .filter(|t| t.rotated)
+        .map(|t| t.text)
+        .collect()
+}
+
+#[test]
+fn a_model_rocket_gets_the_hobby_panels() {
+    let axes = check_flight_plot("examples/alpha_c6.toml");
+    assert_eq!(
+        axes,
+        [
+            "altitude (m)",
+            "speed (m/s)",
+            "acceleration (m/s²)",
+            "Mach",
+            "mass (g)"
+        ]
+    );
+}
+
+#[test]
+fn a_rocket_in_wind_shows_its_ground_track() {
+    let axes = check_flight_plot("examples/alpha_a8_dispersion.toml");
+    assert!(axes.iter().any(|a| a == "ground track (m)"), "{axes:?}");
+    // Its A8 never passes Mach 0.3: no Mach panel.
+    assert!(!axes.iter().any(|a| a == "Mach"), "{axes:?}");
+}
+
+#[test]
+fn a_two_stage_model_rocket_keeps_the_hobby_layout_and_readable_labels() {
+    let axes = check_flight_plot("examples/two_stage_c6.toml");
+    assert!(
+        axes.iter()
+            .all(|a| !a.contains("specific energy") && !a.contains("(t)"))
+    );
+    assert!(axes.iter().any(|a| a == "mass (g)"), "{axes:?}");
+}
+
+#[test]
+fn a_rocket_described_by_parts_shows_its_stability_margin() {
+    let axes = check_flight_plot("examples/alpha_parts_c6.toml");
+    assert!(
+        axes.iter().any(|a| a == "stability margin (cal)"),
+        "{axes:?}"
+    );
+    // Straight up in still air it neither pitches nor meets the air at an angle.
+    assert!(
+        !axes.iter().any(|a| a.starts_with("angle of attack")),
+        "{axes:?}"
+    );
+}
+
+#[test]
+fn a_six_dof_flight_in_wind_shows_its_attitude() {
+    let axes = check_flight_plot("examples/calisto/calisto.toml");
+    for panel in [
+        "angle of attack (deg)",
+        "pitch (deg)",
+        "mass (kg)",
+        "stability margin (cal)",
+    ] {
+        assert!(axes.iter().any(|a| a == panel), "{panel}: {axes:?}");
+    }
+}
+
+#[test]
+fn a_launch_vehicle_keeps_its_panels() {
+    let axes = check_flight_plot("examples/launcher-3dof.toml");
+    for panel in [
+        "altitude (km)",
+        "downrange (km)",
+        "specific energy (MJ/kg)",
+        "mass (t)",
+    ] {
+        assert!(axes.iter().any(|a| a == panel), "{panel}: {axes:?}");
+    }
+}
