@@ -1,18 +1,12 @@
 //! End-to-end tests of the `thrust` binary: exit codes, JSON fields, positions in messages,
 //! no overwrite, atomic writes.
 
-use crate::util::{Sandbox, binary, corpus, files_in, repo};
+use crate::util::{Sandbox, binary, corpus, files_in, number, repo};
 use std::path::Path;
 use std::process::Command;
 
 const TWO_MOTORS: &str = "; first\nT1 18 70 3-5 0.01 0.03 Test\n0.1 10\n1.0 0\n;\n\
                           T2 24 95 P 0.02 0.05 Test\n0 20\n0.5 20\n0.5 0\n";
-
-fn number(value: &serde_json::Value, field: &str) -> f64 {
-    value[field]
-        .as_f64()
-        .unwrap_or_else(|| panic!("{field} missing in {value}"))
-}
 
 #[test]
 fn info_json_has_every_contract_field_with_independent_values() {

@@ -1,13 +1,7 @@
 //! Drag tables from files, weather soundings and flight-log comparison, end to end.
 
-use crate::util::{Sandbox, repo};
+use crate::util::{Sandbox, number, repo};
 use serde_json::Value;
-
-fn number(value: &Value, field: &str) -> f64 {
-    value[field]
-        .as_f64()
-        .unwrap_or_else(|| panic!("{field} missing in {value}"))
-}
 
 /// The L850 rocket without wind (a sounding brings its own), its motor by path.
 fn l850_without_wind() -> String {

@@ -1,14 +1,8 @@
 //! `thrust mc`'s landing zone end to end: the map's orientation, the ellipses, the radius,
 //! GeoJSON and KML parsed back.
 
-use crate::util::{Sandbox, repo};
+use crate::util::{Sandbox, number, repo};
 use serde_json::Value;
-
-fn number(value: &Value, field: &str) -> f64 {
-    value[field]
-        .as_f64()
-        .unwrap_or_else(|| panic!("{field} missing in {value}"))
-}
 
 /// The dispersion example with its wind from `from_deg`.
 fn with_wind_from(sandbox: &Sandbox, from_deg: f64) -> String {

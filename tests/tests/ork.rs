@@ -3,14 +3,8 @@
 //! and margin against OpenRocket's, the rocket file `convert --to toml` writes flies the same,
 //! and hostile files get clear errors.
 
-use crate::util::{Sandbox, repo};
+use crate::util::{Sandbox, number, repo};
 use serde_json::Value;
-
-fn number(value: &Value, field: &str) -> f64 {
-    value[field]
-        .as_f64()
-        .unwrap_or_else(|| panic!("{field} missing in {value}"))
-}
 
 fn designs() -> Vec<Value> {
     let text = std::fs::read_to_string(repo("tests/ork/openrocket-results.json")).unwrap();

@@ -2,7 +2,7 @@
 //! each axis, event labels inside the canvas and clear of each other, and the layout chosen
 //! by what the flight is.
 
-use crate::util::{Sandbox, repo};
+use crate::util::{Sandbox, number, repo};
 
 /// One `<text>` element of an SVG: where it is anchored, its font size and its text.
 #[derive(Debug)]
@@ -232,4 +232,162 @@ fn a_launch_vehicle_keeps_its_panels() {
     ] {
         assert!(axes.iter().any(|a| a == panel), "{panel}: {axes:?}");
     }
+}
+
+/// Every `http` in `html` is an XML namespace name (which nothing fetches), never a link,
+/// a source or a style's URL.
+fn assert_self_contained(html: &str, what: &str) {
+    let mut rest = html;
+    while let Some(at) = rest.find("http") {
+        let before = &rest[..at];
+        assert!(
+            before.ends_with("xmlns=\"") || before.ends_with("xmlns:xlink=\""),
+            "{what}: an external URL: {}",
+            &rest[at.saturating_sub(40)..(at + 60).min(rest.len())]
+        );
+        rest = &rest[at + 4..];
+    }
+    for fetching in ["<script src", "<link", "<img src=\"http", "url(", "@import"] {
+        assert!(!html.contains(fetching), "{what}: {fetching}");
+    }
+}
+
+#[test]
+fn the_html_report_stands_alone_and_holds_the_flight() {
+    let sandbox = Sandbox::new();
+    let rocket = repo("examples/alpha_parts_c6.toml");
+    let page = sandbox.path("alpha.html");
+    let run = sandbox.run(&["sim", &rocket, "--html", &page.display().to_string()]);
+    assert_eq!(run.code, Some(0), "{}", run.stderr);
+    let html = std::fs::read_to_string(&page).unwrap();
+    assert_self_contained(&html, "sim --html");
+    let json = sandbox.json(&["sim", &rocket, "--format", "json"]);
+    let apogee = number(&json, "apogee_m");
+    assert!(
+        html.contains(&format!("{apogee:.1} m (")),
+        "no apogee {apogee:.1}"
+    );
+    for section in [
+        "<h2>Summary</h2>",
+        "<h2>Warnings</h2>",
+        "<h2>Events</h2>",
+        "<h2>Flight</h2>",
+        "<h2>The rocket, with its CG and CP</h2>",
+        "<h2>Stability margins</h2>",
+        "<h2>Inputs as resolved</h2>",
+    ] {
+        assert!(html.contains(section), "no {section}");
+    }
+    // The flight plot and the profile, inline.
+    assert!(html.matches("<svg").count() >= 2);
+    let margin = number(&json["stability"], "rail_exit_cal");
+    assert!(html.contains(&format!("{margin:.2} cal")));
+    // Each warning with its severity.
+    for warning in json["warnings"].as_array().unwrap() {
+        let severity = warning["severity"].as_str().unwrap();
+        assert!(
+            html.contains(&format!("<tr class=\"{severity}\">")),
+            "{warning}"
+        );
+    }
+}
+
+#[test]
+fn the_html_report_holds_the_log_comparison() {
+    let sandbox = Sandbox::new();
+    let rocket = repo("examples/flights/bella-lui-2020/bella-lui.toml");
+    let log = repo("examples/flights/bella-lui-2020/bella_lui_flight_data_filtered.csv");
+    let page = sandbox.path("bella.html");
+    let args = [
+        "sim",
+        &rocket,
+        "--compare",
+        &log,
+        "--html",
+        &page.display().to_string(),
+    ];
+    let run = sandbox.run(&args);
+    assert_eq!(run.code, Some(0), "{}", run.stderr);
+    let html = std::fs::read_to_string(&page).unwrap();
+    assert_self_contained(&html, "sim --compare --html");
+    let json = sandbox.json(&["sim", &rocket, "--compare", &log, "--format", "json"]);
+    let measured = number(&json["comparison"], "measured_apogee_m");
+    assert!(html.contains("<h2>Against the flight log</h2>"));
+    assert!(
+        html.contains(&format!("<td class=\"n\">{measured:.1}</td>")),
+        "{measured}"
+    );
+    // The flight, the overlay with the log.
+    assert!(html.matches("<svg").count() >= 2);
+}
+
+/// Headless Chromium from Debian's package (scripts/test-deps.sh installs it), or `None`
+/// with a message; with THRUST_REQUIRE_BROWSER=1 a missing browser fails the test.
+pub fn chromium() -> Option<std::path::PathBuf> {
+    let found = ["chromium", "chromium-browser"].iter().find_map(|name| {
+        std::env::var_os("PATH").and_then(|paths| {
+            std::env::split_paths(&paths)
+                .map(|dir| dir.join(name))
+                .find(|path| path.is_file())
+        })
+    });
+    if found.is_none() {
+        assert!(
+            std::env::var("THRUST_REQUIRE_BROWSER").as_deref() != Ok("1"),
+            "THRUST_REQUIRE_BROWSER=1 but no chromium: run scripts/test-deps.sh"
+        );
+        eprintln!("browser test skipped: no chromium (scripts/test-deps.sh installs it)");
+    }
+    found
+}
+
+/// The DOM Chromium builds from the page at `url` after running it.
+pub fn rendered_dom(browser: &std::path::Path, url: &str, profile: &std::path::Path) -> String {
+    let output = std::process::Command::new(browser)
+        .args([
+            "--headless",
+            "--no-sandbox",
+            "--disable-gpu",
+            "--disable-quic",
+            "--no-first-run",
+            "--disable-background-networking",
+            "--disable-component-update",
+            "--disable-sync",
+            "--virtual-time-budget=5000",
+            &format!("--user-data-dir={}", profile.display()),
+            "--dump-dom",
+            url,
+        ])
+        .output()
+        .unwrap();
+    assert!(
+        output.status.success(),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    String::from_utf8_lossy(&output.stdout).into_owned()
+}
+
+#[test]
+fn the_html_report_renders_in_a_browser() {
+    let Some(browser) = chromium() else {
+        return;
+    };
+    let sandbox = Sandbox::new();
+    let rocket = repo("examples/two_stage_c6.toml");
+    let page = sandbox.path("two-stage.html");
+    let run = sandbox.run(&["sim", &rocket, "--html", &page.display().to_string()]);
+    assert_eq!(run.code, Some(0), "{}", run.stderr);
+    let dom = rendered_dom(
+        &browser,
+        &format!("file://{}", page.display()),
+        &sandbox.path("chromium-profile"),
+    );
+    let json = sandbox.json(&["sim", &rocket, "--format", "json"]);
+    let apogee = number(&json, "apogee_m");
+    assert!(
+        dom.contains(&format!("{apogee:.1} m (")),
+        "no apogee in the DOM"
+    );
+    assert!(dom.contains("<svg") && dom.contains("Events"));
 }

@@ -1,13 +1,7 @@
 //! `thrust sim` and `thrust chute` end to end: the JSON contract, independent checks of the
 //! numbers, the CSV, and bad rocket files.
 
-use crate::util::{Sandbox, repo};
-
-fn number(value: &serde_json::Value, field: &str) -> f64 {
-    value[field]
-        .as_f64()
-        .unwrap_or_else(|| panic!("{field} missing in {value}"))
-}
+use crate::util::{Sandbox, number, repo};
 
 fn event<'a>(flight: &'a serde_json::Value, name: &str) -> &'a serde_json::Value {
     flight["events"]

@@ -1,14 +1,8 @@
 //! `thrust guide` and `thrust mc` end to end: the guide against single `thrust sim` runs,
 //! Monte Carlo reproducibility, zero spreads, and the sampled inputs' distributions.
 
-use crate::util::{Sandbox, repo};
+use crate::util::{Sandbox, number, repo};
 use serde_json::Value;
-
-fn number(value: &Value, field: &str) -> f64 {
-    value[field]
-        .as_f64()
-        .unwrap_or_else(|| panic!("{field} missing in {value}"))
-}
 
 #[test]
 fn the_guide_equals_single_sim_runs_motor_by_motor() {

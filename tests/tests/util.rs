@@ -117,3 +117,11 @@ pub fn files_in(dir: &Path) -> Vec<String> {
     names.sort();
     names
 }
+
+/// The number at `field` of a JSON object (the test fails naming the field when it is not
+/// one).
+pub fn number(value: &serde_json::Value, field: &str) -> f64 {
+    value[field]
+        .as_f64()
+        .unwrap_or_else(|| panic!("{field} missing in {value}"))
+}

@@ -238,13 +238,16 @@ struct SimArgs {
     /// Interval of the CSV rows, s (every event gets a row too).
     #[arg(long, default_value_t = 0.01)]
     csv_step: f64,
-    /// Draw altitude, speed and acceleration to this SVG file.
+    /// Draw the flight's panels (altitude, speed, acceleration...) to this SVG file.
     #[arg(long)]
     plot: Option<PathBuf>,
+    /// Write one self-contained HTML report of the flight to this file.
+    #[arg(long)]
+    html: Option<PathBuf>,
     /// Replace existing different output files.
     #[arg(long)]
     force: bool,
-    /// Integrator: euler, rk4 or dp45.
+    /// Integrator: euler, rk4, dp45 or bs23.
     #[arg(long)]
     integrator: Option<String>,
     /// Step (euler, rk4) or first step (dp45), s.
@@ -599,6 +602,7 @@ fn main() -> ExitCode {
                 csv: args.csv.as_deref(),
                 csv_step_s: args.csv_step,
                 plot: args.plot.as_deref(),
+                html: args.html.as_deref(),
                 force: args.force,
                 deny_warnings: args.deny_warnings,
                 compare: args.compare.as_deref().map(|log| sim::CompareOptions {

@@ -15,6 +15,7 @@ pub struct SimOutputs<'a> {
     pub csv: Option<&'a Path>,
     pub csv_step_s: f64,
     pub plot: Option<&'a Path>,
+    pub html: Option<&'a Path>,
     pub force: bool,
     pub deny_warnings: bool,
     pub compare: Option<CompareOptions<'a>>,
@@ -30,8 +31,10 @@ pub struct CompareOptions<'a> {
 
 pub fn sim(rocket_file: &Path, options: &Overrides<'_>, outputs: &SimOutputs<'_>) -> Result<bool> {
     let mut prepared = prepare(rocket_file, options)?;
-    prepared.settings.record |=
-        outputs.csv.is_some() || outputs.plot.is_some() || outputs.compare.is_some();
+    prepared.settings.record |= outputs.csv.is_some()
+        || outputs.plot.is_some()
+        || outputs.html.is_some()
+        || outputs.compare.is_some();
     if outputs.csv_step_s.is_nan() || outputs.csv_step_s <= 0.0 {
         bail!("--csv-step must be above 0 s");
     }
@@ -68,6 +71,13 @@ pub fn sim(rocket_file: &Path, options: &Overrides<'_>, outputs: &SimOutputs<'_>
     }
     if let Some(path) = outputs.plot {
         write(path, report.plot()?, "plot")?;
+    }
+    if let Some(path) = outputs.html {
+        write(
+            path,
+            thrust_report::flight_html(&report, &prepared)?,
+            "report",
+        )?;
     }
     Ok(!outputs.deny_warnings || !report.warnings.iter().any(|w| w.is_actionable()))
 }

@@ -456,9 +456,8 @@ impl FlightReport {
             Units::Si => (1.0, "m", "m/s"),
             Units::Imperial => (1.0 / 0.3048, "ft", "ft/s"),
         };
-        // (+ 0.0 turns a -0.0 into 0.0 before printing.)
-        let l = |m: f64| format!("{:.1} {length_unit}", m * length + 0.0);
-        let v = |mps: f64| format!("{:.1} {speed_unit}", mps * length + 0.0);
+        let l = |m: f64| format!("{} {length_unit}", crate::fixed(m * length, 1));
+        let v = |mps: f64| format!("{} {speed_unit}", crate::fixed(mps * length, 1));
         let option =
             |value: Option<f64>, f: &dyn Fn(f64) -> String| value.map_or("none".to_string(), f);
         let mut text = format!(
@@ -482,7 +481,13 @@ impl FlightReport {
             length_unit,
             flight.max_acceleration_mps2 / G0_MPS2
         ));
-        text.push_str(&format!("  max q          {:.0} Pa\n", flight.max_q_pa));
+        text.push_str(&match units {
+            Units::Si => format!("  max q          {:.0} Pa\n", flight.max_q_pa),
+            Units::Imperial => format!(
+                "  max q          {:.2} psi\n",
+                flight.max_q_pa / PASCALS_PER_PSI
+            ),
+        });
         text.push_str(&format!(
             "  rail exit      {}\n",
             option(flight.rail_exit_speed_mps, &v)
@@ -551,16 +556,20 @@ impl FlightReport {
             ));
         }
         text.push_str("  events:\n");
-        for e in &flight.events {
-            let device = e
-                .device
-                .as_ref()
-                .map(|d| format!(" ({d})"))
-                .unwrap_or_default();
+        let names: Vec<String> = flight
+            .events
+            .iter()
+            .map(|e| match &e.device {
+                Some(device) => format!("{} ({device})", e.kind.name()),
+                None => e.kind.name().to_string(),
+            })
+            .collect();
+        // One column as wide as the longest name, so that the numbers line up.
+        let width = names.iter().map(|n| n.chars().count()).max().unwrap_or(0);
+        for (e, name) in flight.events.iter().zip(&names) {
             text.push_str(&format!(
-                "    {:>9.3} s  {:<17} {:>10}  {:>10}\n",
+                "    {:>9.3} s  {name:<width$} {:>10}  {:>10}\n",
                 e.time_s,
-                format!("{}{device}", e.kind.name()),
                 l(e.altitude_m),
                 v(e.speed_mps)
             ));
@@ -842,6 +851,9 @@ impl FlightReport {
         plot_panels(&self.label, "time (s)", &panels, &markers)
     }
 }
+
+/// Pascals in a pound per square inch.
+pub const PASCALS_PER_PSI: f64 = 6894.757293168;
 
 /// A rocket lighter than this at lift-off gets the hobby plot, kg.
 pub const HOBBY_MAX_MASS_KG: f64 = 10.0;

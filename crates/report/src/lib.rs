@@ -24,6 +24,7 @@ mod curve;
 mod diagnostics;
 mod flight;
 mod guide;
+mod html;
 mod json;
 mod monte_carlo;
 mod motors;
@@ -39,7 +40,9 @@ pub use flight::{
     ComparisonReport, FlightReport, GuidanceInput, Inputs, MotorInput, PropulsionInput,
     SampleColumns, StageInput, Stats,
 };
+pub use flight::{HOBBY_MAX_APOGEE_M, HOBBY_MAX_MASS_KG, PASCALS_PER_PSI};
 pub use guide::{guide_html, guide_table, guide_text, guide_values};
+pub use html::flight_html;
 pub use json::motor_json;
 pub use monte_carlo::{
     MonteCarloReport, landing_geojson, landing_kml, monte_carlo_json, monte_carlo_plot,
@@ -389,6 +392,23 @@ fn place_labels(markers: &[(f64, String)], x_max: f64) -> Vec<PlacedLabel> {
         });
     }
     placed
+}
+
+/// `value` with `decimals` decimals, a value that rounds to zero written without a sign
+/// (`0.0`, never `-0.0`).
+///
+/// ```
+/// assert_eq!(thrust_report::fixed(-1e-14, 1), "0.0");
+/// assert_eq!(thrust_report::fixed(-0.06, 1), "-0.1");
+/// assert_eq!(thrust_report::fixed(352.46, 1), "352.5");
+/// ```
+pub fn fixed(value: f64, decimals: usize) -> String {
+    let text = format!("{value:.decimals$}");
+    if text.starts_with('-') && text[1..].chars().all(|c| c == '0' || c == '.') {
+        text[1..].to_string()
+    } else {
+        text
+    }
 }
 
 /// A tick's value with the fewest decimals that still give it within a millionth of the

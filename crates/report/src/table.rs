@@ -175,9 +175,15 @@ pub fn html_escape(text: &str) -> String {
 pub fn html_page(title: &str, body: &str) -> String {
     let mut page = format!(
         "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\"/>\n<title>{0}</title>\n<style>\n\
-         body {{ font-family: sans-serif; margin: 2em; }}\n\
+         body {{ font-family: sans-serif; margin: 2em; max-width: 960px; }}\n\
+         .scroll {{ overflow-x: auto; max-width: 100%; }}\n\
+         svg {{ max-width: 100%; height: auto; }}\n\
          table {{ border-collapse: collapse; margin-bottom: 2em; }}\n\
-         th, td {{ border: 1px solid #ccc; padding: 4px 8px; text-align: left; white-space: nowrap; }}\n\
+         th, td {{ border: 1px solid #ccc; padding: 4px 8px; text-align: left; }}\n\
+         td.n {{ white-space: nowrap; }}\n\
+         tr.danger {{ background: #fbecec; }}\n\
+         tr.warning {{ background: #fff8e6; }}\n\
+         tr.note {{ background: #eef4fb; }}\n\
          th {{ background: #f0f0f0; }}\n\
          td.n {{ text-align: right; }}\n\
          tr.good {{ background: #eef8ee; }}\n\
