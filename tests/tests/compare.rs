@@ -46,13 +46,21 @@ fn csv_text_markdown_one_row_per_motor() {
     for format in ["text", "markdown"] {
         let run = sandbox.run(&args(&["--format", format]));
         assert_eq!(run.code, Some(0));
+        // Text comes in blocks of columns (100 wide at most), one row per motor in each.
+        let blocks = run.stdout.split("\n\n").count();
+        assert_eq!(blocks > 1, format == "text", "{format}: {blocks} blocks");
+        assert!(
+            run.stdout
+                .lines()
+                .all(|l| l.chars().count() <= 100 || format == "markdown")
+        );
         for designation in ["A8", "B6", "C6"] {
             assert_eq!(
                 run.stdout
                     .lines()
                     .filter(|l| l.contains(&format!("{designation} ")))
                     .count(),
-                1,
+                blocks,
                 "{format} {designation}"
             );
         }

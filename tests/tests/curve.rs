@@ -122,9 +122,10 @@ fn file_masses_and_the_plot() {
         }
     }
     let b6 = sandbox.json(&["info", "B6", "--format", "json"]);
+    // One marker per data point, and the legend's.
     assert_eq!(
         circles,
-        b6[0]["points"].as_array().unwrap().len(),
+        b6[0]["points"].as_array().unwrap().len() + 1,
         "one marker per data point"
     );
     assert!(

@@ -391,3 +391,59 @@ fn the_html_report_renders_in_a_browser() {
     );
     assert!(dom.contains("<svg") && dom.contains("Events"));
 }
+
+#[test]
+fn compare_plots_keep_every_curve_and_legend_entry_on_the_canvas() {
+    let sandbox = Sandbox::new();
+    let motors: Vec<String> = std::fs::read_dir(repo("motors"))
+        .unwrap()
+        .map(|e| e.unwrap().path().display().to_string())
+        .filter(|p| p.ends_with(".eng"))
+        .take(14)
+        .collect();
+    assert_eq!(motors.len(), 14);
+    let plot = sandbox.path("many.svg");
+    let mut args = vec!["compare", "--plot", plot.to_str().unwrap()];
+    args.extend(motors.iter().map(String::as_str));
+    let run = sandbox.run(&args);
+    assert_eq!(run.code, Some(0), "{}", run.stderr);
+    let svg = std::fs::read_to_string(&plot).unwrap();
+    let ((width, height), texts) = svg_texts(&svg);
+    assert_distinct_ticks(&texts, "compare");
+    let json = sandbox.json(
+        &[
+            &["compare", "--format", "json"],
+            &motors.iter().map(String::as_str).collect::<Vec<_>>()[..],
+        ]
+        .concat(),
+    );
+    for motor in json.as_array().unwrap() {
+        let label = format!(
+            "{} {}",
+            motor["manufacturer"].as_str().unwrap(),
+            motor["designation"].as_str().unwrap()
+        );
+        let entry = texts
+            .iter()
+            .find(|t| t.text == label)
+            .unwrap_or_else(|| panic!("{label}"));
+        let b = entry.bounds();
+        assert!(
+            b.0 >= 0.0 && b.2 <= width && b.3 <= height,
+            "{label} off the canvas: {b:?}"
+        );
+    }
+    // Past a dozen motors the windows are left out, and the plot says so.
+    assert!(
+        texts
+            .iter()
+            .any(|t| t.text == "burn windows not drawn for 14 motors (at most 12)")
+    );
+    // The thirteenth curve takes the first one's blue, dashed (drawn as many short
+    // segments): far more blue lines than the solid curve and its legend swatch.
+    let blue = svg
+        .lines()
+        .filter(|l| l.starts_with("<polyline") && l.contains("stroke=\"#1F77B4\""))
+        .count();
+    assert!(blue > 10, "{blue} blue lines");
+}

@@ -51,6 +51,24 @@ impl ModelKind {
             ModelKind::Polynomial { .. } => "quartic",
         }
     }
+
+    /// The model as a title names it: its name, a polynomial of another degree than 4 by
+    /// its degree.
+    ///
+    /// ```
+    /// use thrust_interp::ModelKind;
+    /// assert_eq!(ModelKind::Polynomial { degree: 4 }.label(), "quartic");
+    /// assert_eq!(ModelKind::Polynomial { degree: 8 }.label(), "degree-8 polynomial");
+    /// assert_eq!(ModelKind::Spline.label(), "spline");
+    /// ```
+    pub fn label(self) -> String {
+        match self {
+            ModelKind::Polynomial { degree } if degree != 4 => {
+                format!("degree-{degree} polynomial")
+            }
+            other => other.name().to_string(),
+        }
+    }
 }
 
 /// Any of the three models, dispatched without allocation.

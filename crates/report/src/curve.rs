@@ -27,7 +27,17 @@ fn sample_times(end_s: f64, step_s: f64) -> Result<Vec<f64>, ReportError> {
             "--step {step_s} s gives {count} samples over {end_s} s; use a longer step"
         )));
     }
-    let mut times: Vec<f64> = (0..=count as usize).map(|i| i as f64 * step_s).collect();
+    // In decimal: i·step rounded to the step's decimals, so 0.3 and not 0.30000000000000004.
+    let decimals = (0..=12)
+        .find(|&d| {
+            let scaled = step_s * 10f64.powi(d);
+            (scaled - scaled.round()).abs() < 1e-9 * scaled.max(1.0)
+        })
+        .unwrap_or(12);
+    let scale = 10f64.powi(decimals);
+    let mut times: Vec<f64> = (0..=count as usize)
+        .map(|i| (i as f64 * step_s * scale).round() / scale)
+        .collect();
     if times.last().is_some_and(|&t| end_s - t > 1e-9 * step_s) {
         times.push(end_s);
     }
@@ -65,7 +75,15 @@ pub struct CurveReport {
     pub point_mass_difference_kg: Option<f64>,
     /// The file's points.
     pub points: Vec<(f64, f64)>,
+    /// The model sampled finely for the plot (2,000 instants and every point's), whatever
+    /// the step of `samples`.
+    pub model_line: Vec<(f64, f64)>,
+    /// The model, as a title names it.
+    pub model_label: String,
 }
+
+/// Instants of the plot's model line over the burn.
+const PLOT_SAMPLES: usize = 2000;
 
 impl CurveReport {
     /// Samples `loaded` under `kind` every `step_s`, its mass from `mass_source`.
@@ -93,7 +111,20 @@ impl CurveReport {
                 motor_mass_kg: masses.motor_mass_kg(t),
             })
             .collect();
+        let end_s = model.burn_end_s();
+        let mut line_times: Vec<f64> = (0..=PLOT_SAMPLES)
+            .map(|i| end_s * i as f64 / PLOT_SAMPLES as f64)
+            .chain(motor.points.iter().map(|p| p.time_s))
+            .filter(|t| (0.0..=end_s).contains(t))
+            .collect();
+        line_times.sort_by(f64::total_cmp);
+        line_times.dedup();
         Ok(CurveReport {
+            model_line: line_times
+                .into_iter()
+                .map(|t| (t, model.thrust_n(t)))
+                .collect(),
+            model_label: kind.label(),
             motor: format!("{} {}", motor.manufacturer, motor.designation),
             source: loaded.origin.clone(),
             samples,
@@ -214,11 +245,11 @@ impl CurveReport {
             style: SeriesStyle::Markers,
         };
         let line = Series {
-            label: format!("{} model", self.fit.model),
-            points: self.samples.iter().map(|s| (s.t_s, s.thrust_n)).collect(),
+            label: format!("{} model", self.model_label),
+            points: self.model_line.clone(),
             style: SeriesStyle::Line,
         };
-        let title = format!("{}: {} model", self.motor, self.fit.model);
-        plot_curves(&title, "time (s)", "thrust (N)", &[line, data], &[])
+        let title = format!("{}: {} model", self.motor, self.model_label);
+        plot_curves(&title, "time (s)", "thrust (N)", &[line, data], &[], None)
     }
 }

@@ -445,6 +445,7 @@ impl FlightReport {
             "altitude above the pad (m)",
             &series,
             &[],
+            None,
         ))
     }
 

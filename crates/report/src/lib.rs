@@ -10,7 +10,7 @@
 //! ```
 //! use thrust_report::{Series, SeriesStyle, plot_curves};
 //! let data = Series { label: "data".into(), points: vec![(0.0, 0.0), (0.5, 10.0), (1.0, 0.0)], style: SeriesStyle::Markers };
-//! let svg = plot_curves("Test", "time (s)", "thrust (N)", &[data], &[])?;
+//! let svg = plot_curves("Test", "time (s)", "thrust (N)", &[data], &[], None)?;
 //! assert!(svg.starts_with("<svg") && svg.contains("thrust (N)"));
 //! # Ok::<(), thrust_report::ReportError>(())
 //! ```
@@ -54,7 +54,7 @@ pub use motors::{
 };
 pub use ork::{Beside, OpenRocketComparison, ork_json, ork_text};
 
-pub use table::{Align, Table, html_escape, html_page};
+pub use table::{Align, TEXT_WIDTH, Table, html_escape, html_page};
 
 /// Why a report could not be made.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -101,29 +101,37 @@ pub struct Span {
     pub to: f64,
 }
 
-const COLOURS: [RGBColor; 8] = [
-    RGBColor(31, 119, 180),
-    RGBColor(214, 39, 40),
-    RGBColor(44, 160, 44),
-    RGBColor(255, 127, 14),
-    RGBColor(148, 103, 189),
-    RGBColor(140, 86, 75),
-    RGBColor(227, 119, 194),
-    RGBColor(23, 190, 207),
-];
-
 fn plot_error(error: impl std::fmt::Display) -> ReportError {
     ReportError::Plot(error.to_string())
 }
 
-/// Draws `series` (and shaded `spans`) on one chart with axis labels and a legend; the SVG
-/// is 900 × 500 and needs nothing outside itself.
+/// Draws `series` on one chart with axis labels, each span of `spans` (a burn window) as a
+/// bar along the top in the colour of the series of the same index, an optional `note`
+/// under the chart, and the legend beside it (in as many columns as it needs, so it always
+/// fits). Series take 12 distinct colours, then the same colours dashed. The SVG is 500 px
+/// high (524 with a note), 900 px plus the legend wide, and needs nothing outside itself.
+///
+/// ```
+/// use thrust_report::{Series, SeriesStyle, Span, plot_curves};
+/// let line = |i: usize| Series { label: format!("motor {i}"), points: vec![(0.0, 0.0), (1.0, i as f64)], style: SeriesStyle::Line };
+/// let many: Vec<Series> = (1..=14).map(line).collect();
+/// let svg = plot_curves("Curves", "time (s)", "thrust (N)", &many, &[], Some("no windows"))?;
+/// assert!(svg.contains(">\nmotor 14\n<") && svg.contains(">\nno windows\n<"));
+/// // Twelve colours, then the same colours dashed.
+/// use thrust_report::{series_colour, series_dash};
+/// let colours: std::collections::HashSet<_> = (0..12).map(series_colour).collect();
+/// assert_eq!(colours.len(), 12);
+/// assert_eq!((series_dash(11), series_colour(12)), (None, series_colour(0)));
+/// assert!(series_dash(12).is_some() && series_dash(24) != series_dash(12));
+/// # Ok::<(), thrust_report::ReportError>(())
+/// ```
 pub fn plot_curves(
     title: &str,
     x_label: &str,
     y_label: &str,
     series: &[Series],
     spans: &[Span],
+    note: Option<&str>,
 ) -> Result<String, ReportError> {
     let finite = |v: f64| if v.is_finite() { v } else { 0.0 };
     let x_max = series
@@ -135,69 +143,172 @@ pub fn plot_curves(
         .flat_map(|s| s.points.iter().map(|p| finite(p.1)))
         .fold(0.0, f64::max);
     let x_max = if x_max > 0.0 { x_max * 1.05 } else { 1.0 };
+    let bar_share = 0.025;
     let y_max = if y_max > 0.0 {
-        y_max * (1.1 + 0.03 * spans.len() as f64)
+        y_max * (1.08 + bar_share * spans.len() as f64)
     } else {
         1.0
     };
+    const HEIGHT: u32 = 500;
+    const CHART_WIDTH: u32 = 900;
+    const LEGEND_ROW_PX: u32 = 16;
+    const LEGEND_FONT_PX: u32 = 12;
+    let rows_per_column = ((HEIGHT - 70) / LEGEND_ROW_PX).max(1) as usize;
+    let columns = series.len().div_ceil(rows_per_column).max(1);
+    let longest = series
+        .iter()
+        .map(|s| s.label.chars().count())
+        .max()
+        .unwrap_or(0);
+    let column_width = (0.6 * LEGEND_FONT_PX as f64 * longest as f64) as u32 + 40;
+    let width = CHART_WIDTH + column_width * columns as u32 + 10;
+    let note_height = if note.is_some() { 24 } else { 0 };
     let mut svg = String::new();
     {
-        let root = SVGBackend::with_string(&mut svg, (900, 500)).into_drawing_area();
-        root.fill(&WHITE).map_err(plot_error)?;
-        let mut chart = ChartBuilder::on(&root)
+        let canvas =
+            SVGBackend::with_string(&mut svg, (width, HEIGHT + note_height)).into_drawing_area();
+        canvas.fill(&WHITE).map_err(plot_error)?;
+        let (root, note_area) = canvas.split_vertically(HEIGHT);
+        let (chart_area, legend_area) = root.split_horizontally(CHART_WIDTH);
+        let mut chart = ChartBuilder::on(&chart_area)
             .caption(title, ("sans-serif", 22))
             .margin(15)
             .x_label_area_size(45)
             .y_label_area_size(70)
             .build_cartesian_2d(0.0..x_max, 0.0..y_max)
             .map_err(plot_error)?;
+        let x_ticks = move |v: &f64| tick_text(*v, x_max);
+        let y_ticks = move |v: &f64| tick_text(*v, y_max);
         chart
             .configure_mesh()
             .x_desc(x_label)
             .y_desc(y_label)
+            .x_label_formatter(&x_ticks)
+            .y_label_formatter(&y_ticks)
             .draw()
             .map_err(plot_error)?;
+        if let Some(note) = note {
+            note_area
+                .draw(&Text::new(
+                    note.to_string(),
+                    (85, 2),
+                    ("sans-serif", LEGEND_FONT_PX)
+                        .into_font()
+                        .color(&BLACK.mix(0.7)),
+                ))
+                .map_err(plot_error)?;
+        }
         // A span is a bar along the top in its series' colour: shading the whole height
         // would hide the curves where windows overlap.
         for (index, span) in spans.iter().enumerate() {
-            let colour = COLOURS[index % COLOURS.len()].mix(0.7);
-            let top = y_max * (0.985 - 0.03 * index as f64);
+            let colour = series_colour(index).mix(0.75);
+            let top = y_max * (0.99 - bar_share * index as f64);
             chart
                 .draw_series(std::iter::once(Rectangle::new(
-                    [(span.from, top - 0.015 * y_max), (span.to, top)],
+                    [(span.from, top - 0.6 * bar_share * y_max), (span.to, top)],
                     colour.filled(),
                 )))
-                .map_err(plot_error)?
-                .label(span.label.clone())
-                .legend(move |(x, y)| {
-                    Rectangle::new([(x, y - 5), (x + 20, y + 5)], colour.filled())
-                });
+                .map_err(plot_error)?;
         }
         for (index, one) in series.iter().enumerate() {
-            let colour = COLOURS[index % COLOURS.len()];
-            let points = one.points.iter().map(|&(x, y)| (finite(x), finite(y)));
-            let drawn = match one.style {
-                SeriesStyle::Line => chart
-                    .draw_series(LineSeries::new(points, colour.stroke_width(2)))
-                    .map_err(plot_error)?,
-                SeriesStyle::Markers => chart
-                    .draw_series(points.map(|p| Circle::new(p, 3, colour.filled())))
-                    .map_err(plot_error)?,
-            };
-            drawn.label(one.label.clone()).legend(move |(x, y)| {
-                PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2))
-            });
+            let colour = series_colour(index);
+            let points: Vec<(f64, f64)> = one
+                .points
+                .iter()
+                .map(|&(x, y)| (finite(x), finite(y)))
+                .collect();
+            match (one.style, series_dash(index)) {
+                (SeriesStyle::Line, None) => {
+                    chart
+                        .draw_series(LineSeries::new(points, colour.stroke_width(2)))
+                        .map_err(plot_error)?;
+                }
+                (SeriesStyle::Line, Some((dash, gap))) => {
+                    chart
+                        .draw_series(DashedLineSeries::new(
+                            points,
+                            dash,
+                            gap,
+                            colour.stroke_width(2),
+                        ))
+                        .map_err(plot_error)?;
+                }
+                (SeriesStyle::Markers, _) => {
+                    chart
+                        .draw_series(
+                            points
+                                .into_iter()
+                                .map(|p| Circle::new(p, 3, colour.filled())),
+                        )
+                        .map_err(plot_error)?;
+                }
+            }
         }
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::MiddleRight)
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .draw()
-            .map_err(plot_error)?;
-        root.present().map_err(plot_error)?;
+        for (index, one) in series.iter().enumerate() {
+            let (column, row) = (index / rows_per_column, index % rows_per_column);
+            let x = 5 + (column as u32 * column_width) as i32;
+            let y = 60 + (row as u32 * LEGEND_ROW_PX) as i32;
+            let colour = series_colour(index);
+            let swatch: ShapeStyle = colour.stroke_width(2);
+            match (one.style, series_dash(index)) {
+                (SeriesStyle::Markers, _) => legend_area
+                    .draw(&Circle::new((x + 12, y), 3, colour.filled()))
+                    .map_err(plot_error)?,
+                (SeriesStyle::Line, None) => legend_area
+                    .draw(&PathElement::new(vec![(x, y), (x + 24, y)], swatch))
+                    .map_err(plot_error)?,
+                (SeriesStyle::Line, Some(_)) => {
+                    for k in 0..3 {
+                        legend_area
+                            .draw(&PathElement::new(
+                                vec![(x + 9 * k, y), (x + 9 * k + 5, y)],
+                                swatch,
+                            ))
+                            .map_err(plot_error)?;
+                    }
+                }
+            }
+            legend_area
+                .draw(&Text::new(
+                    one.label.clone(),
+                    (x + 30, y - 6),
+                    ("sans-serif", LEGEND_FONT_PX),
+                ))
+                .map_err(plot_error)?;
+        }
+        canvas.present().map_err(plot_error)?;
     }
     Ok(svg)
+}
+
+/// Twelve colours told apart at a glance (Tableau's ten, black and maroon).
+const PALETTE: [RGBColor; 12] = [
+    RGBColor(31, 119, 180),
+    RGBColor(255, 127, 14),
+    RGBColor(44, 160, 44),
+    RGBColor(214, 39, 40),
+    RGBColor(148, 103, 189),
+    RGBColor(140, 86, 75),
+    RGBColor(227, 119, 194),
+    RGBColor(127, 127, 127),
+    RGBColor(188, 189, 34),
+    RGBColor(23, 190, 207),
+    RGBColor(0, 0, 0),
+    RGBColor(128, 0, 64),
+];
+
+/// The colour of series `index`: the palette's, round again after twelve.
+pub fn series_colour(index: usize) -> RGBColor {
+    PALETTE[index % PALETTE.len()]
+}
+
+/// The dash (length, gap in px) of series `index`: none for the first twelve, then a
+/// different dash for each round of the palette.
+pub fn series_dash(index: usize) -> Option<(u32, u32)> {
+    match index / PALETTE.len() {
+        0 => None,
+        round => Some((4 + 4 * (round as u32 % 3), 4)),
+    }
 }
 
 /// One panel of a stacked plot: a y-axis label and its series.
@@ -265,7 +376,7 @@ pub fn plot_panels(
         ))
         .map_err(plot_error)?;
         for label in &placed {
-            let colour = COLOURS[(label.index + 3) % COLOURS.len()];
+            let colour = series_colour(label.index + 3);
             let y = (TITLE_PX + MARKER_ROW_PX * label.row + 2) as i32;
             top.draw(&Text::new(
                 label.text.clone(),
@@ -308,7 +419,7 @@ pub fn plot_panels(
             }
             mesh.draw().map_err(plot_error)?;
             for (k, (time, _)) in markers.iter().enumerate() {
-                let colour = COLOURS[(k + 3) % COLOURS.len()];
+                let colour = series_colour(k + 3);
                 chart
                     .draw_series(std::iter::once(PathElement::new(
                         vec![(*time, low - pad), (*time, high + pad)],
@@ -317,7 +428,7 @@ pub fn plot_panels(
                     .map_err(plot_error)?;
             }
             for (k, one) in panel.series.iter().enumerate() {
-                let colour = COLOURS[k % COLOURS.len()];
+                let colour = series_colour(k);
                 let points = one.points.iter().map(|&(x, y)| (finite(x), finite(y)));
                 chart
                     .draw_series(LineSeries::new(points, colour.stroke_width(2)))
@@ -549,7 +660,10 @@ fn draw_histogram<DB: DrawingBackend>(
     chart
         .draw_series(counts.iter().enumerate().map(|(i, &count)| {
             let x0 = low + i as f64 * width;
-            Rectangle::new([(x0, 0), (x0 + width, count)], COLOURS[0].mix(0.7).filled())
+            Rectangle::new(
+                [(x0, 0), (x0 + width, count)],
+                series_colour(0).mix(0.7).filled(),
+            )
         }))
         .map_err(plot_error)?;
     Ok(())
@@ -612,13 +726,13 @@ fn draw_landing_map<DB: DrawingBackend>(
             map.points_m
                 .iter()
                 .filter(|p| finite(p))
-                .map(|&p| Circle::new(p, 2, COLOURS[1].mix(0.45).filled())),
+                .map(|&p| Circle::new(p, 2, series_colour(1).mix(0.45).filled())),
         )
         .map_err(plot_error)?
         .label("landings")
-        .legend(|(x, y)| Circle::new((x + 10, y), 3, COLOURS[1].filled()));
+        .legend(|(x, y)| Circle::new((x + 10, y), 3, series_colour(1).filled()));
     for (k, (label, outline)) in map.ellipses.iter().enumerate() {
-        let colour = COLOURS[(k + 2) % COLOURS.len()];
+        let colour = series_colour(k + 2);
         chart
             .draw_series(LineSeries::new(
                 outline.iter().copied(),
@@ -664,7 +778,7 @@ fn draw_landing_map<DB: DrawingBackend>(
             .legend(|(x, y)| Cross::new((x + 10, y), 5, BLACK.stroke_width(3)));
     }
     if let Some(mean) = map.mean_m.filter(finite) {
-        let colour = COLOURS[0];
+        let colour = series_colour(0);
         chart
             .draw_series(std::iter::once(Rectangle::new(
                 [

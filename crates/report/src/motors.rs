@@ -324,12 +324,28 @@ pub fn comparison_plot(summaries: &[Summary<'_>], kind: ModelKind) -> Result<Str
         });
     }
     let title = format!("Thrust curves ({} model)", kind.name());
-    // Burn windows only for a handful of motors: beyond that they would hide the curves.
-    if summaries.len() > 4 {
+    // Beyond a dozen the windows' bars would squeeze the curves: the plot says so.
+    let note = if spans.len() > MAX_BURN_WINDOWS {
         spans.clear();
-    }
-    plot_curves(&title, "time (s)", "thrust (N)", &series, &spans)
+        format!(
+            "burn windows not drawn for {} motors (at most {MAX_BURN_WINDOWS})",
+            summaries.len()
+        )
+    } else {
+        "bars along the top: burn windows (5 % of peak thrust)".into()
+    };
+    plot_curves(
+        &title,
+        "time (s)",
+        "thrust (N)",
+        &series,
+        &spans,
+        Some(&note),
+    )
 }
+
+/// The most motors whose burn windows a comparison plot draws.
+pub const MAX_BURN_WINDOWS: usize = 12;
 
 /// One self-contained page: the comparison table (numbers right-aligned) and the plot.
 pub fn comparison_html(

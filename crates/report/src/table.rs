@@ -13,6 +13,9 @@ pub enum Align {
     Right,
 }
 
+/// The widest a text table is printed, in characters: a wider one is cut into blocks.
+pub const TEXT_WIDTH: usize = 100;
+
 /// Rows of cells under headers.
 ///
 /// ```
@@ -70,7 +73,9 @@ impl Table {
         self.align.get(column).copied().unwrap_or(Align::Left)
     }
 
-    /// Columns padded to their widest cell, two spaces apart, lines trimmed.
+    /// Columns padded to their widest cell, two spaces apart, lines trimmed; a table wider
+    /// than [`TEXT_WIDTH`] columns is cut into blocks of columns that fit, one under the
+    /// other, each beginning with the first column (nothing is dropped).
     pub fn text(&self) -> String {
         let widths: Vec<usize> = (0..self.headers.len())
             .map(|c| {
@@ -83,19 +88,39 @@ impl Table {
                     .unwrap_or(0)
             })
             .collect();
+        // Blocks of columns: the first, then as many as fit beside it.
+        let mut blocks: Vec<Vec<usize>> = Vec::new();
+        let first = widths.first().copied().unwrap_or(0);
+        let mut block = vec![0];
+        let mut used = first;
+        for (c, &width) in widths.iter().enumerate().skip(1) {
+            if used + 2 + width > TEXT_WIDTH && block.len() > 1 {
+                blocks.push(std::mem::replace(&mut block, vec![0]));
+                used = first;
+            }
+            block.push(c);
+            used += 2 + width;
+        }
+        blocks.push(block);
         let mut text = String::new();
-        for row in std::iter::once(&self.headers).chain(&self.rows) {
-            let padded: Vec<String> = row
-                .iter()
-                .zip(&widths)
-                .enumerate()
-                .map(|(c, (cell, &width))| match self.align_of(c) {
-                    Align::Left => format!("{cell:<width$}"),
-                    Align::Right => format!("{cell:>width$}"),
-                })
-                .collect();
-            text.push_str(padded.join("  ").trim_end());
-            text.push('\n');
+        for (b, columns) in blocks.iter().enumerate() {
+            if b > 0 {
+                text.push('\n');
+            }
+            for row in std::iter::once(&self.headers).chain(&self.rows) {
+                let padded: Vec<String> = columns
+                    .iter()
+                    .map(|&c| {
+                        let (cell, width) = (row.get(c).map_or("", String::as_str), widths[c]);
+                        match self.align_of(c) {
+                            Align::Left => format!("{cell:<width$}"),
+                            Align::Right => format!("{cell:>width$}"),
+                        }
+                    })
+                    .collect();
+                text.push_str(padded.join("  ").trim_end());
+                text.push('\n');
+            }
         }
         text
     }
