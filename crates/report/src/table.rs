@@ -173,7 +173,13 @@ impl Table {
                     Align::Right => " class=\"n\"",
                     Align::Left => "",
                 };
-                let _ = write!(html, "<td{class}>{}</td>", html_escape(cell));
+                // File names and paths may break after their separators, so that a long
+                // one wraps instead of widening the table past the page.
+                let breakable = html_escape(cell)
+                    .replace(':', ":<wbr/>")
+                    .replace('_', "_<wbr/>")
+                    .replace('/', "/<wbr/>");
+                let _ = write!(html, "<td{class}>{breakable}</td>");
             }
             html.push_str("</tr>\n");
         }
@@ -200,9 +206,9 @@ pub fn html_escape(text: &str) -> String {
 pub fn html_page(title: &str, body: &str) -> String {
     let mut page = format!(
         "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\"/>\n<title>{0}</title>\n<style>\n\
-         body {{ font-family: sans-serif; margin: 2em; max-width: 960px; }}\n\
+         body {{ font-family: sans-serif; margin: 2em; }}\n\
          .scroll {{ overflow-x: auto; max-width: 100%; }}\n\
-         svg {{ max-width: 100%; height: auto; }}\n\
+         svg {{ max-width: 100%; height: auto; display: block; }}\n\
          table {{ border-collapse: collapse; margin-bottom: 2em; }}\n\
          th, td {{ border: 1px solid #ccc; padding: 4px 8px; text-align: left; }}\n\
          td.n {{ white-space: nowrap; }}\n\
