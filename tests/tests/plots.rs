@@ -447,3 +447,32 @@ fn compare_plots_keep_every_curve_and_legend_entry_on_the_canvas() {
         .count();
     assert!(blue > 10, "{blue} blue lines");
 }
+
+#[test]
+fn the_monte_carlo_plot_has_readable_axes() {
+    let sandbox = Sandbox::new();
+    let plot = sandbox.path("mc.svg");
+    let rocket = repo("examples/alpha_a8_dispersion.toml");
+    let run = sandbox.run(&[
+        "mc",
+        &rocket,
+        "--samples",
+        "500",
+        "--plot",
+        plot.to_str().unwrap(),
+    ]);
+    assert_eq!(run.code, Some(0), "{}", run.stderr);
+    let svg = std::fs::read_to_string(&plot).unwrap();
+    let ((width, height), texts) = svg_texts(&svg);
+    assert_distinct_ticks(&texts, "mc --plot");
+    // Every text starts on the canvas.
+    for t in &texts {
+        assert!(
+            (0.0..=width).contains(&t.x) && (0.0..=height).contains(&t.y),
+            "mc --plot: {:?} at ({}, {}) off the canvas",
+            t.text,
+            t.x,
+            t.y
+        );
+    }
+}
