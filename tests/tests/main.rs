@@ -26,5 +26,7 @@ mod openrocket;
 mod ork;
 // what a person sees: plots parsed back.
 mod plots;
+// thrust serve: the HTTP API and the page.
+mod serve;
 // the catalogue of dangerous and sound flights, each with its findings.
 mod dangerous_flights;

@@ -59,6 +59,27 @@ enum Command {
     Mc(McArgs),
     /// The shards of a Monte Carlo run (mc --shard I/N) merged into the whole run's report.
     McMerge(McMergeArgs),
+    /// Serve the HTTP API and the page that flies a rocket in the browser.
+    Serve(ServeArgs),
+}
+
+#[derive(Args)]
+struct ServeArgs {
+    /// The port (0: any free one; the URL is printed).
+    #[arg(long, default_value_t = 8080)]
+    port: u16,
+    /// The address to listen on.
+    #[arg(long, default_value = "127.0.0.1")]
+    bind: std::net::IpAddr,
+    /// User library folder, besides the bundled motors.
+    #[arg(long)]
+    library: Option<PathBuf>,
+    /// The longest a request may take, s (503 beyond).
+    #[arg(long, default_value_t = 10.0)]
+    request_timeout_s: f64,
+    /// The most flights computed at once (default: the core count).
+    #[arg(long)]
+    max_concurrent: Option<usize>,
 }
 
 #[derive(Args)]
@@ -676,6 +697,22 @@ fn main() -> ExitCode {
         Command::McMerge(args) => {
             let library = thrust_library::user_library_dir(args.library.as_deref()).ok();
             mc::mc_merge(&args.shards, library.as_deref(), &args.output.outputs())
+        }
+        Command::Serve(args) => {
+            let config = thrust_server::Config {
+                bind: args.bind,
+                port: args.port,
+                library: args.library,
+                request_timeout_s: args.request_timeout_s,
+                max_concurrent: args
+                    .max_concurrent
+                    .unwrap_or_else(|| std::thread::available_parallelism().map_or(2, usize::from)),
+            };
+            thrust_server::run(config, |address| {
+                emit(&format!("thrust serve: http://{address}/\n"))
+            })
+            .map(|()| true)
+            .map_err(anyhow::Error::from)
         }
         Command::Ork(args) => sim::ork(&args.design, args.format),
         Command::Aero(args) => sim::aero(

@@ -122,6 +122,81 @@ pub fn set_keys(text: &str, settings: &[KeySetting]) -> Result<String, ScenarioE
     Ok(document.to_string())
 }
 
+/// The keys a form shows of a rocket file (the page of `thrust serve`): name, mass,
+/// diameter, drag, motor, launch, wind and the first recovery device.
+pub const FORM_KEYS: [&str; 14] = [
+    "name",
+    "rocket.dry_mass_kg",
+    "rocket.diameter_m",
+    "rocket.cd",
+    "motor.name",
+    "motor.delay_s",
+    "launch.rail_length_m",
+    "launch.elevation_deg",
+    "launch.site_altitude_m",
+    "environment.wind_mps",
+    "environment.wind_from_deg",
+    "recovery.0.diameter_m",
+    "recovery.0.cd",
+    "recovery.0.deploy",
+];
+
+/// The values the rocket file `text` gives the keys of [`FORM_KEYS`] (those it sets; a
+/// rocket described by parts has no `rocket.dry_mass_kg`).
+///
+/// ```
+/// use thrust_design::{KeyValue, form_fields};
+/// let fields = form_fields("name = \"Alpha\"\n[rocket]\ncd = 0.75\n[[recovery]]\ndiameter_m = 0.3\n")?;
+/// assert_eq!(fields[0], ("name".to_string(), KeyValue::Text("Alpha".into())));
+/// assert!(fields.contains(&("recovery.0.diameter_m".to_string(), KeyValue::Float(0.3))));
+/// # Ok::<(), thrust_design::ScenarioError>(())
+/// ```
+pub fn form_fields(text: &str) -> Result<Vec<KeySetting>, ScenarioError> {
+    let document: DocumentMut = text.parse().map_err(|e: toml_edit::TomlError| {
+        ScenarioError::Invalid(format!("the rocket file is no TOML: {}", e.message()))
+    })?;
+    let mut fields = Vec::new();
+    for path in FORM_KEYS {
+        if let Some(value) = value_at(&document, path).and_then(key_value_of) {
+            fields.push((path.to_string(), value));
+        }
+    }
+    Ok(fields)
+}
+
+fn key_value_of(value: &Value) -> Option<KeyValue> {
+    Some(match value {
+        Value::Boolean(b) => KeyValue::Bool(*b.value()),
+        Value::Integer(i) => KeyValue::Integer(*i.value()),
+        Value::Float(x) => KeyValue::Float(*x.value()),
+        Value::String(text) => KeyValue::Text(text.value().clone()),
+        Value::Array(items) => KeyValue::List(items.iter().filter_map(key_value_of).collect()),
+        _ => return None,
+    })
+}
+
+fn value_at<'a>(document: &'a DocumentMut, path: &str) -> Option<&'a Value> {
+    let mut table: &Table = document.as_table();
+    let mut segments = path.split('.').peekable();
+    while let Some(segment) = segments.next() {
+        let item = table.get(segment)?;
+        if segments.peek().is_none() {
+            return item.as_value();
+        }
+        table = match item {
+            Item::Table(inner) => inner,
+            Item::ArrayOfTables(array) => {
+                let index = segments.next()?.parse::<usize>().ok()?;
+                // A table of the array, not the array itself, holds the value.
+                segments.peek()?;
+                array.get(index)?
+            }
+            _ => return None,
+        };
+    }
+    None
+}
+
 /// The override that a reading error blames, when it refuses a key the overrides added.
 pub(crate) fn added_key_refused(
     original: &str,

@@ -34,7 +34,7 @@ pub use guide::{
     Candidates, Guide, GuideEntry, GuideRequest, Judged, MAX_DELAY_ERROR_S, Verdict, assess,
     fits_mount, guide, guide_candidates, guide_rocket, guide_stage, judge,
 };
-pub use keys::{KeySetting, KeyValue, set_keys};
+pub use keys::{FORM_KEYS, KeySetting, KeyValue, form_fields, set_keys};
 pub use landing::{
     LANDING_PROBABILITIES, LandingEllipse, LandingZone, chi_square_2_quantile, east_north_m,
     fraction_beyond, landing_ellipses, latitude_longitude_deg,

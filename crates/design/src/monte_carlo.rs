@@ -60,6 +60,7 @@ pub fn monte_carlo_settings(flight: &Settings) -> Settings {
         record: false,
         steady_descent: true,
         maxima: false,
+        deadline: None,
         ..*flight
     }
 }
@@ -242,6 +243,7 @@ pub fn full_integration_settings(flight: &Settings) -> Settings {
     Settings {
         record: false,
         maxima: false,
+        deadline: None,
         steady_descent: false,
         ..*flight
     }

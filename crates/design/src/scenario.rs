@@ -412,7 +412,7 @@ fn resolve_delay(
 }
 
 /// Where a rocket to fly comes from.
-#[derive(Debug, Clone, Copy)]
+#[derive(Clone, Copy)]
 pub enum RocketSource<'a> {
     /// A rocket file (`.toml`) or an OpenRocket design (`.ork`) on disk; its data files
     /// and motor files resolve against its folder.
@@ -426,6 +426,11 @@ pub enum RocketSource<'a> {
         origin: &'a str,
         /// The folder its relative paths start from.
         base_dir: &'a Path,
+        /// Where its data files (drag tables, soundings) are read: `None` from `base_dir`
+        /// on disk, else from these (a server's embedded files), by the names the rocket
+        /// file writes. Its motor files come through the [`Overrides`]' resolver, as
+        /// `base_dir` joined with the name.
+        files: Option<&'a dyn crate::DataFiles>,
     },
 }
 
@@ -443,7 +448,7 @@ pub fn prepare(rocket_file: &Path, options: &Overrides<'_>) -> Result<Scenario, 
 /// let library = thrust_library::Library { user_dir: None };
 /// let options = Overrides { motor: None, integrator: None, dt_s: None, rtol: None, resolver: &library, simulation: None };
 /// let text = "[rocket]\ndry_mass_kg = 0.034\ndiameter_m = 0.0248\ncd = 0.45\n[motor]\nname = \"C6-5\"\n";
-/// let source = RocketSource::Text { text, origin: "<text>", base_dir: std::path::Path::new(".") };
+/// let source = RocketSource::Text { text, origin: "<text>", base_dir: std::path::Path::new("."), files: None };
 /// let scenario = prepare_from(source, &[("rocket.cd".into(), KeyValue::Float(0.6))], &options)?;
 /// assert_eq!(scenario.stages[0].airframe.drag, thrust_sim::Drag::Constant(0.6));
 /// let typo = prepare_from(source, &[("rocket.cdd".into(), KeyValue::Float(0.6))], &options);
@@ -490,7 +495,15 @@ pub fn prepare_from(
         (text, None)
     };
     let edited = crate::set_keys(&text, keys)?;
-    let mut spec = read_rocket_file_in(&edited, Some(rocket_dir)).map_err(|error| {
+    let files = match source {
+        RocketSource::Text { files, .. } => files,
+        RocketSource::File(_) => None,
+    };
+    let read = match files {
+        Some(files) => crate::read_rocket_file_with(&edited, files),
+        None => read_rocket_file_in(&edited, Some(rocket_dir)),
+    };
+    let mut spec = read.map_err(|error| {
         if let Some(message) = crate::keys::added_key_refused(&text, keys, &error.message) {
             return invalid(message);
         }

@@ -97,6 +97,7 @@ impl Rocket {
                 text,
                 origin: "<text>",
                 base_dir,
+                files: None,
             },
         }
     }

@@ -439,9 +439,18 @@ pub fn run<const N: usize, D: Dynamics<N>>(
     }
     let site = environment.site_altitude_m;
     let mark_count = model.altitude_marks().len();
+    let mut steps: u32 = 0;
     loop {
         if track.landing.is_some() || (settings.stop == Stop::Apogee && mode.apogee.is_some()) {
             break;
+        }
+        steps = steps.wrapping_add(1);
+        // The clock read every 256 steps: a few nanoseconds a step.
+        if let Some(deadline) = settings.deadline
+            && steps.is_multiple_of(256)
+            && std::time::Instant::now() >= deadline
+        {
+            return Err(SimError::OutOfTime);
         }
         if t >= settings.max_time_s {
             if strict {

@@ -149,6 +149,9 @@ pub struct Settings {
     /// then evaluates the model once more); without, those figures read 0 or `None` and only
     /// the highest speed is kept (what a Monte Carlo run reports).
     pub maxima: bool,
+    /// When to give up (a server's time limit): past it the flight stops with
+    /// [`SimError::OutOfTime`]. `None`: never.
+    pub deadline: Option<std::time::Instant>,
 }
 
 impl Default for Settings {
@@ -166,6 +169,7 @@ impl Default for Settings {
             record: false,
             steady_descent: false,
             maxima: true,
+            deadline: None,
         }
     }
 }
@@ -377,6 +381,9 @@ pub enum SimError {
         /// The guard, s.
         max_time_s: f64,
     },
+    /// The flight was stopped at its deadline ([`Settings::deadline`]).
+    #[error("the flight was stopped: it took longer than its time limit")]
+    OutOfTime,
     /// An input that cannot be flown.
     #[error("{0}")]
     Input(String),

@@ -840,6 +840,7 @@ mod tests {
             steady_descent: false,
             coast_method: None,
             maxima: true,
+            deadline: None,
         };
         let drift = |keep_unit: bool| {
             let mut model = SixDof::new(&body, &propulsion, &environment, &launch);

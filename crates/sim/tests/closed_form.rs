@@ -75,6 +75,7 @@ fn settings(method: Method, dt_s: f64, rtol: f64, stop: Stop) -> Settings {
         steady_descent: false,
         coast_method: None,
         maxima: true,
+        deadline: None,
     }
 }
 
@@ -302,4 +303,32 @@ fn a_flight_without_end_hits_the_guard() {
     )
     .unwrap_err();
     assert_eq!(error, SimError::DoesNotEnd { max_time_s: 10.0 });
+}
+
+#[test]
+fn a_flight_past_its_deadline_stops() {
+    // The same flight as above, stepped finely (thousands of steps), with a deadline already
+    // past: it stops with OutOfTime; without one it flies.
+    let propulsion = constant_thrust(2000.0, 5.0, 4.0, 6.0);
+    let fine = Settings {
+        deadline: Some(std::time::Instant::now()),
+        ..settings(Method::Rk4, 1e-3, 1e-12, Stop::Apogee)
+    };
+    let flown = |settings: &Settings| {
+        fly(
+            &vehicle(10.0, 0.5, 0.01, vec![]),
+            &propulsion,
+            &environment(Atmosphere::Vacuum),
+            &LAUNCH,
+            settings,
+        )
+    };
+    assert!(matches!(flown(&fine), Err(thrust_sim::SimError::OutOfTime)));
+    assert!(
+        flown(&Settings {
+            deadline: None,
+            ..fine
+        })
+        .is_ok()
+    );
 }

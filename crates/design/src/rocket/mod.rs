@@ -1052,6 +1052,7 @@ impl RocketSpec {
             steady_descent: false,
             coast_method: None,
             maxima: true,
+            deadline: None,
         }
     }
 }
