@@ -111,7 +111,7 @@ fn report_errors(errors: &[PositionedError]) {
     }
 }
 
-fn library_dir_if_any(flag: Option<&Path>) -> Option<PathBuf> {
+fn user_library_dir_of(flag: Option<&Path>) -> Option<PathBuf> {
     user_library_dir(flag).ok()
 }
 
@@ -147,7 +147,7 @@ pub fn info(
     library: Option<&Path>,
     flags: &CurveFlags,
 ) -> Result<bool> {
-    let library = library_dir_if_any(library);
+    let library = user_library_dir_of(library);
     let (motors, all_good) = load_all(arguments, library.as_deref(), flags);
     let summaries: Vec<Summary<'_>> = motors.iter().map(Summary::new).collect();
     match format {
@@ -182,71 +182,25 @@ fn file_report(origin: &str, problems: &[Problem]) -> Value {
     json!({"file": origin, "problems": problems})
 }
 
-/// A rocket file's problems: its first error with its position, else the input checks of
-/// the rocket made ready to fly (its motors found), and how many motors it resolved.
+/// A rocket file's problems and the motors it resolved, as `lint` prints them.
 fn lint_rocket_file(
     path: &Path,
     origin: &str,
     library: Option<&Path>,
 ) -> (Vec<Problem>, Vec<String>) {
-    let problem = |severity, code, span, message: String, hint: Option<String>| Problem {
-        severity,
-        code,
-        origin: origin.into(),
-        span,
-        message,
-        hint,
-    };
     let resolver = thrust_library::Library { user_dir: library };
-    let overrides = thrust_design::Overrides {
-        simulation: None,
-        motor: None,
-        integrator: None,
-        dt_s: None,
-        rtol: None,
-        resolver: &resolver,
-    };
-    match thrust_design::prepare(path, &overrides) {
-        Ok(scenario) => {
-            let motors = scenario
-                .motors
-                .iter()
-                .flatten()
-                .map(|m| {
-                    let motor = &m.loaded.parsed.value;
-                    format!(
-                        "{} {} ({})",
-                        motor.manufacturer, motor.designation, m.loaded.origin
-                    )
-                })
-                .collect();
-            let found = thrust_design::input_checks(&scenario)
-                .into_iter()
-                .map(|d| problem(d.severity.name(), Some(d.code), d.span, d.message, None))
-                .collect();
-            (found, motors)
-        }
-        Err(thrust_design::ScenarioError::RocketFile { error, .. }) => (
-            vec![problem(
-                "error",
-                None,
-                Some(error.span),
-                error.message,
-                Some("the rocket-file keys, units and defaults are listed in the README".into()),
-            )],
-            Vec::new(),
-        ),
-        Err(error) => {
-            let message = error.to_string();
-            let message = message
-                .strip_prefix(&format!("{origin}: "))
-                .map_or(message.clone(), str::to_string);
-            (
-                vec![problem("error", None, None, message, None)],
-                Vec::new(),
-            )
-        }
-    }
+    let (findings, motors) = thrust_design::lint_rocket(path, origin, &resolver);
+    let problems = (findings.into_iter())
+        .map(|f| Problem {
+            severity: f.severity,
+            code: f.code,
+            origin: origin.into(),
+            span: f.span,
+            message: f.message,
+            hint: f.hint,
+        })
+        .collect();
+    (problems, motors)
 }
 
 /// One problem found by `lint`.
@@ -417,7 +371,7 @@ pub fn convert(
     library: Option<&Path>,
     flags: &CurveFlags,
 ) -> Result<bool> {
-    let library = library_dir_if_any(library);
+    let library = user_library_dir_of(library);
     let file = load(input, flags, library.as_deref(), true, true)?;
     report_errors(&file.errors);
     if file.motors.is_empty() {
@@ -558,7 +512,7 @@ fn import_one(
 }
 
 pub fn curve(args: &crate::CurveArgs) -> Result<bool> {
-    let library = library_dir_if_any(args.library.as_deref());
+    let library = user_library_dir_of(args.library.as_deref());
     let file = load(&args.motor, &args.curve, library.as_deref(), false, true)?;
     report_errors(&file.errors);
     let loaded = match file.motors.as_slice() {
@@ -597,7 +551,7 @@ pub fn compare(
     _model: &str,
     out: &crate::compare::CompareOutput<'_>,
 ) -> Result<bool> {
-    let library = library_dir_if_any(library);
+    let library = user_library_dir_of(library);
     let (motors, all_good) = load_all(arguments, library.as_deref(), flags);
     crate::compare::compare(&motors, out)?;
     Ok(all_good)

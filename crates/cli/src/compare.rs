@@ -1,10 +1,10 @@
 //! `thrust compare` and `thrust motors`: motor comparison reports and library search.
 
 use crate::emit;
+use crate::output::write_file;
 use anyhow::{Result, anyhow, bail};
 use std::path::Path;
 use thrust_interp::{ImpulseClass, ModelKind};
-use thrust_library::write_atomically;
 use thrust_library::{LoadedMotor, library_motors};
 use thrust_parser::manufacturer_matches;
 use thrust_report::{
@@ -72,19 +72,16 @@ pub fn compare(motors: &[LoadedMotor], out: &CompareOutput<'_>) -> Result<()> {
     }
     let text = render(&summaries, out.format, out.kind, "Motor comparison")?;
     match out.output {
-        Some(path) => {
-            write_atomically(path, text.as_bytes(), out.force)?;
-            eprintln!("{}: written", path.display());
-        }
+        Some(path) => write_file(path, &text, out.force, "report")?,
         None => emit(&text),
     }
     if let Some(path) = out.plot {
-        write_atomically(
+        write_file(
             path,
-            comparison_plot(&summaries, out.kind)?.as_bytes(),
+            &comparison_plot(&summaries, out.kind)?,
             out.force,
+            "plot",
         )?;
-        eprintln!("{}: plot written", path.display());
     }
     Ok(())
 }

@@ -4,7 +4,7 @@ use crate::{CsvOrJson, MassChoice, emit};
 use anyhow::{Result, anyhow, bail};
 use std::path::Path;
 use thrust_interp::{DEGREES, MassSource, ModelKind};
-use thrust_library::{LoadedMotor, write_atomically};
+use thrust_library::LoadedMotor;
 use thrust_report::CurveReport;
 
 /// Prints the sampled model of one motor.
@@ -42,8 +42,7 @@ pub fn curve(
         eprintln!("warning: {warning}");
     }
     if let Some(path) = plot {
-        write_atomically(path, report.plot()?.as_bytes(), force)?;
-        eprintln!("{}: plot written", path.display());
+        crate::output::write_file(path, &report.plot()?, force, "plot")?;
     }
     Ok(())
 }

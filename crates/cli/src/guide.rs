@@ -6,7 +6,6 @@ use crate::output::progress;
 use anyhow::Result;
 use std::path::Path;
 use thrust_design::{GuideRequest, RocketSource, guide_rocket};
-use thrust_library::write_atomically;
 use thrust_report::{guide_html, guide_text, guide_values};
 
 /// How `thrust guide` prints its ranking.
@@ -64,8 +63,7 @@ pub fn guide(rocket_file: &Path, options: &GuideOptions<'_>) -> Result<bool> {
     };
     match options.output {
         Some(path) => {
-            write_atomically(path, report.as_bytes(), options.force)?;
-            eprintln!("{}: guide written", path.display());
+            crate::output::write_file(path, &report, options.force, "guide")?;
         }
         None => emit(&report),
     }

@@ -704,15 +704,10 @@ fn main() -> ExitCode {
                 port: args.port,
                 library: args.library,
                 request_timeout_s: args.request_timeout_s,
-                max_concurrent: args
-                    .max_concurrent
-                    .unwrap_or_else(|| std::thread::available_parallelism().map_or(2, usize::from)),
+                max_concurrent: args.max_concurrent,
             };
-            thrust_server::run(config, |address| {
-                emit(&format!("thrust serve: http://{address}/\n"))
-            })
-            .map(|()| true)
-            .map_err(anyhow::Error::from)
+            let ready = |address| emit(&format!("thrust serve: http://{address}/\n"));
+            (thrust_server::run(config, ready).map(|()| true)).map_err(anyhow::Error::from)
         }
         Command::Ork(args) => sim::ork(&args.design, args.format),
         Command::Aero(args) => sim::aero(

@@ -1,15 +1,14 @@
 //! `thrust mc`: Monte Carlo dispersion of a rocket over the spreads of its `[dispersion]`
 //! table, whole or as one shard of a run; `thrust mc-merge`: the shards' run as one.
 
-use crate::output::progress;
+use crate::output::{progress, write_file};
 use crate::{TextOrJson, emit};
-use anyhow::{Context, Result, anyhow, bail};
+use anyhow::{Context, Result, anyhow};
 use std::path::{Path, PathBuf};
 use thrust_design::{
-    MonteCarlo, Overrides, Run, Scenario, Shard, ShardRun, check_sample_count, fnv1a64_hex,
-    full_integration_settings, prepare, shard_range,
+    McRequest, MonteCarlo, Overrides, Run, Scenario, Shard, ShardRun, check_request,
+    full_integration_settings, prepare, require_pad, shard_range, worker_pool,
 };
-use thrust_library::write_atomically;
 use thrust_report::{
     MonteCarloReport, landing_geojson, landing_kml, monte_carlo_plot, monte_carlo_report,
     monte_carlo_text,
@@ -53,15 +52,6 @@ pub fn parse_shard(text: &str) -> Result<(usize, usize), String> {
     }
 }
 
-fn check_outputs(outputs: &McOutputs<'_>) -> Result<()> {
-    if let Some(r) = outputs.radius_m
-        && !(r.is_finite() && r > 0.0)
-    {
-        bail!("--radius-m must be above 0 m");
-    }
-    Ok(())
-}
-
 /// The rocket prepared, and its Monte Carlo at the settings asked.
 fn monte_carlo<'a>(
     rocket_file: &Path,
@@ -83,51 +73,25 @@ fn prepared(
     outputs: &McOutputs<'_>,
 ) -> Result<Scenario> {
     let library = thrust_library::Library { user_dir: library };
-    let sim_options = Overrides {
-        simulation,
-        motor: None,
-        integrator: None,
-        dt_s: None,
-        rtol: None,
-        resolver: &library,
-    };
+    let sim_options = Overrides::new(&library).simulation(simulation);
     let prepared = prepare(rocket_file, &sim_options)?;
-    let pad_known = prepared.spec.latitude_deg.is_some() && prepared.spec.longitude_deg.is_some();
     for (asked, flag) in [(outputs.geojson, "--geojson"), (outputs.kml, "--kml")] {
-        if asked.is_some() && !pad_known {
-            return Err(no_pad(rocket_file, flag));
+        if asked.is_some() {
+            require_pad(&prepared, &rocket_file.display().to_string(), flag)?;
         }
     }
     Ok(prepared)
 }
 
-fn worker_pool(threads: Option<usize>) -> Result<rayon::ThreadPool> {
-    let mut builder = rayon::ThreadPoolBuilder::new();
-    if let Some(threads) = threads {
-        builder = builder.num_threads(threads.max(1));
-    }
-    builder.build().context("cannot start the worker threads")
-}
-
 pub fn mc(rocket_file: &Path, options: &McOptions<'_>) -> Result<bool> {
-    check_sample_count(options.samples)?;
-    if let Some(m) = options.until_ci_m
-        && (m.is_nan() || m <= 0.0)
-    {
-        bail!("--until-ci must be above 0 m");
-    }
-    check_outputs(&options.outputs)?;
-    if options.shard.is_some() {
-        let outputs = &options.outputs;
-        if options.until_ci_m.is_some() {
-            bail!("--shard excludes --until-ci: a shard cannot know when the whole run is done");
-        }
-        if outputs.plot.is_some() || outputs.geojson.is_some() || outputs.kml.is_some() {
-            bail!(
-                "a shard writes its samples only: make the plot and the maps with thrust mc-merge"
-            );
-        }
-    }
+    let outputs = &options.outputs;
+    check_request(&McRequest {
+        samples: options.samples,
+        until_ci_m: options.until_ci_m,
+        radius_m: outputs.radius_m,
+        shard: options.shard.is_some(),
+        pictures: outputs.plot.is_some() || outputs.geojson.is_some() || outputs.kml.is_some(),
+    })?;
     let prepared = prepared(
         rocket_file,
         options.library,
@@ -175,19 +139,14 @@ pub fn mc(rocket_file: &Path, options: &McOptions<'_>) -> Result<bool> {
         evaluations / landed.len().max(1) as f64
     );
     if let Some((shard, shards)) = options.shard {
-        let bytes = std::fs::read(rocket_file)
-            .with_context(|| format!("cannot read {}", rocket_file.display()))?;
-        let absolute = std::path::absolute(rocket_file)
-            .with_context(|| format!("cannot resolve {}", rocket_file.display()))?;
-        let header = ShardRun {
-            rocket: absolute.to_string_lossy().into_owned(),
-            rocket_fnv1a64: fnv1a64_hex(&bytes),
-            seed: options.seed,
-            samples: options.samples,
+        let header = ShardRun::of_file(
+            rocket_file,
+            options.seed,
+            options.samples,
             shards,
-            full_integration: options.full_integration,
-            simulation: options.simulation.map(str::to_string),
-        };
+            options.full_integration,
+            options.simulation,
+        )?;
         let shard = Shard::new(header, shard, range, run);
         emit(&format!("{}\n", serde_json::to_string(&shard)?));
         return Ok(true);
@@ -209,7 +168,11 @@ pub fn mc_merge(
     library: Option<&Path>,
     outputs: &McOutputs<'_>,
 ) -> Result<bool> {
-    check_outputs(outputs)?;
+    check_request(&McRequest {
+        samples: 1,
+        radius_m: outputs.radius_m,
+        ..McRequest::default()
+    })?;
     let mut shards = Vec::with_capacity(files.len());
     for file in files {
         let text = std::fs::read_to_string(file)
@@ -219,19 +182,8 @@ pub fn mc_merge(
         shards.push(shard);
     }
     let (header, run) = Shard::merge(shards)?;
+    header.check_rocket_unchanged()?;
     let rocket_file = PathBuf::from(&header.rocket);
-    let bytes = std::fs::read(&rocket_file).with_context(|| {
-        format!(
-            "cannot read {}, the rocket the shards flew",
-            rocket_file.display()
-        )
-    })?;
-    if fnv1a64_hex(&bytes) != header.rocket_fnv1a64 {
-        bail!(
-            "{}: the rocket file changed since the shards were flown",
-            rocket_file.display()
-        );
-    }
     let prepared = prepared(&rocket_file, library, header.simulation.as_deref(), outputs)?;
     let mc = monte_carlo(&rocket_file, &prepared, header.full_integration)?;
     publish(&rocket_file, &prepared, &mc, &run, header.seed, outputs)?;
@@ -258,27 +210,18 @@ fn publish(
     if let Some(path) = outputs.plot {
         let title = format!("{name}: {} samples, seed {seed}", run.outcomes.len());
         let svg = monte_carlo_plot(&title, run, &zone)?;
-        write_atomically(path, svg.as_bytes(), outputs.force)?;
-        eprintln!("{}: plot written", path.display());
+        write_file(path, &svg, outputs.force, "plot")?;
     }
     if let Some(path) = outputs.geojson {
-        let geojson = landing_geojson(&zone).ok_or_else(|| no_pad(rocket_file, "--geojson"))?;
+        require_pad(prepared, &rocket_file.display().to_string(), "--geojson")?;
+        let geojson = landing_geojson(&zone).ok_or_else(|| anyhow!("no landing zone to map"))?;
         let text = format!("{}\n", serde_json::to_string_pretty(&geojson)?);
-        write_atomically(path, text.as_bytes(), outputs.force)?;
-        eprintln!("{}: landing zone written (GeoJSON)", path.display());
+        write_file(path, &text, outputs.force, "landing zone (GeoJSON)")?;
     }
     if let Some(path) = outputs.kml {
-        let kml = landing_kml(name, &zone).ok_or_else(|| no_pad(rocket_file, "--kml"))?;
-        write_atomically(path, kml.as_bytes(), outputs.force)?;
-        eprintln!("{}: landing zone written (KML)", path.display());
+        require_pad(prepared, &rocket_file.display().to_string(), "--kml")?;
+        let kml = landing_kml(name, &zone).ok_or_else(|| anyhow!("no landing zone to map"))?;
+        write_file(path, &kml, outputs.force, "landing zone (KML)")?;
     }
     Ok(())
-}
-
-/// The error of a map asked of a rocket file without the pad's position.
-fn no_pad(rocket_file: &Path, flag: &str) -> anyhow::Error {
-    anyhow!(
-        "{}: {flag} needs the pad's position: add latitude_deg and longitude_deg to [launch]",
-        rocket_file.display()
-    )
 }

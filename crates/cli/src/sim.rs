@@ -1,11 +1,10 @@
 //! `thrust sim` and `thrust chute`.
 
+use crate::output::write_file;
 use crate::{TextOrJson, emit};
 use anyhow::{Context, Result, anyhow, bail};
-use serde_json::json;
 use std::path::Path;
 use thrust_design::{Overrides, prepare};
-use thrust_library::write_atomically;
 use thrust_report::{FlightReport, Units};
 
 /// What `thrust sim` writes besides standard output.
@@ -56,11 +55,7 @@ pub fn sim(rocket_file: &Path, options: &Overrides<'_>, outputs: &SimOutputs<'_>
         TextOrJson::Json => emit(&format!("{}\n", report.json()?)),
         TextOrJson::Text => emit(&report.text(outputs.units)),
     }
-    let write = |path: &Path, text: String, what: &str| -> Result<()> {
-        write_atomically(path, text.as_bytes(), outputs.force)?;
-        eprintln!("{}: {what} written", path.display());
-        Ok(())
-    };
+    let write = |path, text: String, what| write_file(path, &text, outputs.force, what);
     if let Some(path) = outputs.compare.as_ref().and_then(|c| c.plot)
         && let Some(svg) = report.comparison_plot().transpose()?
     {
@@ -95,14 +90,7 @@ pub fn aero(
     library: Option<&Path>,
 ) -> Result<bool> {
     let resolver = thrust_library::Library { user_dir: library };
-    let options = Overrides {
-        simulation,
-        motor: None,
-        integrator: None,
-        dt_s: None,
-        rtol: None,
-        resolver: &resolver,
-    };
+    let options = Overrides::new(&resolver).simulation(simulation);
     let prepared = prepare(rocket_file, &options)?;
     let figures = thrust_design::aero_report(&prepared, mach, &rocket_file.display().to_string())?;
     let Some(Some(airframe)) = prepared.spec.stacks.first() else {
@@ -112,11 +100,7 @@ pub fn aero(
         TextOrJson::Json => emit(&format!("{}\n", serde_json::to_string_pretty(&figures)?)),
         TextOrJson::Text => emit(&thrust_report::aero_text(&figures)),
     }
-    let write = |path: &Path, text: String, what: &str| -> Result<()> {
-        write_atomically(path, text.as_bytes(), force)?;
-        eprintln!("{}: {what} written", path.display());
-        Ok(())
-    };
+    let write = |path, text: String, what| write_file(path, &text, force, what);
     if let Some(path) = csv {
         write(path, thrust_report::aero_csv(&figures), "drag table")?;
     }
@@ -132,9 +116,7 @@ pub fn aero(
 
 /// `thrust ork`: a design's configurations and stored simulations.
 pub fn ork(design: &Path, format: TextOrJson) -> Result<bool> {
-    let origin = design.display().to_string();
-    let bytes = std::fs::read(design).with_context(|| format!("{origin}: cannot read"))?;
-    let read = thrust_design::ork::read_ork(&bytes).map_err(|e| anyhow!("{origin}: {e}"))?;
+    let read = thrust_design::ork::read_ork_file(design)?;
     match format {
         TextOrJson::Json => emit(&format!("{}\n", thrust_report::ork_json(&read))),
         TextOrJson::Text => emit(&thrust_report::ork_text(&read)),
@@ -153,9 +135,7 @@ pub fn ork_to_toml(
     if !thrust_design::ork::is_ork_path(design) {
         bail!("{origin}: --to toml converts an OpenRocket design (.ork)");
     }
-    let bytes = std::fs::read(design).with_context(|| format!("{origin}: cannot read"))?;
-    let conversion = thrust_design::ork::read_ork(&bytes)
-        .and_then(|d| d.to_toml(simulation))
+    let conversion = (thrust_design::ork::read_ork_file(design)?.to_toml(simulation))
         .map_err(|e| anyhow!("{origin}: {e}"))?;
     for warning in &conversion.warnings {
         eprintln!("{}", thrust_report::diagnostic_line(Some(&origin), warning));
@@ -163,8 +143,7 @@ pub fn ork_to_toml(
     match output {
         None => emit(&conversion.toml),
         Some(path) => {
-            write_atomically(path, conversion.toml.as_bytes(), force)?;
-            eprintln!("{}: rocket file written", path.display());
+            write_file(path, &conversion.toml, force, "rocket file")?;
         }
     }
     Ok(true)
@@ -180,24 +159,14 @@ pub fn chute(
     format: TextOrJson,
 ) -> Result<bool> {
     let sized = thrust_sim::size_chute(mass_kg, speed_mps, diameter_m, cd, altitude_m)?;
-    let (diameter, speed, density) = (
-        sized.diameter_m,
-        sized.descent_speed_mps,
-        sized.air_density_kgpm3,
-    );
     match format {
         TextOrJson::Json => emit(&format!(
             "{}\n",
-            serde_json::to_string_pretty(&json!({
-                "mass_kg": mass_kg, "cd": cd, "altitude_m": altitude_m,
-                "diameter_m": diameter, "descent_speed_mps": speed, "air_density_kgpm3": density,
-            }))?
+            serde_json::to_string_pretty(&thrust_report::chute_json(
+                &sized, mass_kg, cd, altitude_m
+            ))?
         )),
-        TextOrJson::Text => emit(&format!(
-            "canopy diameter {diameter:.3} m ({:.1} in) for {speed:.2} m/s ({:.1} ft/s) with {mass_kg} kg, C_D {cd}, air {density:.4} kg/m³ at {altitude_m} m\n",
-            diameter / 0.0254,
-            speed / 0.3048
-        )),
+        TextOrJson::Text => emit(&thrust_report::chute_text(&sized, mass_kg, cd, altitude_m)),
     }
     Ok(true)
 }

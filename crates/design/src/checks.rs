@@ -115,6 +115,72 @@ fn distinct_digits(value: f64, other: f64) -> String {
         .unwrap_or_else(|| format!("{value:.6}"))
 }
 
+/// One finding of `thrust lint` about a rocket file.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LintFinding {
+    /// `error`, `danger`, `warning` or `note`.
+    pub severity: &'static str,
+    /// The finding's stable code (none for an error).
+    pub code: Option<&'static str>,
+    /// Where, when it has a place in the file.
+    pub span: Option<thrust_parser::Span>,
+    /// What is wrong.
+    pub message: String,
+    /// How to fix it.
+    pub hint: Option<String>,
+}
+
+/// `thrust lint` of the rocket file at `path` (named `origin` in its messages): its first
+/// error with its position, else the input checks of the rocket made ready to fly; and the
+/// motors it found (`Manufacturer Designation (origin)`).
+pub fn lint_rocket(
+    path: &std::path::Path,
+    origin: &str,
+    resolver: &dyn thrust_library::MotorResolver,
+) -> (Vec<LintFinding>, Vec<String>) {
+    let error = |span, message: String, hint: Option<String>| LintFinding {
+        severity: "error",
+        code: None,
+        span,
+        message,
+        hint,
+    };
+    match crate::prepare(path, &crate::Overrides::new(resolver)) {
+        Ok(scenario) => {
+            let motors = (scenario.motors.iter().flatten())
+                .map(|m| {
+                    let motor = &m.loaded.parsed.value;
+                    let (maker, name) = (&motor.manufacturer, &motor.designation);
+                    format!("{maker} {name} ({})", m.loaded.origin)
+                })
+                .collect();
+            let found = (input_checks(&scenario).into_iter())
+                .map(|d| LintFinding {
+                    severity: d.severity.name(),
+                    code: Some(d.code),
+                    span: d.span,
+                    message: d.message,
+                    hint: None,
+                })
+                .collect();
+            (found, motors)
+        }
+        Err(crate::ScenarioError::RocketFile { error: e, .. }) => {
+            let hint = "the rocket-file keys, units and defaults are listed in the README";
+            (
+                vec![error(Some(e.span), e.message, Some(hint.into()))],
+                Vec::new(),
+            )
+        }
+        Err(e) => {
+            let message = e.to_string();
+            let message = (message.strip_prefix(&format!("{origin}: ")))
+                .map_or(message.clone(), str::to_string);
+            (vec![error(None, message, None)], Vec::new())
+        }
+    }
+}
+
 /// The checks that need no flight: the motor fits its mount, thrust-to-weight.
 pub fn input_checks(scenario: &Scenario) -> Vec<Diagnostic> {
     let mut found = scenario.spec.warnings.clone();

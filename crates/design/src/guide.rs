@@ -41,14 +41,7 @@ pub fn guide_rocket(
             user_dir: request.library,
         },
     );
-    let options = |resolver| crate::Overrides {
-        simulation: request.simulation,
-        motor: None,
-        integrator: None,
-        dt_s: None,
-        rtol: None,
-        resolver,
-    };
+    let options = |resolver| crate::Overrides::new(resolver).simulation(request.simulation);
     let scenario = crate::prepare_from(source, &[], &options(&bundled))
         .or_else(|_| crate::prepare_from(source, &[], &options(&library)))?;
     let origin = match source {

@@ -24,8 +24,8 @@ pub use airframe::{
 };
 pub use checks::{
     DANGER_RAIL_EXIT_SPEED_MPS, DANGER_THRUST_TO_WEIGHT, EJECTION_DANGER_S, EJECTION_WARNING_S,
-    MAX_DEPLOY_SPEED_MPS, MAX_LANDING_SPEED_MPS, MAX_STREAMER_LANDING_SPEED_MPS,
-    MIN_RAIL_EXIT_SPEED_MPS, MIN_THRUST_TO_WEIGHT, flight_warnings, input_checks,
+    LintFinding, MAX_DEPLOY_SPEED_MPS, MAX_LANDING_SPEED_MPS, MAX_STREAMER_LANDING_SPEED_MPS,
+    MIN_RAIL_EXIT_SPEED_MPS, MIN_THRUST_TO_WEIGHT, flight_warnings, input_checks, lint_rocket,
     stack_thrust_to_weight, stage_thrust_to_weight, thrust_to_weight,
 };
 pub use data_files::{DataFiles, Folder, InMemory, MAX_DATA_FILE_BYTES};
@@ -40,9 +40,10 @@ pub use landing::{
     fraction_beyond, landing_ellipses, latitude_longitude_deg,
 };
 pub use monte_carlo::{
-    BATCH, MAX_SAMPLES, MONTE_CARLO_RTOL, MonteCarlo, Outcome, Run, SHARD_FORMAT, Shard,
-    ShardError, ShardRun, ShardSample, StageLanding, check_sample_count, fnv1a64_hex,
-    full_integration_settings, monte_carlo_settings, offset_drag, perturbed_vehicle, shard_range,
+    BATCH, MAX_SAMPLES, MONTE_CARLO_RTOL, McRequest, MonteCarlo, Outcome, Run, SHARD_FORMAT, Shard,
+    ShardError, ShardRun, ShardSample, StageLanding, check_request, check_sample_count,
+    fnv1a64_hex, full_integration_settings, monte_carlo_settings, offset_drag, perturbed_vehicle,
+    require_pad, shard_range, worker_pool,
 };
 pub use rocket::{
     BUILD_UP_MAX_MACH, MotorPlacement, MotorSource, MotorSpec, PropulsionSpec, RocketFileError,

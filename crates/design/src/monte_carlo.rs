@@ -14,6 +14,57 @@ pub const BATCH: usize = 1000;
 /// The most samples one run may ask for.
 pub const MAX_SAMPLES: usize = 10_000_000;
 
+/// What a Monte Carlo run is asked, for [`check_request`].
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct McRequest {
+    /// The sample count.
+    pub samples: usize,
+    /// The confidence target of the mean apogee, m.
+    pub until_ci_m: Option<f64>,
+    /// The keep-out radius, m.
+    pub radius_m: Option<f64>,
+    /// One shard of a run, not the whole run.
+    pub shard: bool,
+    /// A plot or a map asked for.
+    pub pictures: bool,
+}
+
+/// An error for a request that cannot be run: a sample count out of range, a target or
+/// radius not above zero, a shard with a confidence target (it cannot know when the whole
+/// run is done) or with pictures (they are made of the merged run).
+pub fn check_request(request: &McRequest) -> Result<(), ScenarioError> {
+    let refuse = |message: &str| Err(ScenarioError::Invalid(message.into()));
+    check_sample_count(request.samples)?;
+    let positive = |value: Option<f64>| value.is_none_or(|v| v.is_finite() && v > 0.0);
+    if !positive(request.until_ci_m) {
+        return refuse("--until-ci must be above 0 m");
+    }
+    if !positive(request.radius_m) {
+        return refuse("--radius-m must be above 0 m");
+    }
+    if request.shard && request.until_ci_m.is_some() {
+        return refuse(
+            "--shard excludes --until-ci: a shard cannot know when the whole run is done",
+        );
+    }
+    if request.shard && request.pictures {
+        return refuse(
+            "a shard writes its samples only: make the plot and the maps with thrust mc-merge",
+        );
+    }
+    Ok(())
+}
+
+/// The threads a run is flown on: `threads` of them (at least one), else one a core.
+pub fn worker_pool(threads: Option<usize>) -> Result<rayon::ThreadPool, ScenarioError> {
+    let mut builder = rayon::ThreadPoolBuilder::new();
+    if let Some(threads) = threads {
+        builder = builder.num_threads(threads.max(1));
+    }
+    (builder.build())
+        .map_err(|e| ScenarioError::Invalid(format!("cannot start the worker threads: {e}")))
+}
+
 /// An error unless `samples` lies between 1 and [`MAX_SAMPLES`].
 ///
 /// ```
@@ -525,6 +576,62 @@ pub struct ShardRun {
     pub full_integration: bool,
     /// The OpenRocket simulation taken, if any.
     pub simulation: Option<String>,
+}
+
+impl ShardRun {
+    /// The header of a sharded run of the rocket file at `rocket_file`: its absolute path
+    /// and fingerprint with the run's settings.
+    pub fn of_file(
+        rocket_file: &std::path::Path,
+        seed: u64,
+        samples: usize,
+        shards: usize,
+        full_integration: bool,
+        simulation: Option<&str>,
+    ) -> Result<ShardRun, ScenarioError> {
+        let origin = rocket_file.display();
+        let bytes = std::fs::read(rocket_file)
+            .map_err(|e| ScenarioError::Invalid(format!("cannot read {origin}: {e}")))?;
+        let absolute = std::path::absolute(rocket_file)
+            .map_err(|e| ScenarioError::Invalid(format!("cannot resolve {origin}: {e}")))?;
+        Ok(ShardRun {
+            rocket: absolute.to_string_lossy().into_owned(),
+            rocket_fnv1a64: fnv1a64_hex(&bytes),
+            seed,
+            samples,
+            shards,
+            full_integration,
+            simulation: simulation.map(str::to_string),
+        })
+    }
+
+    /// An error unless the rocket file the shards flew is still there, unchanged.
+    pub fn check_rocket_unchanged(&self) -> Result<(), ScenarioError> {
+        let bytes = std::fs::read(&self.rocket).map_err(|e| {
+            ScenarioError::Invalid(format!(
+                "cannot read {}, the rocket the shards flew: {e}",
+                self.rocket
+            ))
+        })?;
+        if fnv1a64_hex(&bytes) != self.rocket_fnv1a64 {
+            return Err(ScenarioError::Invalid(format!(
+                "{}: the rocket file changed since the shards were flown",
+                self.rocket
+            )));
+        }
+        Ok(())
+    }
+}
+
+/// An error unless `scenario` (from `origin`) gives the pad's position, which the landing
+/// maps asked for with `flag` need.
+pub fn require_pad(scenario: &Scenario, origin: &str, flag: &str) -> Result<(), ScenarioError> {
+    match (scenario.spec.latitude_deg, scenario.spec.longitude_deg) {
+        (Some(_), Some(_)) => Ok(()),
+        _ => Err(ScenarioError::Invalid(format!(
+            "{origin}: {flag} needs the pad's position: add latitude_deg and longitude_deg to [launch]"
+        ))),
+    }
 }
 
 /// One sample's draws and what it gave (or why it failed).

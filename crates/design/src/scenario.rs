@@ -51,6 +51,25 @@ pub struct Overrides<'a> {
     pub simulation: Option<&'a str>,
 }
 
+impl<'a> Overrides<'a> {
+    /// Nothing changed; motors looked up through `resolver`.
+    pub fn new(resolver: &'a dyn MotorResolver) -> Overrides<'a> {
+        Overrides {
+            motor: None,
+            integrator: None,
+            dt_s: None,
+            rtol: None,
+            resolver,
+            simulation: None,
+        }
+    }
+
+    /// The same with an OpenRocket design's stored simulation picked.
+    pub fn simulation(self, simulation: Option<&'a str>) -> Overrides<'a> {
+        Overrides { simulation, ..self }
+    }
+}
+
 /// A stage's motor as found: the file it came from and where its delay came from.
 pub struct StageMotor {
     /// The motor and the file it came from.
@@ -446,7 +465,7 @@ pub fn prepare(rocket_file: &Path, options: &Overrides<'_>) -> Result<Scenario, 
 /// ```
 /// use thrust_design::{KeyValue, Overrides, RocketSource, prepare_from};
 /// let library = thrust_library::Library { user_dir: None };
-/// let options = Overrides { motor: None, integrator: None, dt_s: None, rtol: None, resolver: &library, simulation: None };
+/// let options = Overrides::new(&library);
 /// let text = "[rocket]\ndry_mass_kg = 0.034\ndiameter_m = 0.0248\ncd = 0.45\n[motor]\nname = \"C6-5\"\n";
 /// let source = RocketSource::Text { text, origin: "<text>", base_dir: std::path::Path::new("."), files: None };
 /// let scenario = prepare_from(source, &[("rocket.cd".into(), KeyValue::Float(0.6))], &options)?;

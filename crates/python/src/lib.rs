@@ -178,11 +178,7 @@ fn prepared(
     let resolver = Library { user_dir: library };
     let options = Overrides {
         motor,
-        integrator: None,
-        dt_s: None,
-        rtol: None,
-        resolver: &resolver,
-        simulation: None,
+        ..Overrides::new(&resolver)
     };
     prepare_from(source, keys, &options)
 }
@@ -260,13 +256,7 @@ fn monte_carlo<'py>(
         if full_integration {
             mc.settings = full_integration_settings(&scenario.settings);
         }
-        let mut pool = rayon::ThreadPoolBuilder::new();
-        if let Some(threads) = threads {
-            pool = pool.num_threads(threads.max(1));
-        }
-        let pool = pool
-            .build()
-            .map_err(|e| format!("cannot start the worker threads: {e}"))?;
+        let pool = thrust_design::worker_pool(threads)?;
         let run = pool.install(|| mc.run(samples, seed, None, &|_| {}));
         let report = thrust_report::monte_carlo_report(&mc, &run, seed, None)
             .map_err(|e| format!("{}: {e}", rocket.origin()))?;

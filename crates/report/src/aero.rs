@@ -235,3 +235,36 @@ pub fn profile_svg(airframe: &Airframe, figures: &AeroFigures) -> String {
     svg.push_str("</svg>\n");
     svg
 }
+
+/// `thrust chute --format json`: the inputs and the sizing, SI units in every name.
+pub fn chute_json(
+    sized: &thrust_sim::ChuteSizing,
+    mass_kg: f64,
+    cd: f64,
+    altitude_m: f64,
+) -> serde_json::Value {
+    serde_json::json!({
+        "mass_kg": mass_kg, "cd": cd, "altitude_m": altitude_m,
+        "diameter_m": sized.diameter_m, "descent_speed_mps": sized.descent_speed_mps,
+        "air_density_kgpm3": sized.air_density_kgpm3,
+    })
+}
+
+/// `thrust chute`'s line: the diameter and the speed in SI and imperial units.
+pub fn chute_text(
+    sized: &thrust_sim::ChuteSizing,
+    mass_kg: f64,
+    cd: f64,
+    altitude_m: f64,
+) -> String {
+    let (diameter, speed, density) = (
+        sized.diameter_m,
+        sized.descent_speed_mps,
+        sized.air_density_kgpm3,
+    );
+    format!(
+        "canopy diameter {diameter:.3} m ({:.1} in) for {speed:.2} m/s ({:.1} ft/s) with {mass_kg} kg, C_D {cd}, air {density:.4} kg/m³ at {altitude_m} m\n",
+        diameter / 0.0254,
+        speed / 0.3048
+    )
+}

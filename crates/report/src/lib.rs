@@ -31,7 +31,7 @@ mod motors;
 mod ork;
 mod table;
 
-pub use aero::{aero_csv, aero_text, profile_svg};
+pub use aero::{aero_csv, aero_text, chute_json, chute_text, profile_svg};
 pub use curve::{CurveReport, CurveSample, MAX_IMPULSE_ERROR_PERCENT};
 pub use diagnostics::{
     diagnostic_json, diagnostic_line, rocket_file_error_text, serialize_diagnostics,

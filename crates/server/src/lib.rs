@@ -55,8 +55,8 @@ pub struct Config {
     pub library: Option<PathBuf>,
     /// The longest a request may take, s.
     pub request_timeout_s: f64,
-    /// The most flights computed at once.
-    pub max_concurrent: usize,
+    /// The most flights computed at once (`None`: the core count).
+    pub max_concurrent: Option<usize>,
 }
 
 /// Why the server cannot run.
@@ -104,7 +104,11 @@ impl AppState {
         AppState {
             motors: thrust_library::library_motors(library_dir.as_deref()),
             library_dir,
-            running: Arc::new(Semaphore::new(config.max_concurrent.max(1))),
+            running: Arc::new(Semaphore::new(
+                (config.max_concurrent)
+                    .unwrap_or_else(|| std::thread::available_parallelism().map_or(2, usize::from))
+                    .max(1),
+            )),
             timeout: Duration::from_secs_f64(config.request_timeout_s),
         }
     }
@@ -348,11 +352,7 @@ fn prepared(
     };
     let options = Overrides {
         motor: request.motor.as_deref(),
-        integrator: None,
-        dt_s: None,
-        rtol: None,
-        resolver: &resolver,
-        simulation: None,
+        ..Overrides::new(&resolver)
     };
     let source = RocketSource::Text {
         text: &request.rocket,

@@ -100,6 +100,14 @@ pub fn is_ork_path(path: &std::path::Path) -> bool {
         .is_some_and(|e| e.eq_ignore_ascii_case("ork"))
 }
 
+/// Reads the design in the file at `path` (errors name it).
+pub fn read_ork_file(path: &std::path::Path) -> Result<OrkDesign, crate::ScenarioError> {
+    let origin = path.display();
+    let bytes = std::fs::read(path)
+        .map_err(|e| crate::ScenarioError::Invalid(format!("{origin}: cannot read: {e}")))?;
+    read_ork(&bytes).map_err(|e| crate::ScenarioError::Invalid(format!("{origin}: {e}")))
+}
+
 /// Reads a design from its bytes (zip, gzip or bare XML).
 pub fn read_ork(bytes: &[u8]) -> Result<OrkDesign, OrkError> {
     let text = container::xml_text(bytes)?;
