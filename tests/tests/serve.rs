@@ -192,6 +192,15 @@ fn sim_and_aero_answer_what_the_command_line_prints() {
         .filter_map(Value::as_f64)
         .fold(0.0, f64::max);
     assert!((highest - number(&answered["report"], "apogee_m")).abs() < 1e-6);
+    // And the flight's panels as `thrust sim --plot` draws them.
+    let answered = server.json(
+        "POST",
+        "/api/sim?samples=true&plot=true",
+        "text/plain",
+        alpha.as_bytes(),
+    );
+    let plot = answered["plot"].as_str().unwrap();
+    assert!(plot.starts_with("<svg") && plot.contains("altitude (m)"));
     // The airframe's figures.
     let parts = text_of("alpha_parts_c6");
     let answered = server.json("POST", "/api/aero", "text/plain", parts.as_bytes());
@@ -231,6 +240,30 @@ fn motors_examples_and_the_form_answer() {
     assert_eq!(one["points"], info[0]["points"]);
     assert_eq!(one["total_impulse_ns"], info[0]["total_impulse_ns"]);
     assert_eq!(server.get("/api/motors/99999").0, 404);
+    // Class and diameter filter as `thrust motors` does.
+    let filtered = server.json(
+        "GET",
+        "/api/motors?class=C..D&diameter_mm=18",
+        "text/plain",
+        b"",
+    );
+    let listed = cli_json(&[
+        "motors",
+        "--class",
+        "C..D",
+        "--diameter",
+        "18",
+        "--format",
+        "json",
+    ]);
+    let names = |list: &Value| -> std::collections::BTreeSet<String> {
+        (list.as_array().unwrap().iter())
+            .map(|m| format!("{} {}", m["manufacturer"], m["designation"]))
+            .collect()
+    };
+    assert_eq!(names(&filtered), names(&listed));
+    assert!(names(&filtered).len() >= 3, "{filtered}");
+    assert_eq!(server.get("/api/motors?class=C..%3F").0, 400);
     // Every example, and each one's text as the file holds it.
     let examples = server.json("GET", "/api/examples", "text/plain", b"");
     let names: Vec<&str> = examples

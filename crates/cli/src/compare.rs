@@ -6,9 +6,9 @@ use anyhow::{Result, anyhow, bail};
 use std::path::Path;
 use thrust_interp::{ImpulseClass, ModelKind};
 use thrust_library::{LoadedMotor, library_motors};
-use thrust_parser::manufacturer_matches;
 use thrust_report::{
-    Summary, comparison_html, comparison_json, comparison_plot, comparison_table, comparison_values,
+    MotorFilter, Summary, comparison_html, comparison_json, comparison_plot, comparison_table,
+    comparison_values,
 };
 
 /// Output formats of `compare` and `motors`.
@@ -88,18 +88,7 @@ pub fn compare(motors: &[LoadedMotor], out: &CompareOutput<'_>) -> Result<()> {
 
 /// `C` or `C..G` (inclusive) as impulse classes.
 pub fn class_range(text: &str) -> Result<(ImpulseClass, ImpulseClass)> {
-    let parse = |letter: &str| {
-        ImpulseClass::from_letter(letter).ok_or_else(|| {
-            anyhow!("--class {text}: use a letter (C), a fraction (1/2A) or a range (C..G)")
-        })
-    };
-    match text.split_once("..") {
-        Some((low, high)) => Ok((parse(low)?, parse(high)?)),
-        None => {
-            let class = parse(text)?;
-            Ok((class, class))
-        }
-    }
+    ImpulseClass::range(text).map_err(|e| anyhow!(e))
 }
 
 /// Library motors matching every filter given, sorted by total impulse.
@@ -112,21 +101,13 @@ pub fn motors(
 ) -> Result<bool> {
     let classes = class.map(class_range).transpose()?;
     let all = library_motors(user_dir);
-    let mut summaries: Vec<Summary<'_>> = all
-        .iter()
-        .filter(|m| {
-            manufacturer
-                .is_none_or(|wanted| manufacturer_matches(wanted, &m.parsed.value.manufacturer))
-        })
-        .filter(|m| {
-            diameter_mm.is_none_or(|d| (m.parsed.value.diameter_m * 1000.0 - d).abs() <= 0.5)
-        })
-        .map(Summary::new)
-        .filter(|s| {
-            classes.is_none_or(|(low, high)| {
-                s.stats.impulse_class >= low && s.stats.impulse_class <= high
-            })
-        })
+    let filter = MotorFilter {
+        classes,
+        diameter_mm,
+        manufacturer,
+    };
+    let mut summaries: Vec<Summary<'_>> = (all.iter().map(Summary::new))
+        .filter(|s| filter.keeps(s))
         .collect();
     summaries.sort_by(|a, b| {
         a.stats

@@ -12,6 +12,28 @@ pub struct ImpulseClass {
 const LAST_INDEX: i32 = 25; // Z
 
 impl ImpulseClass {
+    /// A class (`C`, `1/2A`) or an inclusive range of them (`C..G`): the lowest and the
+    /// highest.
+    ///
+    /// ```
+    /// use thrust_interp::ImpulseClass;
+    /// let (low, high) = ImpulseClass::range("c..g")?;
+    /// assert_eq!((low.to_string(), high.to_string()), ("C".into(), "G".into()));
+    /// assert!(ImpulseClass::range("C..?").is_err());
+    /// # Ok::<(), String>(())
+    /// ```
+    pub fn range(text: &str) -> Result<(ImpulseClass, ImpulseClass), String> {
+        let parse = |letter: &str| {
+            ImpulseClass::from_letter(letter).ok_or_else(|| {
+                format!("--class {text}: use a letter (C), a fraction (1/2A) or a range (C..G)")
+            })
+        };
+        match text.split_once("..") {
+            Some((low, high)) => Ok((parse(low)?, parse(high)?)),
+            None => parse(text).map(|class| (class, class)),
+        }
+    }
+
     /// The class of a total impulse, N·s.
     ///
     /// ```

@@ -49,8 +49,8 @@ pub use monte_carlo::{
     monte_carlo_report, monte_carlo_text,
 };
 pub use motors::{
-    Summary, Units, comparison_html, comparison_json, comparison_plot, comparison_table,
-    comparison_values,
+    MAX_BURN_WINDOWS, MotorFilter, Summary, Units, comparison_html, comparison_json,
+    comparison_plot, comparison_table, comparison_values,
 };
 pub use ork::{Beside, OpenRocketComparison, ork_json, ork_text};
 

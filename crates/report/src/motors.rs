@@ -347,6 +347,31 @@ pub fn comparison_plot(summaries: &[Summary<'_>], kind: ModelKind) -> Result<Str
 /// The most motors whose burn windows a comparison plot draws.
 pub const MAX_BURN_WINDOWS: usize = 12;
 
+/// Which library motors `thrust motors` (and the page's picker) lists: those in the class
+/// range, of the diameter (within 0.5 mm) and of the manufacturer (or one of its aliases)
+/// given.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct MotorFilter<'a> {
+    /// Lowest and highest impulse class.
+    pub classes: Option<(thrust_interp::ImpulseClass, thrust_interp::ImpulseClass)>,
+    /// Diameter, mm.
+    pub diameter_mm: Option<f64>,
+    /// Manufacturer.
+    pub manufacturer: Option<&'a str>,
+}
+
+impl MotorFilter<'_> {
+    /// True when `summary`'s motor passes every filter given.
+    pub fn keeps(&self, summary: &Summary<'_>) -> bool {
+        let motor = summary.motor();
+        let class = summary.stats.impulse_class;
+        (self.manufacturer)
+            .is_none_or(|wanted| thrust_parser::manufacturer_matches(wanted, &motor.manufacturer))
+            && (self.diameter_mm).is_none_or(|d| (motor.diameter_m * 1000.0 - d).abs() <= 0.5)
+            && (self.classes).is_none_or(|(low, high)| class >= low && class <= high)
+    }
+}
+
 /// One self-contained page: the comparison table (numbers right-aligned) and the plot.
 pub fn comparison_html(
     title: &str,

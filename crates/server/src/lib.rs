@@ -390,6 +390,9 @@ fn samples_json(report: &FlightReport) -> Value {
 struct SimQuery {
     #[serde(default)]
     samples: bool,
+    /// With the samples, the flight's panels as `thrust sim --plot` draws them (SVG).
+    #[serde(default)]
+    plot: bool,
 }
 
 async fn sim(
@@ -404,10 +407,14 @@ async fn sim(
         let scenario = prepared(&shared, &request, &[], query.samples)?;
         let report = FlightReport::fly(&scenario, "<text>")?;
         let json = report_json(&report)?;
-        Ok(if query.samples {
-            json!({"report": json, "samples": samples_json(&report)})
-        } else {
-            json
+        Ok(match (query.samples, query.plot) {
+            (false, _) => json,
+            (true, false) => json!({"report": json, "samples": samples_json(&report)}),
+            (true, true) => json!({
+                "report": json,
+                "samples": samples_json(&report),
+                "plot": report.plot().map_err(|e| ApiError::bad(e.to_string()))?,
+            }),
         })
     })
     .await?;
@@ -484,10 +491,15 @@ async fn compare(
             .as_ref()
             .map(|c| c.logged.iter().map(|&(t, h)| [t, h]).collect())
             .unwrap_or_default();
+        let plot = match report.comparison_plot() {
+            Some(svg) => Some(svg.map_err(|e| ApiError::bad(e.to_string()))?),
+            None => None,
+        };
         Ok(json!({
             "report": report_json(&report)?,
             "samples": samples_json(&report),
             "log": logged,
+            "plot": plot,
         }))
     })
     .await?;
@@ -498,6 +510,12 @@ async fn compare(
 struct MotorQuery {
     #[serde(default)]
     q: String,
+    /// An impulse class or range (`C`, `C..G`).
+    #[serde(default)]
+    class: Option<String>,
+    /// A diameter, mm (within 0.5 mm).
+    #[serde(default)]
+    diameter_mm: Option<f64>,
 }
 
 /// A motor's `thrust info` object with its `id` (its place in the library).
@@ -512,12 +530,22 @@ fn motor_object(id: usize, motor: &LoadedMotor, with_points: bool) -> Value {
     object
 }
 
-/// `GET /api/motors?q=TEXT`: the library motors the name lookup finds for TEXT, or whose
-/// designation, common name or manufacturer holds it (any case); all with no query.
+/// `GET /api/motors?q=TEXT&class=C..G&diameter_mm=18`: the library motors the name lookup
+/// finds for TEXT, or whose designation, common name or manufacturer holds it (any case; all
+/// with no text), in the class range and of the diameter given (as `thrust motors`).
 async fn motors(
     State(state): State<Arc<AppState>>,
     Query(query): Query<MotorQuery>,
 ) -> Result<axum::Json<Value>, ApiError> {
+    let classes = (query.class.as_deref().filter(|c| !c.trim().is_empty()))
+        .map(thrust_interp::ImpulseClass::range)
+        .transpose()
+        .map_err(ApiError::bad)?;
+    let filter = thrust_report::MotorFilter {
+        classes,
+        diameter_mm: query.diameter_mm,
+        manufacturer: None,
+    };
     let shared = Arc::clone(&state);
     let answer = compute(&state, move || {
         let q = query.q.trim();
@@ -551,6 +579,7 @@ async fn motors(
                         .iter()
                         .any(|field| field.to_lowercase().contains(&wanted))
             })
+            .filter(|(_, m)| filter.keeps(&Summary::new(m)))
             .take(MAX_LISTED_MOTORS)
             .map(|(id, m)| motor_object(id, m, false))
             .collect();
