@@ -317,10 +317,21 @@ fn a_log_is_compared_as_the_command_line_compares_it() {
         ));
     }
     body.push_str(&format!("--{boundary}--\r\n"));
+    let content_type = format!("multipart/form-data; boundary={boundary}");
+    let answered = server.json("POST", "/api/compare", &content_type, body.as_bytes());
+    assert_eq!(
+        answered["apogee_m"],
+        cli_json(&[
+            "sim",
+            &format!("examples/{example}.toml"),
+            "--format",
+            "json"
+        ])["apogee_m"]
+    );
     let answered = server.json(
         "POST",
-        "/api/compare",
-        &format!("multipart/form-data; boundary={boundary}"),
+        "/api/compare?samples=true",
+        &content_type,
         body.as_bytes(),
     );
     let expected = cli_json(&[

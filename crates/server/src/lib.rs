@@ -439,9 +439,11 @@ async fn aero(
 }
 
 /// `POST /api/compare` (multipart: `rocket`, `log`, optionally `motor` and `example`): the
-/// flight held against the log, as `thrust sim --compare LOG --format json`.
+/// flight held against the log, as `thrust sim --compare LOG --format json`; with
+/// `?samples=true` `{report, samples, log, plot}` (the log aligned, the overlay's SVG).
 async fn compare(
     State(state): State<Arc<AppState>>,
+    Query(query): Query<SimQuery>,
     mut form: Multipart,
 ) -> Result<axum::Json<Value>, ApiError> {
     let (mut rocket, mut log, mut motor, mut example) = (None, None, None, None);
@@ -491,6 +493,9 @@ async fn compare(
             .as_ref()
             .map(|c| c.logged.iter().map(|&(t, h)| [t, h]).collect())
             .unwrap_or_default();
+        if !query.samples {
+            return report_json(&report);
+        }
         let plot = match report.comparison_plot() {
             Some(svg) => Some(svg.map_err(|e| ApiError::bad(e.to_string()))?),
             None => None,
