@@ -649,3 +649,58 @@ fn a_static_fire_curves_negative_tail_is_clamped_when_asked_and_refused_otherwis
         "{note}"
     );
 }
+
+#[test]
+fn an_implausible_log_is_warned_about() {
+    // The Alpha's own flight as its altimeter would log it, in feet, and in feet under a
+    // header that says nothing of the unit (so read as metres); a speed column in ft/s.
+    let sandbox = Sandbox::new();
+    let rocket = repo("examples/alpha_c6.toml");
+    let run = sandbox.run(&["sim", &rocket, "--csv", "flight.csv"]);
+    assert_eq!(run.code, Some(0), "{}", run.stderr);
+    let text = std::fs::read_to_string(sandbox.path("flight.csv")).unwrap();
+    let mut reader = csv::Reader::from_reader(text.as_bytes());
+    let (mut feet, mut bare, mut fast) = (
+        String::from("time_s,altitude_ft\n"),
+        String::from("time_s,altitude\n"),
+        String::from("time_s,altitude_m,speed_mps\n"),
+    );
+    for row in reader.records() {
+        let row = row.unwrap();
+        let (t, h, v): (f64, f64, f64) = (
+            row[0].parse().unwrap(),
+            row[1].parse().unwrap(),
+            row[11].parse().unwrap(),
+        );
+        feet.push_str(&format!("{t},{}\n", h / 0.3048));
+        bare.push_str(&format!("{t},{}\n", h / 0.3048));
+        // A speed in knots·10 under a m/s header: far above what the altitude climbs.
+        fast.push_str(&format!("{t},{h},{}\n", v * 19.4));
+    }
+    let implausible = |log: &str, body: &str| -> Vec<String> {
+        sandbox.write(log, body);
+        let flight = sandbox.json(&["sim", &rocket, "--format", "json", "--compare", log]);
+        flight["warnings"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .filter(|w| w["code"] == "implausible_input")
+            .map(|w| w["message"].as_str().unwrap().to_string())
+            .collect()
+    };
+    assert!(
+        implausible("feet.csv", &feet).is_empty(),
+        "a log in feet that says so"
+    );
+    let found = implausible("bare.csv", &bare);
+    assert_eq!(found.len(), 1, "{found:?}");
+    assert!(
+        found[0].contains("looks like feet read as metres"),
+        "{found:?}"
+    );
+    let found = implausible("fast.csv", &fast);
+    assert!(
+        found.iter().any(|m| m.contains("speed peaks at")),
+        "{found:?}"
+    );
+}

@@ -381,7 +381,8 @@ impl FlightReport {
         offset_s: Option<f64>,
     ) -> Result<(), thrust_sim::DataError> {
         let comparison = thrust_sim::compare_flight(&self.flight, log, offset_s)?;
-        for note in &log.notes {
+        let implausible = thrust_sim::log_plausibility(&comparison, log);
+        for note in log.notes.iter().chain(&implausible) {
             let mut finding = note.clone();
             finding.message = format!("{file}: {}", note.message);
             self.warnings.push(finding);

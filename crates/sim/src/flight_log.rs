@@ -278,7 +278,7 @@ pub fn read_flight_log(text: &str, options: &LogOptions) -> Result<FlightLog, Da
 }
 
 /// A simulated flight held against a log.
-#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, PartialEq, Default, serde::Serialize)]
 pub struct Comparison {
     /// Highest logged altitude above the pad, m.
     pub measured_apogee_m: f64,
@@ -422,4 +422,78 @@ pub fn compare_flight(
         offset_s,
         alignment,
     })
+}
+
+/// The log's apogee against the flight's beyond which it is called implausible (either way).
+pub const IMPLAUSIBLE_APOGEE_RATIO: f64 = 2.0;
+
+/// A logged speed this many times the fastest climb of the logged altitude is implausible.
+pub const IMPLAUSIBLE_SPEED_RATIO: f64 = 3.0;
+
+/// Warnings (`implausible_input`) about a log that its comparison with the flight makes
+/// implausible: an apogee 3.28 times the flight's or its inverse (feet read as metres, or the
+/// reverse), an apogee more than twice or under half the flight's, a speed column peaking at
+/// more than three times the fastest climb of the log's own altitude (a unit or a column
+/// mistaken).
+///
+/// ```
+/// use thrust_sim::{Comparison, FlightLog, log_plausibility};
+/// let log = FlightLog {
+///     times_s: vec![0.0, 1.0, 2.0, 3.0], altitudes_m: vec![0.0, 50.0, 90.0, 100.0],
+///     speeds_mps: None, time_column: "t".into(), altitude_column: "alt".into(),
+///     altitude_unit: "m", notes: vec![],
+/// };
+/// let mut c = Comparison { measured_apogee_m: 328.1, simulated_apogee_m: 100.0, ..Comparison::default() };
+/// assert!(log_plausibility(&c, &log)[0].message.contains("feet"));
+/// c.measured_apogee_m = 104.0;
+/// assert!(log_plausibility(&c, &log).is_empty());
+/// ```
+pub fn log_plausibility(
+    comparison: &Comparison,
+    log: &FlightLog,
+) -> Vec<thrust_parser::Diagnostic> {
+    let warn = |message: String| {
+        thrust_parser::Diagnostic::new(
+            "implausible_input",
+            thrust_parser::Severity::Warning,
+            message,
+        )
+    };
+    let mut found = Vec::new();
+    let (logged, flown) = (comparison.measured_apogee_m, comparison.simulated_apogee_m);
+    let column = &log.altitude_column;
+    if logged > 0.0 && flown > 0.0 {
+        let ratio = logged / flown;
+        let near = |target: f64| (ratio / target - 1.0).abs() < 0.05;
+        if near(1.0 / FOOT_M) {
+            found.push(warn(format!(
+                "the log's apogee {logged:.1} m is {ratio:.2} times the flight's {flown:.1} m: its column \"{column}\" looks like feet read as metres (give --log-units ft)"
+            )));
+        } else if near(FOOT_M) {
+            found.push(warn(format!(
+                "the log's apogee {logged:.1} m is {ratio:.2} times the flight's {flown:.1} m: its column \"{column}\" looks like metres read as feet (give --log-units m)"
+            )));
+        } else if !(1.0 / IMPLAUSIBLE_APOGEE_RATIO..=IMPLAUSIBLE_APOGEE_RATIO).contains(&ratio) {
+            found.push(warn(format!(
+                "the log's apogee {logged:.1} m is {ratio:.2} times the flight's {flown:.1} m: check the log's column \"{column}\" and its units, and the rocket's motor and masses"
+            )));
+        }
+    }
+    if let Some(speed) = comparison.measured_max_speed_mps.filter(|s| *s > 0.0) {
+        // The fastest climb over 0.2 s or more, so that one sample's noise does not count.
+        let mut climb = 0.0f64;
+        for (i, (&t, &h)) in log.times_s.iter().zip(&log.altitudes_m).enumerate() {
+            let later = (log.times_s[i..].iter().zip(&log.altitudes_m[i..]))
+                .find(|(later_t, _)| **later_t - t >= 0.2);
+            if let Some((later_t, later_h)) = later {
+                climb = climb.max((later_h - h) / (later_t - t));
+            }
+        }
+        if climb > 0.0 && speed > IMPLAUSIBLE_SPEED_RATIO * climb {
+            found.push(warn(format!(
+                "the log's speed peaks at {speed:.1} m/s, but its altitude climbs at most {climb:.1} m/s: check the speed column's units"
+            )));
+        }
+    }
+    found
 }

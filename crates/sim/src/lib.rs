@@ -39,7 +39,10 @@ pub use flight::{
     Attitude, Environment, Event, EventKind, Flight, FlightModel, Launch, Sample, Settings,
     SimError, StageFlight, Stop, specific_energy_jpkg, wind_components_mps,
 };
-pub use flight_log::{Comparison, FlightLog, LogOptions, compare_flight, read_flight_log};
+pub use flight_log::{
+    Comparison, FlightLog, IMPLAUSIBLE_APOGEE_RATIO, IMPLAUSIBLE_SPEED_RATIO, LogOptions,
+    compare_flight, log_plausibility, read_flight_log,
+};
 pub use integrator::{Method, StepStats};
 pub use planar::{PlanarState, fly_planar, fly_planar_from};
 pub use sixdof::{NormalForce, RigidRocket, RigidState, attitude_along, fly_six_dof};
