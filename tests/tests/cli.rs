@@ -712,3 +712,45 @@ fn files_with_only_late_start(listing: &str) -> Vec<String> {
         .map(|(file, _)| file.to_string())
         .collect()
 }
+
+#[test]
+fn import_honours_a_forced_reader() {
+    let sandbox = Sandbox::new();
+    let metadata = [
+        "--designation",
+        "X1",
+        "--manufacturer",
+        "Me",
+        "--propellant-mass-kg",
+        "0.01",
+        "--total-mass-kg",
+        "0.02",
+        "--dry-run",
+    ];
+    // A CSV curve under any name reads as CSV when told so.
+    let curve = sandbox.write(
+        "static-fire.txt",
+        "time,thrust\n0,0\n0.1,10\n0.5,10\n0.6,0\n",
+    );
+    let mut args = vec!["import", curve.to_str().unwrap(), "--input-format", "csv"];
+    args.extend(metadata);
+    let run = sandbox.run(&args);
+    assert_eq!(run.code, Some(0), "{}", run.stderr);
+    assert!(
+        run.stdout.contains("Me X1") && run.stdout.contains("would write"),
+        "{}",
+        run.stdout
+    );
+    // An .eng file forced through the CSV reader is refused with a position, not read as
+    // the .eng it is.
+    let a8 = repo("motors/Estes_A8.eng");
+    let mut args = vec!["import", a8.as_str(), "--input-format", "csv"];
+    args.extend(metadata);
+    let run = sandbox.run(&args);
+    assert_eq!(run.code, Some(1), "{}", run.stdout);
+    assert!(
+        run.stderr.contains("Estes_A8.eng:") && run.stderr.contains("expected two columns"),
+        "{}",
+        run.stderr
+    );
+}

@@ -478,7 +478,12 @@ fn import_one(
     } else {
         flags.metadata(&origin, true).ok()
     };
-    let imported = importer.import(path, force, dry_run, metadata.as_ref())?;
+    let forced = flags.input_format.map(|format| match format {
+        InputFormat::Eng => thrust_parser::SourceFormat::Eng,
+        InputFormat::Rse => thrust_parser::SourceFormat::Rse,
+        InputFormat::Csv => thrust_parser::SourceFormat::Csv,
+    });
+    let imported = importer.import(path, force, dry_run, metadata.as_ref(), forced)?;
     let mut lines = Vec::new();
     for loaded in &imported.motors {
         let summary = Summary::new(loaded);

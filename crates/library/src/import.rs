@@ -155,6 +155,7 @@ impl Importer {
         force: bool,
         dry_run: bool,
         metadata: Option<&CurveMetadata>,
+        forced: Option<thrust_parser::SourceFormat>,
     ) -> Result<Imported, LibraryError> {
         let origin = path.display().to_string();
         // A CSV curve by its name or, whatever its name, by its content.
@@ -164,7 +165,13 @@ impl Importer {
                 "{origin}: a CSV curve needs its metadata"
             ))),
         };
-        let (file, csv) = if is_csv(&origin) {
+        let (file, csv) = if let Some(format) = forced {
+            // A reader forced (`--input-format`): whatever the name or the content says.
+            match format {
+                thrust_parser::SourceFormat::Csv => (as_csv()?, true),
+                other => (crate::read_file_as(path, other)?, false),
+            }
+        } else if is_csv(&origin) {
             (as_csv()?, true)
         } else {
             match read_file(path) {
