@@ -541,16 +541,7 @@ pub fn tick_text(value: f64, span: f64) -> String {
             ((value * scale).round() / scale - value).abs() <= tolerance
         })
         .unwrap_or(9);
-    let text = format!("{value:.*}", decimals as usize);
-    if text
-        .trim_start_matches('-')
-        .chars()
-        .all(|c| c == '0' || c == '.')
-    {
-        "0".into()
-    } else {
-        text
-    }
+    fixed(value, decimals as usize)
 }
 
 /// A labelled sample for a histogram.
