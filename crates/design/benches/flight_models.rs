@@ -9,14 +9,7 @@ use thrust_sim::{FlightModel, Stop};
 
 fn bench(c: &mut Criterion) {
     let library = thrust_library::Library { user_dir: None };
-    let options = Overrides {
-        motor: None,
-        integrator: None,
-        dt_s: None,
-        rtol: None,
-        resolver: &library,
-        simulation: None,
-    };
+    let options = Overrides::new(&library);
     let path =
         std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/alpha_parts_c6.toml");
     let Ok(mut scenario) = prepare(&path, &options) else {

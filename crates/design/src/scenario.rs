@@ -808,12 +808,8 @@ mod tests {
         prepare(
             &path,
             &Overrides {
-                simulation: None,
                 motor,
-                integrator: None,
-                dt_s: None,
-                rtol: None,
-                resolver: &library,
+                ..Overrides::new(&library)
             },
         )
     }

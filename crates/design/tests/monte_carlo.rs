@@ -14,14 +14,7 @@ fn example(name: &str) -> PathBuf {
 
 fn scenario(name: &str) -> thrust_design::Scenario {
     let library = thrust_library::Library { user_dir: None };
-    let overrides = Overrides {
-        motor: None,
-        integrator: None,
-        dt_s: None,
-        rtol: None,
-        resolver: &library,
-        simulation: None,
-    };
+    let overrides = Overrides::new(&library);
     prepare(&example(name), &overrides).expect("the example prepares")
 }
 
