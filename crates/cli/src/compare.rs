@@ -106,7 +106,9 @@ pub fn motors(
         diameter_mm,
         manufacturer,
     };
-    let mut summaries: Vec<Summary<'_>> = (all.iter().map(Summary::new))
+    let mut summaries: Vec<Summary<'_>> = (all.iter())
+        .filter(|m| filter.fits(&m.parsed.value))
+        .map(Summary::new)
         .filter(|s| filter.keeps(s))
         .collect();
     summaries.sort_by(|a, b| {

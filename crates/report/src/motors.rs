@@ -361,13 +361,18 @@ pub struct MotorFilter<'a> {
 }
 
 impl MotorFilter<'_> {
-    /// True when `summary`'s motor passes every filter given.
-    pub fn keeps(&self, summary: &Summary<'_>) -> bool {
-        let motor = summary.motor();
-        let class = summary.stats.impulse_class;
+    /// True when `motor` passes the filters its file gives (manufacturer and diameter): the
+    /// cheap test, before its statistics are computed for [`MotorFilter::keeps`].
+    pub fn fits(&self, motor: &thrust_parser::Motor) -> bool {
         (self.manufacturer)
             .is_none_or(|wanted| thrust_parser::manufacturer_matches(wanted, &motor.manufacturer))
             && (self.diameter_mm).is_none_or(|d| (motor.diameter_m * 1000.0 - d).abs() <= 0.5)
+    }
+
+    /// True when `summary`'s motor passes every filter given.
+    pub fn keeps(&self, summary: &Summary<'_>) -> bool {
+        let class = summary.stats.impulse_class;
+        self.fits(summary.motor())
             && (self.classes).is_none_or(|(low, high)| class >= low && class <= high)
     }
 }

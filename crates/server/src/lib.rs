@@ -524,8 +524,8 @@ struct MotorQuery {
 }
 
 /// A motor's `thrust info` object with its `id` (its place in the library).
-fn motor_object(id: usize, motor: &LoadedMotor, with_points: bool) -> Value {
-    let mut object = Summary::new(motor).to_json();
+fn motor_object(id: usize, summary: &Summary<'_>, with_points: bool) -> Value {
+    let mut object = summary.to_json();
     if let Value::Object(map) = &mut object {
         if !with_points {
             map.remove("points");
@@ -584,9 +584,11 @@ async fn motors(
                         .iter()
                         .any(|field| field.to_lowercase().contains(&wanted))
             })
-            .filter(|(_, m)| filter.keeps(&Summary::new(m)))
+            .filter(|(_, m)| filter.fits(&m.parsed.value))
+            .map(|(id, m)| (id, Summary::new(m)))
+            .filter(|(_, summary)| filter.keeps(summary))
             .take(MAX_LISTED_MOTORS)
-            .map(|(id, m)| motor_object(id, m, false))
+            .map(|(id, summary)| motor_object(id, &summary, false))
             .collect();
         Ok(Value::Array(listed))
     })
@@ -605,7 +607,7 @@ async fn motor(
         .motors
         .get(index)
         .ok_or_else(|| ApiError::not_found(format!("no motor {index}")))?;
-    Ok(axum::Json(motor_object(index, motor, true)))
+    Ok(axum::Json(motor_object(index, &Summary::new(motor), true)))
 }
 
 /// Every embedded rocket file, by its name (its path in `examples/` without `.toml`).
