@@ -6,7 +6,7 @@ use crate::{TextOrJson, emit};
 use anyhow::{Context, Result, anyhow};
 use std::path::{Path, PathBuf};
 use thrust_design::{
-    McRequest, MonteCarlo, Overrides, Run, Scenario, Shard, ShardRun, check_request,
+    McRequest, MonteCarlo, Overrides, Run, Scenario, Shard, ShardRun, check_radius, check_request,
     full_integration_settings, prepare, require_pad, shard_range, worker_pool,
 };
 use thrust_report::{
@@ -168,11 +168,7 @@ pub fn mc_merge(
     library: Option<&Path>,
     outputs: &McOutputs<'_>,
 ) -> Result<bool> {
-    check_request(&McRequest {
-        samples: 1,
-        radius_m: outputs.radius_m,
-        ..McRequest::default()
-    })?;
+    check_radius(outputs.radius_m)?;
     let mut shards = Vec::with_capacity(files.len());
     for file in files {
         let text = std::fs::read_to_string(file)

@@ -41,9 +41,9 @@ pub use landing::{
 };
 pub use monte_carlo::{
     BATCH, MAX_SAMPLES, MONTE_CARLO_RTOL, McRequest, MonteCarlo, Outcome, Run, SHARD_FORMAT, Shard,
-    ShardError, ShardRun, ShardSample, StageLanding, check_request, check_sample_count,
-    fnv1a64_hex, full_integration_settings, monte_carlo_settings, offset_drag, perturbed_vehicle,
-    require_pad, shard_range, worker_pool,
+    ShardError, ShardRun, ShardSample, StageLanding, check_radius, check_request,
+    check_sample_count, fnv1a64_hex, full_integration_settings, monte_carlo_settings, offset_drag,
+    perturbed_vehicle, require_pad, shard_range, worker_pool,
 };
 pub use rocket::{
     BUILD_UP_MAX_MACH, MotorPlacement, MotorSource, MotorSpec, PropulsionSpec, RocketFileError,

@@ -39,9 +39,7 @@ pub fn check_request(request: &McRequest) -> Result<(), ScenarioError> {
     if !positive(request.until_ci_m) {
         return refuse("--until-ci must be above 0 m");
     }
-    if !positive(request.radius_m) {
-        return refuse("--radius-m must be above 0 m");
-    }
+    check_radius(request.radius_m)?;
     if request.shard && request.until_ci_m.is_some() {
         return refuse(
             "--shard excludes --until-ci: a shard cannot know when the whole run is done",
@@ -63,6 +61,17 @@ pub fn worker_pool(threads: Option<usize>) -> Result<rayon::ThreadPool, Scenario
     }
     (builder.build())
         .map_err(|e| ScenarioError::Invalid(format!("cannot start the worker threads: {e}")))
+}
+
+/// An error unless the keep-out radius, when one is given, is above 0 m (a merged run's
+/// report takes one too).
+pub fn check_radius(radius_m: Option<f64>) -> Result<(), ScenarioError> {
+    match radius_m {
+        Some(r) if !(r.is_finite() && r > 0.0) => Err(ScenarioError::Invalid(
+            "--radius-m must be above 0 m".into(),
+        )),
+        _ => Ok(()),
+    }
 }
 
 /// An error unless `samples` lies between 1 and [`MAX_SAMPLES`].
