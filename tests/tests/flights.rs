@@ -154,18 +154,34 @@ fn a_us1976_sounding_flies_like_the_us1976_atmosphere() {
     assert!(d2 > 100.0 && (d1 - d2).abs() < 1e-3 * d2, "{d1} vs {d2}");
 }
 
+/// `rocket` flown with `--csv flight.csv` in `sandbox`: each row's time, altitude and
+/// vertical velocity.
+fn flown_rows(sandbox: &Sandbox, rocket: &str) -> Vec<(f64, f64, f64)> {
+    let run = sandbox.run(&["sim", rocket, "--csv", "flight.csv"]);
+    assert_eq!(run.code, Some(0), "{}", run.stderr);
+    let mut reader = csv::Reader::from_path(sandbox.path("flight.csv")).unwrap();
+    let header = reader.headers().unwrap().clone();
+    let column = |name: &str| header.iter().position(|h| h == name).unwrap();
+    let (t, h, v) = (
+        column("t_s"),
+        column("altitude_m"),
+        column("vertical_velocity_mps"),
+    );
+    (reader.records())
+        .map(|row| {
+            let row = row.unwrap();
+            let number = |i: usize| row[i].parse::<f64>().unwrap();
+            (number(t), number(h), number(v))
+        })
+        .collect()
+}
+
 #[test]
 fn a_log_of_the_simulation_itself_matches_it_in_metres_and_in_feet() {
     let sandbox = Sandbox::new();
     let rocket = repo("examples/alpha_c6.toml");
-    let run = sandbox.run(&["sim", &rocket, "--csv", "flight.csv"]);
-    assert_eq!(run.code, Some(0), "{}", run.stderr);
-    let text = std::fs::read_to_string(sandbox.path("flight.csv")).unwrap();
-    let mut reader = csv::Reader::from_reader(text.as_bytes());
     let mut feet = String::from("Time (s), Altitude (Ft-AGL)\n");
-    for row in reader.records() {
-        let row = row.unwrap();
-        let (t, h): (f64, f64) = (row[0].parse().unwrap(), row[1].parse().unwrap());
+    for (t, h, _) in flown_rows(&sandbox, &rocket) {
         feet.push_str(&format!("{t},{:.5}\n", h / 0.3048));
     }
     sandbox.write("feet.csv", &feet);
@@ -653,25 +669,16 @@ fn a_static_fire_curves_negative_tail_is_clamped_when_asked_and_refused_otherwis
 #[test]
 fn an_implausible_log_is_warned_about() {
     // The Alpha's own flight as its altimeter would log it, in feet, and in feet under a
-    // header that says nothing of the unit (so read as metres); a speed column in ft/s.
+    // header that says nothing of the unit (so read as metres); a speed column in the
+    // wrong unit.
     let sandbox = Sandbox::new();
     let rocket = repo("examples/alpha_c6.toml");
-    let run = sandbox.run(&["sim", &rocket, "--csv", "flight.csv"]);
-    assert_eq!(run.code, Some(0), "{}", run.stderr);
-    let text = std::fs::read_to_string(sandbox.path("flight.csv")).unwrap();
-    let mut reader = csv::Reader::from_reader(text.as_bytes());
     let (mut feet, mut bare, mut fast) = (
         String::from("time_s,altitude_ft\n"),
         String::from("time_s,altitude\n"),
         String::from("time_s,altitude_m,speed_mps\n"),
     );
-    for row in reader.records() {
-        let row = row.unwrap();
-        let (t, h, v): (f64, f64, f64) = (
-            row[0].parse().unwrap(),
-            row[1].parse().unwrap(),
-            row[11].parse().unwrap(),
-        );
+    for (t, h, v) in flown_rows(&sandbox, &rocket) {
         feet.push_str(&format!("{t},{}\n", h / 0.3048));
         bare.push_str(&format!("{t},{}\n", h / 0.3048));
         // A speed in knots·10 under a m/s header: far above what the altitude climbs.
