@@ -7,7 +7,7 @@ use anyhow::{Context, Result, anyhow};
 use std::path::{Path, PathBuf};
 use thrust_design::{
     McRequest, MonteCarlo, Overrides, Run, Scenario, Shard, ShardRun, check_radius, check_request,
-    full_integration_settings, prepare, require_pad, shard_range, worker_pool,
+    prepare, require_pad, shard_range, worker_pool,
 };
 use thrust_report::{
     MonteCarloReport, landing_geojson, landing_kml, monte_carlo_plot, monte_carlo_report,
@@ -58,12 +58,8 @@ fn monte_carlo<'a>(
     prepared: &'a Scenario,
     full_integration: bool,
 ) -> Result<MonteCarlo<'a>> {
-    let mut mc =
-        MonteCarlo::new(prepared).map_err(|e| anyhow!("{}: {e}", rocket_file.display()))?;
-    if full_integration {
-        mc.settings = full_integration_settings(&prepared.settings);
-    }
-    Ok(mc)
+    MonteCarlo::flown(prepared, full_integration)
+        .map_err(|e| anyhow!("{}: {e}", rocket_file.display()))
 }
 
 fn prepared(

@@ -334,6 +334,19 @@ pub struct Run {
 }
 
 impl<'a> MonteCarlo<'a> {
+    /// The nominal rocket of `scenario`, each sample flown at Monte Carlo's settings or, with
+    /// `full_integration`, as `thrust sim` flies it ([`full_integration_settings`]).
+    pub fn flown(
+        scenario: &'a Scenario,
+        full_integration: bool,
+    ) -> Result<MonteCarlo<'a>, ScenarioError> {
+        let mut mc = MonteCarlo::new(scenario)?;
+        if full_integration {
+            mc.settings = full_integration_settings(&scenario.settings);
+        }
+        Ok(mc)
+    }
+
     /// The nominal rocket of `scenario`.
     pub fn new(scenario: &'a Scenario) -> Result<MonteCarlo<'a>, ScenarioError> {
         let propulsion = scenario.single_propulsion();

@@ -10,7 +10,7 @@ use pyo3::types::{PyDict, PyList, PyTuple};
 use std::path::{Path, PathBuf};
 use thrust_design::{
     GuideRequest, KeySetting, KeyValue, MonteCarlo, Overrides, RocketSource, Scenario,
-    ScenarioError, full_integration_settings, prepare_from,
+    ScenarioError, prepare_from,
 };
 use thrust_library::{Library, LoadedMotor};
 use thrust_parser::Span;
@@ -252,10 +252,7 @@ fn monte_carlo<'py>(
         thrust_design::check_sample_count(samples)?;
         let scenario = prepared(rocket.source(&base_dir), &[], None, library.as_deref())?;
         let in_file = |e: ScenarioError| Refusal::from(format!("{}: {e}", rocket.origin()));
-        let mut mc = MonteCarlo::new(&scenario).map_err(in_file)?;
-        if full_integration {
-            mc.settings = full_integration_settings(&scenario.settings);
-        }
+        let mc = MonteCarlo::flown(&scenario, full_integration).map_err(in_file)?;
         let pool = thrust_design::worker_pool(threads)?;
         let run = pool.install(|| mc.run(samples, seed, None, &|_| {}));
         let report = thrust_report::monte_carlo_report(&mc, &run, seed, None)
