@@ -379,7 +379,23 @@ pub fn resolve(argument: &str, user_dir: Option<&Path>) -> Result<FileMotors, Li
     if looks_like_path(argument) {
         return Err(LibraryError::NoSuchFile(argument.to_string()));
     }
-    let library = library_motors(user_dir);
+    resolve_name(argument, &library_motors(user_dir))
+}
+
+/// The one motor the library name `argument` (`C6-5`, `Estes C6`) names among `library`
+/// (the bundled motors and a user folder's, as [`library_motors`] scans them): by the rules
+/// of [`resolve`], without reading any file (a server looks names up in the library it
+/// scanned once).
+///
+/// ```
+/// let library = thrust_library::library_motors(None);
+/// let found = thrust_library::resolve_name("C6-5", &library)?;
+/// assert_eq!(found.motors[0].parsed.value.designation, "C6");
+/// // A file beside the caller is no library name: it is not read.
+/// assert!(thrust_library::resolve_name("Cargo.toml", &library).is_err());
+/// # Ok::<(), thrust_library::LibraryError>(())
+/// ```
+pub fn resolve_name(argument: &str, library: &[LoadedMotor]) -> Result<FileMotors, LibraryError> {
     // A name the user library holds resolves to it over the bundled files.
     let (user, bundled): (Vec<&LoadedMotor>, Vec<&LoadedMotor>) = library
         .iter()

@@ -296,9 +296,11 @@ fn join(folder: &str, name: &str) -> String {
     }
 }
 
-/// Motors from the library and the embedded examples; never a path on the disk.
+/// Motors from the library (scanned once, at start) and the embedded examples; never a
+/// path on the disk.
 struct ServerMotors<'a> {
     user_dir: Option<&'a Path>,
+    library: &'a [LoadedMotor],
 }
 
 impl MotorResolver for ServerMotors<'_> {
@@ -308,19 +310,22 @@ impl MotorResolver for ServerMotors<'_> {
         {
             return Ok(thrust_library::read_file_bytes(argument, file.contents())?);
         }
-        let library_name = argument.starts_with("bundled:") || argument.starts_with("user:");
+        // A library file as `thrust motors` names it (the user's stays inside its folder).
+        if argument.starts_with("bundled:") || argument.starts_with("user:") {
+            return thrust_library::resolve(argument, self.user_dir);
+        }
         let file_like = argument.contains(['/', '\\'])
             || [".eng", ".rse", ".csv", ".xml"]
                 .iter()
-                .any(|ext| argument.to_ascii_lowercase().ends_with(ext))
-            || Path::new(argument).exists();
-        if file_like && !library_name {
+                .any(|ext| argument.to_ascii_lowercase().ends_with(ext));
+        if file_like {
             return Err(LibraryError::Lookup(format!(
                 "{}: a posted rocket may name only library motors and embedded example files",
                 argument.trim_start_matches("examples/")
             )));
         }
-        thrust_library::resolve(argument, self.user_dir)
+        // A name, looked up in the library read at start: no file is read for it.
+        thrust_library::resolve_name(argument, self.library)
     }
 
     fn resolve_csv(
@@ -349,6 +354,7 @@ fn prepared(
     let base_dir = PathBuf::from(join("examples", &folder));
     let resolver = ServerMotors {
         user_dir: state.library_dir.as_deref(),
+        library: &state.motors,
     };
     let options = Overrides {
         motor: request.motor.as_deref(),
@@ -557,6 +563,7 @@ async fn motors(
         let wanted = q.to_lowercase();
         let resolver = ServerMotors {
             user_dir: shared.library_dir.as_deref(),
+            library: &shared.motors,
         };
         let named: Vec<(String, String)> = match q.is_empty() {
             true => Vec::new(),
