@@ -210,34 +210,11 @@ pub(crate) fn added_key_refused(
         .map(|(path, _)| path)
         .find(|path| {
             path.rsplit('.').next() == Some(refused)
-                && original.as_ref().is_none_or(|doc| !has_path(doc, path))
+                && original
+                    .as_ref()
+                    .is_none_or(|doc| value_at(doc, path).is_none())
         })
         .map(|path| format!("overrides: `{path}` is no key of a rocket file: {message}"))
-}
-
-fn has_path(document: &DocumentMut, path: &str) -> bool {
-    let mut table: &Table = document.as_table();
-    let mut segments = path.split('.').peekable();
-    while let Some(segment) = segments.next() {
-        let last = segments.peek().is_none();
-        match table.get(segment) {
-            None => return false,
-            Some(_) if last => return true,
-            Some(Item::Table(inner)) => table = inner,
-            Some(Item::ArrayOfTables(array)) => {
-                match segments.next().and_then(|s| s.parse::<usize>().ok()) {
-                    Some(index) if segments.peek().is_none() => return index < array.len(),
-                    Some(index) => match array.get(index) {
-                        Some(inner) => table = inner,
-                        None => return false,
-                    },
-                    None => return false,
-                }
-            }
-            Some(_) => return false,
-        }
-    }
-    false
 }
 
 #[cfg(test)]
@@ -304,13 +281,7 @@ mod tests {
             added_key_refused(ROCKET, &settings, "unknown key `cd`, ..."),
             None
         );
-        assert!(has_path(
-            &ROCKET.parse().unwrap_or_default(),
-            "part.1.count"
-        ));
-        assert!(!has_path(
-            &ROCKET.parse().unwrap_or_default(),
-            "part.2.count"
-        ));
+        assert!(value_at(&ROCKET.parse().unwrap_or_default(), "part.1.count").is_some());
+        assert!(value_at(&ROCKET.parse().unwrap_or_default(), "part.2.count").is_none());
     }
 }
