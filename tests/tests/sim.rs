@@ -905,3 +905,103 @@ fn a_hold_down_releases_the_rocket_at_its_time_on_a_thrust_that_still_lifts_it()
     assert_eq!(late.code, Some(1));
     assert!(late.stderr.contains("hold-down"), "{}", late.stderr);
 }
+
+#[test]
+fn a_payload_released_at_apogee_and_its_booster_both_land_under_their_own_canopies() {
+    let sandbox = Sandbox::new();
+    let rocket = repo("examples/payload_apogee_h128.toml");
+    let flight = sandbox.json(&["sim", &rocket, "--format", "json"]);
+    let apogee_s = number(&flight, "apogee_time_s");
+    let separation = event(&flight, "stage_separation");
+    assert!((separation["time_s"].as_f64().unwrap() - apogee_s).abs() < 1e-6);
+    assert_eq!(flight["inputs"]["stages"][0]["separation"], "apogee");
+    let booster = &flight["stages"][0];
+    assert_eq!(booster["name"], "booster");
+    // Both fall from apogee to the ground density (1.225 kg/m³ at sea level in US 1976)
+    // and land near their steady speed √(2 m g / (ρ ΣC_D·A)), body and canopy together.
+    let area = |cd: f64, diameter_m: f64| cd * std::f64::consts::PI * diameter_m * diameter_m / 4.0;
+    let terminal =
+        |mass_kg: f64, drag_area_m2: f64| (2.0 * mass_kg * 9.80665 / (1.225 * drag_area_m2)).sqrt();
+    let payload_speed = number(&flight, "landing_speed_mps");
+    let payload_expected = terminal(0.35, area(1.5, 0.46) + area(0.6, 0.054));
+    assert!(
+        (payload_speed / payload_expected - 1.0).abs() < 0.005,
+        "{payload_speed} vs {payload_expected}"
+    );
+    let motor = &sandbox.json(&["info", "AeroTech H128W", "--format", "json"])[0];
+    let casing_kg = number(motor, "total_mass_kg") - number(motor, "propellant_mass_kg");
+    let booster_speed = number(booster, "landing_speed_mps");
+    let booster_expected = terminal(0.9 + casing_kg, area(1.5, 0.61) + area(0.5, 0.054));
+    assert!(
+        (booster_speed / booster_expected - 1.0).abs() < 0.005,
+        "{booster_speed} vs {booster_expected}"
+    );
+    // A 3 m/s west wind drifts each east (to the right of a north heading) for its fall.
+    for (drift_m, landing_s) in [
+        (
+            number(&flight, "crossrange_m"),
+            number(&flight, "landing_time_s"),
+        ),
+        (
+            number(booster, "crossrange_m"),
+            number(booster, "landing_time_s"),
+        ),
+    ] {
+        let expected = 3.0 * (landing_s - apogee_s);
+        assert!(
+            (drift_m / expected - 1.0).abs() < 0.01,
+            "{drift_m} vs {expected}"
+        );
+    }
+    // The text names both landings.
+    let text = sandbox.run(&["sim", &rocket]);
+    assert!(text.stdout.contains("stage booster"), "{}", text.stdout);
+    assert!(text.stdout.contains("lands at"), "{}", text.stdout);
+}
+
+#[test]
+fn apogee_separation_is_refused_where_it_cannot_release_a_payload() {
+    let sandbox = Sandbox::new();
+    let booster = "[[stage]]\nname = \"booster\"\ndry_mass_kg = 0.9\ndiameter_m = 0.054\ncd = 0.5\nSEP\n[stage.motor]\nname = \"AeroTech H128W\"\n[[stage.recovery]]\ndeploy = \"apogee\"\ncd = 1.5\ndiameter_m = 0.6\n";
+    let payload =
+        "[[stage]]\nname = \"payload\"\ndry_mass_kg = 0.3\ndiameter_m = 0.054\ncd = 0.6\n";
+    let cases = [
+        (
+            format!(
+                "{}{payload}",
+                booster.replace("SEP", "separation = \"apogee\"\nseparation_delay_s = 1.0")
+            ),
+            "separation_delay_s counts from burnout",
+        ),
+        (
+            format!(
+                "{}{payload}[stage.motor]\nname = \"C6-5\"\n",
+                booster.replace("SEP", "separation = \"apogee\"")
+            ),
+            "the stage above (payload) must have no motor or engine",
+        ),
+        (
+            format!(
+                "{}{}",
+                booster.replace("SEP", ""),
+                payload.replace("cd = 0.6\n", "cd = 0.6\nseparation = \"apogee\"\n")
+            ),
+            "belongs to the stage just below the top one",
+        ),
+        (
+            format!(
+                "{}{payload}",
+                booster.replace("SEP", "separation = \"apex\"")
+            ),
+            "separation = \"apex\": use one of burnout, apogee",
+        ),
+    ];
+    for (index, (text, message)) in cases.iter().enumerate() {
+        let name = format!("payload{index}.toml");
+        sandbox.write(&name, text);
+        let run = sandbox.run(&["sim", &name]);
+        assert_eq!(run.code, Some(1), "{text}");
+        assert!(run.stderr.contains(message), "{message}\n{}", run.stderr);
+        assert!(run.stderr.contains(&format!("{name}:")), "{}", run.stderr);
+    }
+}

@@ -266,8 +266,14 @@ fn descent_checks(scenario: &Scenario) -> Vec<Diagnostic> {
         .zip(&scenario.spec.stages)
         .enumerate()
     {
-        // The mass under a stage's devices: that stage and every one above it, burnt out.
-        let burnout_mass_kg: f64 = scenario.stages[j..]
+        // The mass under a stage's devices: that stage and every one above it, burnt out;
+        // a stage that releases its payload at apogee comes down alone.
+        let carried = if stage.separates_at_apogee {
+            &scenario.stages[j..=j]
+        } else {
+            &scenario.stages[j..]
+        };
+        let burnout_mass_kg: f64 = carried
             .iter()
             .map(|stage| stage_mass_kg(stage, false))
             .sum();
@@ -422,45 +428,93 @@ pub fn flight_warnings(scenario: &Scenario, flight: &Flight) -> Vec<Diagnostic> 
             ));
         }
     }
-    if scenario.settings.stop == Stop::Landing
-        && let (Some(landing_s), Some(speed)) = (flight.landing_time_s, flight.landing_speed_mps)
-    {
-        let open: Vec<&&thrust_sim::RecoveryDevice> = devices
-            .iter()
-            .filter(|d| {
-                deployments
-                    .iter()
-                    .any(|e| e.time_s <= landing_s && e.device.as_deref() == Some(&d.name))
-            })
-            .collect();
-        if open.is_empty() && !devices.is_empty() {
-            found.push(finding(
-                "no_recovery",
-                Severity::Danger,
-                format!(
-                    "no recovery device opens before landing (at {landing_s:.1} s, {speed:.1} m/s): check the delay, the deploy event and a plugged motor"
-                ),
+    if scenario.settings.stop == Stop::Landing {
+        if let (Some(landing_s), Some(speed)) = (flight.landing_time_s, flight.landing_speed_mps) {
+            found.extend(landing_findings(
+                None,
+                &devices,
+                &deployments,
+                landing_s,
+                speed,
             ));
         }
-        let limit = if !open.is_empty() && open.iter().all(|d| d.streamer) {
-            MAX_STREAMER_LANDING_SPEED_MPS
-        } else {
-            MAX_LANDING_SPEED_MPS
+        // A spent stage or a released booster that carries its own recovery comes down on it.
+        for dropped in &flight.stages {
+            let own: Vec<&thrust_sim::RecoveryDevice> = scenario
+                .stages
+                .iter()
+                .filter(|stage| stage.name == dropped.name)
+                .flat_map(|stage| &stage.airframe.recovery)
+                .collect();
+            let opened: Vec<&thrust_sim::Event> = dropped
+                .events
+                .iter()
+                .filter(|e| e.kind == EventKind::Deployment)
+                .collect();
+            if let (false, Some(landing_s), Some(speed)) = (
+                own.is_empty(),
+                dropped.landing_time_s,
+                dropped.landing_speed_mps,
+            ) {
+                found.extend(landing_findings(
+                    Some(&dropped.name),
+                    &own,
+                    &opened,
+                    landing_s,
+                    speed,
+                ));
+            }
+        }
+    }
+    found
+}
+
+/// `no_recovery` and `fast_landing` for one body landing at `landing_s` with `speed`:
+/// the flight itself (`stage` `None`) or a dropped stage, named in the messages.
+fn landing_findings(
+    stage: Option<&str>,
+    devices: &[&thrust_sim::RecoveryDevice],
+    deployments: &[&thrust_sim::Event],
+    landing_s: f64,
+    speed: f64,
+) -> Vec<Diagnostic> {
+    let mut found = Vec::new();
+    let who = stage.map_or(String::new(), |name| format!("{name}: "));
+    let open: Vec<&&thrust_sim::RecoveryDevice> = devices
+        .iter()
+        .filter(|d| {
+            deployments
+                .iter()
+                .any(|e| e.time_s <= landing_s && e.device.as_deref() == Some(&d.name))
+        })
+        .collect();
+    if open.is_empty() && !devices.is_empty() {
+        found.push(finding(
+            "no_recovery",
+            Severity::Danger,
+            format!(
+                "{who}no recovery device opens before landing (at {landing_s:.1} s, {speed:.1} m/s): check the delay, the deploy event and a plugged motor"
+            ),
+        ));
+    }
+    let limit = if !open.is_empty() && open.iter().all(|d| d.streamer) {
+        MAX_STREAMER_LANDING_SPEED_MPS
+    } else {
+        MAX_LANDING_SPEED_MPS
+    };
+    if speed > limit {
+        let under = match (open.is_empty(), limit == MAX_STREAMER_LANDING_SPEED_MPS) {
+            (true, _) => "with nothing open",
+            (false, true) => "under streamers",
+            (false, false) => "under its parachute",
         };
-        if speed > limit && (!devices.is_empty() || flight.landing_time_s.is_some()) {
-            let under = match (open.is_empty(), limit == MAX_STREAMER_LANDING_SPEED_MPS) {
-                (true, _) => "with nothing open",
-                (false, true) => "under streamers",
-                (false, false) => "under its parachute",
-            };
-            found.push(finding(
-                "fast_landing",
-                Severity::Danger,
-                format!(
-                    "lands at {speed:.1} m/s {under}, faster than {limit} m/s: a bigger canopy (thrust chute sizes one)"
-                ),
-            ));
-        }
+        found.push(finding(
+            "fast_landing",
+            Severity::Danger,
+            format!(
+                "{who}lands at {speed:.1} m/s {under}, faster than {limit} m/s: a bigger canopy (thrust chute sizes one)"
+            ),
+        ));
     }
     found
 }

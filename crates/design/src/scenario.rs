@@ -653,6 +653,7 @@ pub fn prepare_from(
             propulsion,
             ignition_delay_s: stage.ignition_delay_s,
             separation_delay_s: stage.separation_delay_s,
+            separates_at_apogee: stage.separates_at_apogee,
         });
     }
     spec.warnings.extend(edit_notes);

@@ -68,6 +68,8 @@ pub struct StageInput {
     pub reference_area_m2: f64,
     /// Motors, engine, or null.
     pub propulsion: Option<PropulsionInput>,
+    /// When it drops: `burnout` (then `separation_delay_s`) or `apogee`.
+    pub separation: &'static str,
     /// After its burnout, s.
     pub separation_delay_s: f64,
     /// After the stage below drops, s.
@@ -549,9 +551,11 @@ impl FlightReport {
                 l(stage.apogee_m),
                 match (stage.landing_time_s, stage.landing_speed_mps) {
                     (Some(t), Some(speed)) => format!(
-                        "lands at {t:.1} s, {}, {} downrange",
+                        "lands at {t:.1} s, {}, {} from the pad ({} downrange, {} crossrange)",
                         v(speed),
-                        l(stage.downrange_m)
+                        l(stage.downrange_m.hypot(stage.crossrange_m)),
+                        l(stage.downrange_m),
+                        l(stage.crossrange_m)
                     ),
                     _ => "not landed by the time guard".into(),
                 }
@@ -914,6 +918,11 @@ fn stage_inputs(scenario: &Scenario) -> Vec<StageInput> {
                     propellant_kg: *propellant_kg,
                     landing_reserve_kg: *landing_reserve_kg,
                 }),
+            },
+            separation: if stage.separates_at_apogee {
+                "apogee"
+            } else {
+                "burnout"
             },
             separation_delay_s: stage.separation_delay_s,
             ignition_delay_s: stage.ignition_delay_s,

@@ -135,6 +135,7 @@ fn flights(c: &mut Criterion) {
         },
         ignition_delay_s: 0.0,
         separation_delay_s: 0.0,
+        separates_at_apogee: false,
         propulsion: StagePropulsion::Liquid {
             engine,
             propellant_kg: 31_000.0,

@@ -111,6 +111,12 @@ pub trait Dynamics<const N: usize> {
     /// true when the vehicle itself changed (a stage dropped).
     fn at_breakpoint(&mut self, t: f64, y: &Self::State, happenings: &mut Happenings) -> bool;
 
+    /// What happens at apogee besides the engine's own (a payload released there), before
+    /// the devices that open at apogee do. Returns true when the vehicle itself changed.
+    fn at_apogee(&mut self, _t: f64, _y: &Self::State, _happenings: &mut Happenings) -> bool {
+        false
+    }
+
     /// When powered flight ends, s.
     fn final_burnout_s(&self) -> f64;
 
@@ -437,6 +443,22 @@ pub fn run<const N: usize, D: Dynamics<N>>(
         let sample = model.evaluate(&mode, t, &y, t).sample;
         track.samples.push(drifted(sample, track.drift_m));
     }
+    if mode.apogee.is_none() && start.vertical_velocity_mps <= 0.0 && start.altitude_m > 0.0 {
+        // Falling in the air from the start (a part released at its stack's apogee): its
+        // apogee is now.
+        track.apogee = Some((t, start.altitude_m));
+        track.apogee_position_m = (start.downrange_m, start.crossrange_m);
+        let mut happenings = Happenings {
+            mode: &mut mode,
+            events: &mut track.events,
+            canopy_open: &mut canopy_open,
+            ejection_time_s: &mut track.ejection_time_s,
+            pending: &mut pending,
+            t,
+            kinematics: start,
+        };
+        pass_apogee(model, &y, &mut happenings);
+    }
     let site = environment.site_altitude_m;
     let mark_count = model.altitude_marks().len();
     let mut steps: u32 = 0;
@@ -635,16 +657,9 @@ pub fn run<const N: usize, D: Dynamics<N>>(
                 }
             }
             Some(Crossing::Apogee) => {
-                happenings.mode.apogee = Some((t, k.altitude_m));
-                track.apogee = happenings.mode.apogee;
+                track.apogee = Some((t, k.altitude_m));
                 track.apogee_position_m = (k.downrange_m, k.crossrange_m);
-                happenings.event(EventKind::Apogee, None);
-                let (height, vertical) = (k.altitude_m, k.vertical_velocity_mps);
-                happenings.open(model.devices(), |_, device| match device.deploy {
-                    Deploy::Apogee => true,
-                    Deploy::Ejection => false,
-                    rule => rule.margin(height, vertical).is_some_and(|m| m <= 0.0),
-                });
+                reshaped = pass_apogee(model, &y, &mut happenings);
             }
             Some(Crossing::Deploy(index)) => {
                 happenings.open(model.devices(), |i, _| i == index);
@@ -680,6 +695,26 @@ pub fn run<const N: usize, D: Dynamics<N>>(
     track.max_acceleration_mps2 = max_acceleration;
     (track.max_mach, track.max_descent_mps) = (max_mach, max_descent);
     Ok(track)
+}
+
+/// Apogee under `happenings`: the event, the model's own change, then the devices that open
+/// there. Returns true when the vehicle changed.
+fn pass_apogee<const N: usize, D: Dynamics<N>>(
+    model: &mut D,
+    y: &D::State,
+    happenings: &mut Happenings,
+) -> bool {
+    let k = happenings.kinematics;
+    happenings.mode.apogee = Some((happenings.t, k.altitude_m));
+    happenings.event(EventKind::Apogee, None);
+    let reshaped = model.at_apogee(happenings.t, y, happenings);
+    let (height, vertical) = (k.altitude_m, k.vertical_velocity_mps);
+    happenings.open(model.devices(), |_, device| match device.deploy {
+        Deploy::Apogee => true,
+        Deploy::Ejection => false,
+        rule => rule.margin(height, vertical).is_some_and(|m| m <= 0.0),
+    });
+    reshaped
 }
 
 /// Flies `model` from the pad: it rests until thrust exceeds the weight along the rail,

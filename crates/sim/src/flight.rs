@@ -514,7 +514,7 @@ impl Flight {
     /// use thrust_sim::*;
     /// let capsule = Stage { name: "capsule".into(),
     ///     airframe: Vehicle { dry_mass_kg: 10.0, reference_area_m2: 0.1, ..Vehicle::default() },
-    ///     propulsion: StagePropulsion::Unpowered, ignition_delay_s: 0.0, separation_delay_s: 0.0 };
+    ///     propulsion: StagePropulsion::Unpowered, ignition_delay_s: 0.0, separation_delay_s: 0.0, separates_at_apogee: false };
     /// let moon = Environment { body: Body::MOON, gravity: GravityModel::Constant,
     ///     atmosphere: Atmosphere::Vacuum, site_altitude_m: 0.0, wind_mps: 0.0, wind_from_deg: 0.0 };
     /// let launch = Launch { guided_length_m: 0.0, elevation_deg: 90.0, heading_deg: 0.0, hold_down_s: 0.0 };

@@ -339,7 +339,7 @@ pub(crate) struct Breakpoints {
 impl Breakpoints {
     /// From `times` after `t0`, with `guard_s` (the time guard) last.
     pub fn new(times: impl Iterator<Item = f64>, t0: f64, guard_s: f64) -> Breakpoints {
-        let mut times: Vec<f64> = times.filter(|&t| t > t0).collect();
+        let mut times: Vec<f64> = times.filter(|&t| t > t0 && t < guard_s).collect();
         times.push(guard_s);
         times.sort_by(f64::total_cmp);
         times.dedup();

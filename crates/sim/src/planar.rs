@@ -122,6 +122,26 @@ impl Planar<'_> {
     }
 }
 
+impl Planar<'_> {
+    /// The lowest stage leaves the stack at `t`, to be flown on from `mode`; its devices no
+    /// longer count for the stack.
+    fn drop_lowest(&mut self, t: f64, y: &PlanarState, mode: Mode, happenings: &mut Happenings) {
+        let low = self.stack.low;
+        self.dropped.push(Dropped {
+            stage: low,
+            time_s: t,
+            state: *y,
+            mode,
+        });
+        happenings.event(EventKind::StageSeparation, self.stage_label(low));
+        self.stack.low += 1;
+        let first = self.device_offsets[low];
+        for k in 0..self.stages[low].airframe.recovery.len() {
+            happenings.mode().deployed &= !(1 << (first + k));
+        }
+    }
+}
+
 impl Dynamics<4> for Planar<'_> {
     type State = PlanarState;
 
@@ -305,19 +325,24 @@ impl Dynamics<4> for Planar<'_> {
         if !(low + 1 < high && t == self.timelines[low].separation_s) {
             return false;
         }
-        self.dropped.push(Dropped {
-            stage: low,
-            time_s: t,
-            state: *y,
-            mode: *happenings.mode(),
-        });
-        happenings.event(EventKind::StageSeparation, self.stage_label(low));
-        self.stack.low += 1;
-        let first = self.device_offsets[low];
-        for k in 0..self.stages[low].airframe.recovery.len() {
-            happenings.mode().deployed &= !(1 << (first + k));
-        }
+        let mode = *happenings.mode();
+        self.drop_lowest(t, y, mode, happenings);
         // The next stage lighting at this instant was announced by the loop above.
+        true
+    }
+
+    /// A payload released at apogee: the stage below it drops and falls on its own.
+    fn at_apogee(&mut self, t: f64, y: &PlanarState, happenings: &mut Happenings) -> bool {
+        let Stack { low, high } = self.stack;
+        if !(low + 1 < high && self.stages[low].separates_at_apogee) {
+            return false;
+        }
+        // Its own flight passes apogee again at its start, opening its own devices there.
+        let mode = Mode {
+            apogee: None,
+            ..*happenings.mode()
+        };
+        self.drop_lowest(t, y, mode, happenings);
         true
     }
 
@@ -514,7 +539,7 @@ impl Plan {
 /// let stage = Stage {
 ///     name: "launcher".into(),
 ///     airframe: Vehicle { dry_mass_kg: 21_000.0, reference_area_m2: 3.8, drag: Drag::Constant(0.3), ..Vehicle::default() },
-///     ignition_delay_s: 0.0, separation_delay_s: 0.0,
+///     ignition_delay_s: 0.0, separation_delay_s: 0.0, separates_at_apogee: false,
 ///     propulsion: StagePropulsion::Liquid { engine, propellant_kg: 31_000.0, landing_reserve_kg: 0.0 },
 /// };
 /// let environment = Environment {
@@ -561,7 +586,7 @@ pub fn fly_planar(
 /// let capsule = Stage { name: "capsule".into(),
 ///     airframe: Vehicle { dry_mass_kg: 1000.0, reference_area_m2: 1.0, ..Vehicle::default() },
 ///     propulsion: StagePropulsion::Unpowered,
-///     ignition_delay_s: 0.0, separation_delay_s: 0.0 };
+///     ignition_delay_s: 0.0, separation_delay_s: 0.0, separates_at_apogee: false };
 /// let moon = Environment { body: Body::MOON, gravity: GravityModel::Constant, atmosphere: Atmosphere::Vacuum,
 ///     site_altitude_m: 0.0, wind_mps: 0.0, wind_from_deg: 0.0 };
 /// let launch = Launch { guided_length_m: 0.0, elevation_deg: 90.0, heading_deg: 0.0, hold_down_s: 0.0 };

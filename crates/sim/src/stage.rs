@@ -172,6 +172,9 @@ pub struct Stage {
     pub ignition_delay_s: f64,
     /// Separation after this stage's burnout, s (the top stage never separates).
     pub separation_delay_s: f64,
+    /// Drops at the stack's apogee instead (a payload section released there, each part
+    /// flown to its own landing); the stages above it carry no propulsion.
+    pub separates_at_apogee: bool,
 }
 
 impl Stage {
@@ -186,6 +189,7 @@ impl Stage {
             },
             ignition_delay_s: 0.0,
             separation_delay_s: 0.0,
+            separates_at_apogee: false,
         }
     }
 }
@@ -329,7 +333,7 @@ impl Stage {
             StagePropulsion::Unpowered => {}
         }
         times.extend(timeline.ejection_s);
-        if separates {
+        if separates && timeline.separation_s.is_finite() {
             times.push(timeline.separation_s);
         }
         times
@@ -367,7 +371,12 @@ pub(crate) fn timelines(stages: &[Stage], start_s: f64) -> Vec<Timeline> {
             }
         };
         let burnout_s = ignition_s + burn_s;
-        let separation_s = burnout_s + stage.separation_delay_s;
+        // At apogee: no instant known in advance (the engine's apogee drops it).
+        let separation_s = if stage.separates_at_apogee {
+            f64::INFINITY
+        } else {
+            burnout_s + stage.separation_delay_s
+        };
         previous_separation = separation_s;
         result.push(Timeline {
             ignition_s,

@@ -63,6 +63,7 @@ fn unpowered(name: &str, dry_kg: f64, cd: f64, recovery: Vec<RecoveryDevice>) ->
         propulsion: StagePropulsion::Unpowered,
         ignition_delay_s: 0.0,
         separation_delay_s: 0.0,
+        separates_at_apogee: false,
     }
 }
 
@@ -226,6 +227,7 @@ fn alpha(propulsion: Propulsion) -> (Vehicle, Stage) {
         },
         ignition_delay_s: 0.0,
         separation_delay_s: 0.0,
+        separates_at_apogee: false,
     };
     (vehicle, stage)
 }
@@ -354,6 +356,7 @@ fn liquid(
         },
         ignition_delay_s: 0.0,
         separation_delay_s: 0.0,
+        separates_at_apogee: false,
     }
 }
 
@@ -440,6 +443,7 @@ fn staging_drops_exactly_the_spent_stage_and_the_rest_flies_on() {
     };
     let booster = Stage {
         separation_delay_s: 2.0,
+        separates_at_apogee: false,
         ..liquid("booster", 1500.0, 4000.0, 300.0, engine)
     };
     let capsule = unpowered(
@@ -542,4 +546,102 @@ fn moon_and_mars_gravity_and_the_mars_atmosphere() {
     assert!((high.temperature_k - (-23.4 - 22.2 + 273.1)).abs() < 1e-9);
     assert!((high.pressure_pa - 699.0 * (-0.9f64).exp()).abs() < 1e-9);
     assert!((high.density_kgpm3 - 0.699 * (-0.9f64).exp() / (0.1921 * (227.5))).abs() < 1e-12);
+}
+
+#[test]
+fn a_payload_released_at_apogee_and_its_booster_each_land_at_their_own_terminal_speed() {
+    // Constant air (1.225 kg/m³) and gravity: a body falling long enough under its canopy
+    // lands at v = √(2 m g / (ρ C_D·A)), its airframe's drag area counted with the canopy's.
+    let air = Environment {
+        atmosphere: Atmosphere::Constant,
+        ..vacuum(Body::EARTH, GravityModel::Constant)
+    };
+    let chute = |name: &str, area_m2: f64| RecoveryDevice {
+        name: name.into(),
+        drag_area_m2: area_m2,
+        deploy: Deploy::Apogee,
+        streamer: false,
+        lag_s: 0.0,
+    };
+    let booster = Stage {
+        separates_at_apogee: true,
+        ..unpowered("booster", 3.0, 0.002, vec![chute("booster chute", 0.5)])
+    };
+    let payload = unpowered("payload", 1.0, 0.001, vec![chute("payload chute", 0.2)]);
+    let settings = tight(Method::Dp45, 0.01, 1e-10);
+    let start = PlanarState {
+        vertical_velocity_mps: 120.0,
+        ..PlanarState::default()
+    };
+    let flight = fly_planar_from(
+        &[booster, payload],
+        Guidance::GravityTurn,
+        &air,
+        &VERTICAL,
+        &settings,
+        0.0,
+        start,
+    )
+    .unwrap();
+    // Up to apogee the stack is one body: its mass, the lowest stage's drag, no canopy.
+    let together = unpowered("stack", 4.0, 0.002, vec![]);
+    let climb = fly_planar_from(
+        &[together],
+        Guidance::GravityTurn,
+        &air,
+        &VERTICAL,
+        &Settings {
+            stop: Stop::Apogee,
+            ..settings
+        },
+        0.0,
+        start,
+    )
+    .unwrap();
+    assert!(relative(flight.apogee_m, climb.apogee_m) < 1e-9);
+    let separation = flight
+        .events
+        .iter()
+        .find(|e| e.kind == EventKind::StageSeparation)
+        .unwrap();
+    assert!((separation.time_s - climb.apogee_time_s).abs() < 1e-6);
+    let terminal =
+        |mass_kg: f64, drag_area_m2: f64| (2.0 * mass_kg * G0 / (1.225 * drag_area_m2)).sqrt();
+    let payload_speed = flight.landing_speed_mps.unwrap();
+    assert!(
+        relative(payload_speed, terminal(1.0, 0.201)) < 1e-6,
+        "{payload_speed}"
+    );
+    assert_eq!(flight.stages.len(), 1);
+    let dropped = &flight.stages[0];
+    assert_eq!(dropped.name, "booster");
+    assert!((dropped.apogee_m - flight.apogee_m).abs() < 1e-6);
+    let booster_speed = dropped.landing_speed_mps.unwrap();
+    assert!(
+        relative(booster_speed, terminal(3.0, 0.502)) < 1e-6,
+        "{booster_speed}"
+    );
+    // The booster's own canopy opened at its release, and the payload's not before it.
+    assert!(
+        dropped
+            .events
+            .iter()
+            .any(|e| e.kind == EventKind::Deployment
+                && e.device.as_deref() == Some("booster chute")
+                && (e.time_s - separation.time_s).abs() < 1e-6)
+    );
+    assert!(
+        !flight
+            .events
+            .iter()
+            .any(|e| e.device.as_deref() == Some("booster chute"))
+    );
+    // The faster booster lands first, after a fall of roughly apogee / terminal speed.
+    let booster_landing_s = dropped.landing_time_s.unwrap();
+    assert!(booster_landing_s < flight.landing_time_s.unwrap());
+    let fall_s = booster_landing_s - separation.time_s;
+    assert!(
+        relative(fall_s, flight.apogee_m / terminal(3.0, 0.502)) < 0.05,
+        "{fall_s}"
+    );
 }

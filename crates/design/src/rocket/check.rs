@@ -539,6 +539,10 @@ pub(crate) fn check_stage(
         propulsion,
         ignition_delay_s: delay(&stage.ignition_delay_s, "ignition_delay_s")?,
         separation_delay_s: delay(&stage.separation_delay_s, "separation_delay_s")?,
+        separates_at_apogee: match &stage.separation {
+            Some(value) => c.choice(value, "separation", &["burnout", "apogee"])? == "apogee",
+            None => false,
+        },
         dispersion: check_stage_dispersion(c, &stage.dispersion, first)?,
         parts: stage_parts,
         drag_labels,
@@ -550,6 +554,45 @@ pub(crate) fn check_stage(
             })
             .collect(),
     })
+}
+
+/// `separation = "apogee"` releases a payload: only the stage just below the top one takes
+/// it, without a separation delay, and the payload above it carries no propulsion.
+pub(crate) fn check_apogee_separation(
+    c: &Checker<'_>,
+    raw: &[Spanned<RawStage>],
+    stages: &[StageSpec],
+) -> Result<(), RocketFileError> {
+    for (index, (table, stage)) in raw.iter().zip(stages).enumerate() {
+        let Some(value) = table.get_ref().separation.as_ref() else {
+            continue;
+        };
+        if !stage.separates_at_apogee {
+            continue;
+        }
+        if index + 2 != stages.len() {
+            return c.error(
+                value.span(),
+                "separation = \"apogee\" belongs to the stage just below the top one (the payload it releases)",
+            );
+        }
+        if let Some(delay) = &table.get_ref().separation_delay_s {
+            return c.error(
+                delay.span(),
+                "separation_delay_s counts from burnout: a stage with separation = \"apogee\" drops at apogee",
+            );
+        }
+        if !matches!(stages[index + 1].propulsion, PropulsionSpec::Unpowered) {
+            return c.error(
+                value.span(),
+                format!(
+                    "separation = \"apogee\" releases a payload: the stage above ({}) must have no motor or engine",
+                    stages[index + 1].name
+                ),
+            );
+        }
+    }
+    Ok(())
 }
 
 pub(crate) fn check_recovery(

@@ -151,6 +151,8 @@ pub struct StageSpec {
     pub ignition_delay_s: f64,
     /// Separation after this stage's burnout, s.
     pub separation_delay_s: f64,
+    /// Drops at apogee (`separation = "apogee"`: the stage below a payload) instead.
+    pub separates_at_apogee: bool,
     /// Its own Monte Carlo spreads (`[stage.dispersion]`), over the file's `[dispersion]`.
     pub dispersion: crate::dispersion::Dispersion,
     /// The stage's parts, when it is described by them (`[[part]]`).
@@ -389,7 +391,7 @@ fn read_rocket_text(
                     "[[recovery]] is given twice: at the top and under [rocket]",
                 );
             };
-            vec![check_stage(
+            let stages = vec![check_stage(
                 c,
                 rocket,
                 "rocket".into(),
@@ -400,7 +402,9 @@ fn read_rocket_text(
                     parts: &raw.part,
                 },
                 true,
-            )?]
+            )?];
+            check_apogee_separation(c, std::slice::from_ref(rocket), &stages)?;
+            stages
         }
         (None, false) => {
             for (table, what) in [
@@ -438,6 +442,7 @@ fn read_rocket_text(
                     index == 0,
                 )?);
             }
+            check_apogee_separation(c, &raw.stage, &stages)?;
             stages
         }
         (Some(rocket), false) => {

@@ -109,6 +109,7 @@ pub(crate) struct RawStage {
     pub(crate) recovery: Vec<Spanned<RawRecovery>>,
     pub(crate) ignition_delay_s: Option<Spanned<f64>>,
     pub(crate) separation_delay_s: Option<Spanned<f64>>,
+    pub(crate) separation: Option<Spanned<String>>,
     pub(crate) dispersion: Option<Spanned<RawDispersion>>,
 }
 
