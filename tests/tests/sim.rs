@@ -1005,3 +1005,77 @@ fn apogee_separation_is_refused_where_it_cannot_release_a_payload() {
         assert!(run.stderr.contains(&format!("{name}:")), "{}", run.stderr);
     }
 }
+
+#[test]
+fn a_hybrids_oxidiser_and_grain_sit_at_their_own_cgs_in_an_airframe_by_parts() {
+    let sandbox = Sandbox::new();
+    // 100 N for 3 s; 3 kg of propellant: 2 kg of oxidiser, 1 kg of grain.
+    sandbox.write(
+        "h100.eng",
+        "H100 38 300 P 3.0 5.0 Test\n0 100\n3 100\n3 0\n",
+    );
+    let rocket = |name: &str, cgs: &str| {
+        let text = format!(
+            "[rocket]\nfinish = \"regular_paint\"\n[[part]]\nkind = \"nose\"\nshape = \"ogive\"\nlength_m = 0.2\ndiameter_m = 0.1\nwall_m = 0.002\nmaterial = \"fiberglass\"\n\
+             [[part]]\nkind = \"body\"\nlength_m = 1.2\ndiameter_m = 0.1\nwall_m = 0.002\nmaterial = \"fiberglass\"\n\
+             [[part]]\nkind = \"fins\"\ncount = 4\nroot_chord_m = 0.15\ntip_chord_m = 0.06\nspan_m = 0.1\nsweep_m = 0.08\nthickness_m = 0.004\nmaterial = \"fiberglass\"\nposition_m = 1.25\n\
+             [motor]\nfile = \"h100.eng\"\nmass_flow = \"hybrid\"\noxidizer_kg = 2.0\ntank_time_s = 2.0\ngrain_kg = 1.0\n{cgs}\
+             [[recovery]]\ncd = 1.5\ndiameter_m = 1.0\ndeploy = \"apogee\"\n"
+        );
+        sandbox.write(name, &text).to_str().unwrap().to_string()
+    };
+    let base = rocket("base.toml", "oxidizer_cg_m = 1.15\ngrain_cg_m = 1.3\n");
+    let tank_aft = rocket("tank.toml", "oxidizer_cg_m = 1.25\ngrain_cg_m = 1.3\n");
+    let grain_aft = rocket("grain.toml", "oxidizer_cg_m = 1.15\ngrain_cg_m = 1.35\n");
+    let aero = |path: &str| sandbox.json(&["aero", path, "--format", "json"]);
+    let (a, b, c) = (aero(&base), aero(&tank_aft), aero(&grain_aft));
+    let mass_kg = number(&a, "mass_kg");
+    // Moving one body by Δ moves the loaded CG by its mass·Δ / M.
+    let moved = |other: &serde_json::Value| number(other, "cg_m") - number(&a, "cg_m");
+    assert!(
+        (moved(&b) - 2.0 * 0.1 / mass_kg).abs() < 1e-12,
+        "{}",
+        moved(&b)
+    );
+    assert!(
+        (moved(&c) - 1.0 * 0.05 / mass_kg).abs() < 1e-12,
+        "{}",
+        moved(&c)
+    );
+    // Spent, neither is there.
+    for other in [&b, &c] {
+        assert!((number(&other["burnout"], "cg_m") - number(&a["burnout"], "cg_m")).abs() < 1e-12);
+    }
+    // In flight the margin at lift-off (all propellant aboard) moves by −ΔCG / d.
+    let liftoff_cal = |path: &str| {
+        let flight = sandbox.json(&["sim", path, "--format", "json"]);
+        number(&flight["stability"], "liftoff_cal")
+    };
+    let shift = liftoff_cal(&tank_aft) - liftoff_cal(&base);
+    assert!((shift + 2.0 * 0.1 / mass_kg / 0.1).abs() < 1e-9, "{shift}");
+    // The keys belong to a hybrid, and a hybrid takes them in place of propellant_cg_m.
+    for (name, cgs, message) in [
+        (
+            "mixed.toml",
+            "propellant_cg_m = 1.2\n",
+            "a hybrid takes oxidizer_cg_m and grain_cg_m in place of propellant_cg_m",
+        ),
+        (
+            "solid.toml",
+            "",
+            "oxidizer_cg_m and grain_cg_m belong to mass_flow = \"hybrid\"",
+        ),
+    ] {
+        let mut path = rocket(name, cgs);
+        if name == "solid.toml" {
+            let text = std::fs::read_to_string(&path).unwrap().replace(
+                "mass_flow = \"hybrid\"\noxidizer_kg = 2.0\ntank_time_s = 2.0\ngrain_kg = 1.0\n",
+                "grain_cg_m = 1.3\n",
+            );
+            path = sandbox.write(name, &text).to_str().unwrap().to_string();
+        }
+        let run = sandbox.run(&["sim", &path]);
+        assert_eq!(run.code, Some(1), "{}", run.stderr);
+        assert!(run.stderr.contains(message), "{}", run.stderr);
+    }
+}

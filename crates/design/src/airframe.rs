@@ -21,8 +21,10 @@ pub const DEFAULT_AERO_MACH: f64 = 0.3;
 pub struct MotorBody {
     /// The casing and nozzle.
     pub hardware: MassProperties,
-    /// The propellant, full.
+    /// The propellant, full (a hybrid's grain).
     pub propellant: MassProperties,
+    /// A hybrid's oxidiser, full; massless for any other motor.
+    pub oxidizer: MassProperties,
     /// How many of them (a cluster, on the axis).
     pub count: u32,
     /// Its fore end, from the nose tip, m.
@@ -34,17 +36,28 @@ pub struct MotorBody {
 }
 
 impl MotorBody {
-    /// With `left_kg` of propellant in each motor (the grain keeps its place and shape,
-    /// lighter).
-    pub fn with_propellant(&self, left_kg: f64) -> MassProperties {
-        let full = self.propellant.mass_kg;
-        let ratio = if full > 0.0 {
-            (left_kg / full).clamp(0.0, 1.0)
-        } else {
-            0.0
+    /// With `(oxidizer, rest)` kg of propellant left in each motor, as
+    /// [`thrust_sim::Propulsion::propellant_left_kg`] gives them (each body keeps its place
+    /// and shape, lighter).
+    pub fn with_propellant(&self, (oxidizer_kg, rest_kg): (f64, f64)) -> MassProperties {
+        let ratio = |left_kg: f64, full: &MassProperties| {
+            if full.mass_kg > 0.0 {
+                (left_kg / full.mass_kg).clamp(0.0, 1.0)
+            } else {
+                0.0
+            }
         };
         let n = f64::from(self.count);
-        MassProperties::combine(&[self.hardware.scaled(n), self.propellant.scaled(n * ratio)])
+        MassProperties::combine(&[
+            self.hardware.scaled(n),
+            self.propellant.scaled(n * ratio(rest_kg, &self.propellant)),
+            self.oxidizer.scaled(n * ratio(oxidizer_kg, &self.oxidizer)),
+        ])
+    }
+
+    /// Every propellant body full: (oxidizer, rest) kg.
+    pub fn full_kg(&self) -> (f64, f64) {
+        (self.oxidizer.mass_kg, self.propellant.mass_kg)
     }
 }
 
@@ -60,8 +73,8 @@ pub struct RocketBody {
 
 impl RocketBody {
     /// The stack from stage `low` up, with each stage's motors holding the propellant
-    /// `left_kg(stage)` gives.
-    pub fn stack(&self, low: usize, left_kg: &dyn Fn(usize) -> f64) -> MassProperties {
+    /// `left_kg(stage)` gives: (oxidizer, rest), kg.
+    pub fn stack(&self, low: usize, left_kg: &dyn Fn(usize) -> (f64, f64)) -> MassProperties {
         let mut items = Vec::new();
         for j in low..self.stages.len() {
             items.push(self.stages[j]);
@@ -74,14 +87,12 @@ impl RocketBody {
 
     /// Loaded (every motor full) from stage `low` up.
     pub fn loaded(&self, low: usize) -> MassProperties {
-        self.stack(low, &|j| {
-            self.motors[j].map_or(0.0, |m| m.propellant.mass_kg)
-        })
+        self.stack(low, &|j| self.motors[j].map_or((0.0, 0.0), |m| m.full_kg()))
     }
 
     /// Every motor spent, from stage `low` up.
     pub fn burnt(&self, low: usize) -> MassProperties {
-        self.stack(low, &|_| 0.0)
+        self.stack(low, &|_| (0.0, 0.0))
     }
 }
 
@@ -168,16 +179,26 @@ fn motor_body_of(
         },
         None => tube,
     };
-    let grain = MassProperties::cylinder(motor.propellant_mass_kg, fore, length, radius, 0.0);
+    // A hybrid's tank and grain apart, each a solid cylinder of the motor's size at its CG.
+    let (oxidizer_kg, grain_kg) = match propulsion.mass_flow {
+        thrust_sim::MassFlow::Hybrid {
+            oxidizer_kg,
+            grain_kg,
+            ..
+        } => (oxidizer_kg, grain_kg),
+        _ => (0.0, motor.propellant_mass_kg),
+    };
+    let solid = |kg: f64, cg_m: Option<f64>| MassProperties {
+        cg_m: cg_m.unwrap_or(middle),
+        ..MassProperties::cylinder(kg, fore, length, radius, 0.0)
+    };
     Some(MotorBody {
         hardware: MassProperties {
             cg_m: placement.dry_cg_m.unwrap_or(middle),
             ..hardware
         },
-        propellant: MassProperties {
-            cg_m: placement.propellant_cg_m.unwrap_or(middle),
-            ..grain
-        },
+        propellant: solid(grain_kg, placement.propellant_cg_m),
+        oxidizer: solid(oxidizer_kg, placement.oxidizer_cg_m),
         count: *count,
         fore_m: fore,
         aft_m: aft,
@@ -227,6 +248,7 @@ pub fn rigid_rocket(
         parts,
         dry,
         propellant: motor.propellant.scaled(n),
+        oxidizer: motor.oxidizer.scaled(n),
         recovery: stage.airframe.recovery.clone(),
         motor_count: motor.count,
         nozzle_m: motor.aft_m,
@@ -295,21 +317,17 @@ fn margin_at(
             k += 1;
         }
     }
-    let left = |j: usize| -> f64 {
+    let left = |j: usize| -> (f64, f64) {
         match (&scenario.stages[j].propulsion, body.motors[j]) {
             (StagePropulsion::Motors { propulsion, .. }, Some(motor)) => {
                 let since = time_s - ignition_of[j];
                 if since < 0.0 {
-                    motor.propellant.mass_kg
+                    motor.full_kg()
                 } else {
-                    thrust_interp::propellant_mass_kg(
-                        &propulsion.model,
-                        motor.propellant.mass_kg,
-                        since,
-                    )
+                    propulsion.propellant_left_kg(since)
                 }
             }
-            _ => 0.0,
+            _ => (0.0, 0.0),
         }
     };
     let mass = body.stack(low, &left);

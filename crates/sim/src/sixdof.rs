@@ -41,8 +41,11 @@ pub struct RigidRocket {
     pub parts: Vec<NormalForce>,
     /// Everything but the propellant (the motor's hardware included).
     pub dry: MassProperties,
-    /// The propellant, loaded (it keeps its place and shape, lighter as it burns).
+    /// The propellant, loaded (it keeps its place and shape, lighter as it burns); a
+    /// hybrid's grain.
     pub propellant: MassProperties,
+    /// A hybrid's oxidiser, loaded (draining in place); massless for any other motor.
+    pub oxidizer: MassProperties,
     /// Parachutes and streamers.
     pub recovery: Vec<RecoveryDevice>,
     /// Identical motors firing together (a cluster on the axis).
@@ -207,7 +210,7 @@ impl<'a> SixDof<'a> {
                 [east, north, 0.0]
             }),
             burnt_out: (
-                propulsion.burnout_s(),
+                propulsion.spent_s(),
                 MassProperties::combine(&[rocket.dry, rocket.propellant.scaled(0.0)]),
             ),
         }
@@ -225,16 +228,25 @@ impl<'a> SixDof<'a> {
         if t >= self.burnt_out.0 {
             return self.burnt_out.1;
         }
-        let motor = &self.propulsion.motor;
-        let hardware = motor.total_mass_kg - motor.propellant_mass_kg;
-        let left = (self.propulsion.mass_kg(t) - hardware).max(0.0) * self.count();
-        let full = self.rocket.propellant.mass_kg;
-        let k = if full > 0.0 {
-            (left / full).clamp(0.0, 1.0)
-        } else {
-            0.0
+        let (oxidizer_kg, rest_kg) = self.propulsion.propellant_left_kg(t);
+        let share = |left_kg: f64, full: &MassProperties| {
+            if full.mass_kg > 0.0 {
+                (left_kg.max(0.0) * self.count() / full.mass_kg).clamp(0.0, 1.0)
+            } else {
+                0.0
+            }
         };
-        MassProperties::combine(&[self.rocket.dry, self.rocket.propellant.scaled(k)])
+        let (rocket, rest) = (self.rocket, share(rest_kg, &self.rocket.propellant));
+        if rocket.oxidizer.mass_kg > 0.0 {
+            let oxidizer = share(oxidizer_kg, &rocket.oxidizer);
+            MassProperties::combine(&[
+                rocket.dry,
+                rocket.propellant.scaled(rest),
+                rocket.oxidizer.scaled(oxidizer),
+            ])
+        } else {
+            MassProperties::combine(&[rocket.dry, rocket.propellant.scaled(rest)])
+        }
     }
 
     fn wind(&self, up_m: f64) -> V3 {
@@ -653,6 +665,7 @@ mod tests {
                 inertia_roll_kgm2: roll,
             },
             propellant: MassProperties::default(),
+            oxidizer: MassProperties::default(),
             recovery: Vec::new(),
             motor_count: 1,
             nozzle_m: 2.0,

@@ -173,6 +173,41 @@ impl Propulsion {
             // Spent: the whole propellant gone (the coast and descent's every evaluation).
             return self.motor.total_mass_kg - self.motor.propellant_mass_kg;
         }
+        let (oxidizer, rest) = self.burned_kg(time_s);
+        self.motor.total_mass_kg - (oxidizer + rest)
+    }
+
+    /// Propellant left at `time_s`, kg: (a hybrid's oxidiser, the rest: its grain, or the
+    /// whole load of any other motor), for where each sits in the airframe.
+    ///
+    /// ```
+    /// use thrust_interp::{AnyThrust, ModelKind};
+    /// use thrust_sim::{MassFlow, Propulsion};
+    /// // A triangle: up to 10 N at 2 s, down to 0 at 4 s (20 N·s; 2.5 N·s by 1 s).
+    /// let motor = thrust_parser::read_eng("X 24 70 0 0.3 0.4 T\n2 10\n4 0\n")?.remove(0).value;
+    /// let model = AnyThrust::new(&motor, ModelKind::Linear)?;
+    /// let hybrid = MassFlow::Hybrid { oxidizer_kg: 0.2, tank_time_s: 2.0, grain_kg: 0.1 };
+    /// let motor = Propulsion { motor, model, delay_s: None, mass_flow: hybrid };
+    /// // At 1 s: half the tank drained, an eighth of the impulse (and of the grain) burnt.
+    /// let (oxidizer, grain) = motor.propellant_left_kg(1.0);
+    /// assert!((oxidizer - 0.1).abs() < 1e-12 && (grain - 0.0875).abs() < 1e-12);
+    /// assert!((motor.mass_kg(1.0) - (0.1 + 0.1875)).abs() < 1e-12);
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    pub fn propellant_left_kg(&self, time_s: f64) -> (f64, f64) {
+        let (oxidizer, rest) = self.burned_kg(time_s);
+        match self.mass_flow {
+            MassFlow::Hybrid {
+                oxidizer_kg,
+                grain_kg,
+                ..
+            } => (oxidizer_kg - oxidizer, grain_kg - rest),
+            _ => (0.0, self.motor.propellant_mass_kg - rest),
+        }
+    }
+
+    /// Propellant burnt by `time_s`, kg: (a hybrid's oxidiser, the rest).
+    fn burned_kg(&self, time_s: f64) -> (f64, f64) {
         let with_impulse = |kg: f64| kg - propellant_mass_kg(&self.model, kg, time_s);
         let share = |t: f64, over: f64| {
             if over > 0.0 {
@@ -181,18 +216,29 @@ impl Propulsion {
                 1.0
             }
         };
-        let burned = match self.mass_flow {
-            MassFlow::Impulse => with_impulse(self.motor.propellant_mass_kg),
-            MassFlow::Linear => {
-                self.motor.propellant_mass_kg * share(time_s, self.model.burn_end_s())
-            }
+        match self.mass_flow {
+            MassFlow::Impulse => (0.0, with_impulse(self.motor.propellant_mass_kg)),
+            MassFlow::Linear => (
+                0.0,
+                self.motor.propellant_mass_kg * share(time_s, self.model.burn_end_s()),
+            ),
             MassFlow::Hybrid {
                 oxidizer_kg,
                 tank_time_s,
                 grain_kg,
-            } => oxidizer_kg * share(time_s, tank_time_s) + with_impulse(grain_kg),
-        };
-        self.motor.total_mass_kg - burned
+            } => (
+                oxidizer_kg * share(time_s, tank_time_s),
+                with_impulse(grain_kg),
+            ),
+        }
+    }
+
+    /// When the last propellant is gone, s: the curve's end, or a hybrid's tank time if later.
+    pub fn spent_s(&self) -> f64 {
+        match self.mass_flow {
+            MassFlow::Hybrid { tank_time_s, .. } => self.model.burn_end_s().max(tank_time_s),
+            _ => self.model.burn_end_s(),
+        }
     }
 
     /// Time of the last curve point, s.

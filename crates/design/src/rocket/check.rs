@@ -940,8 +940,29 @@ fn check_mass_flow(
     })
 }
 
-/// `[motor] position_m`, `length_m`, `dry_cg_m`, `propellant_cg_m`, `dry_inertia_kgm2`.
+/// `[motor] position_m`, `length_m`, `dry_cg_m`, `propellant_cg_m` (a hybrid's
+/// `oxidizer_cg_m` and `grain_cg_m` instead), `dry_inertia_kgm2`.
 fn check_placement(c: &Checker<'_>, motor: &RawMotor) -> Result<MotorPlacement, RocketFileError> {
+    let hybrid = motor
+        .mass_flow
+        .as_ref()
+        .is_some_and(|kind| kind.get_ref() == "hybrid");
+    let misplaced = if hybrid {
+        motor.propellant_cg_m.as_ref().map(|v| {
+            (
+                v,
+                "a hybrid takes oxidizer_cg_m and grain_cg_m in place of propellant_cg_m",
+            )
+        })
+    } else {
+        [(&motor.oxidizer_cg_m, "oxidizer_cg_m"), (&motor.grain_cg_m, "grain_cg_m")]
+            .into_iter()
+            .find_map(|(v, _)| v.as_ref())
+            .map(|v| (v, "oxidizer_cg_m and grain_cg_m belong to mass_flow = \"hybrid\" (a solid's is propellant_cg_m)"))
+    };
+    if let Some((value, message)) = misplaced {
+        return c.error(value.span(), message);
+    }
     let place = |value: &Option<Spanned<f64>>, key: &str| {
         value
             .as_ref()
@@ -980,7 +1001,11 @@ fn check_placement(c: &Checker<'_>, motor: &RawMotor) -> Result<MotorPlacement, 
         position_m: place(&motor.position_m, "position_m")?,
         length_m,
         dry_cg_m: place(&motor.dry_cg_m, "dry_cg_m")?,
-        propellant_cg_m: place(&motor.propellant_cg_m, "propellant_cg_m")?,
+        propellant_cg_m: match &motor.grain_cg_m {
+            Some(_) => place(&motor.grain_cg_m, "grain_cg_m")?,
+            None => place(&motor.propellant_cg_m, "propellant_cg_m")?,
+        },
+        oxidizer_cg_m: place(&motor.oxidizer_cg_m, "oxidizer_cg_m")?,
         dry_inertia_kgm2,
     })
 }

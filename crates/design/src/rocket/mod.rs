@@ -131,8 +131,11 @@ pub struct MotorPlacement {
     pub length_m: Option<f64>,
     /// CG of its hardware from the nose tip, m; `None`: mid-length.
     pub dry_cg_m: Option<f64>,
-    /// CG of its propellant from the nose tip, m; `None`: mid-length.
+    /// CG of its propellant from the nose tip, m; `None`: mid-length. A hybrid
+    /// (`mass_flow = "hybrid"`) gives its grain's here (`grain_cg_m`).
     pub propellant_cg_m: Option<f64>,
+    /// CG of a hybrid's oxidiser from the nose tip, m; `None`: mid-length.
+    pub oxidizer_cg_m: Option<f64>,
     /// `[longitudinal, roll]` of the hardware about its CG, kg·m²; `None`: a thin tube.
     pub dry_inertia_kgm2: Option<[f64; 2]>,
 }

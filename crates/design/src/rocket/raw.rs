@@ -156,6 +156,8 @@ pub(crate) struct RawMotor {
     pub(crate) length_m: Option<Spanned<f64>>,
     pub(crate) dry_cg_m: Option<Spanned<f64>>,
     pub(crate) propellant_cg_m: Option<Spanned<f64>>,
+    pub(crate) oxidizer_cg_m: Option<Spanned<f64>>,
+    pub(crate) grain_cg_m: Option<Spanned<f64>>,
     pub(crate) dry_inertia_kgm2: Option<Spanned<[f64; 2]>>,
     pub(crate) format: Option<Spanned<String>>,
     pub(crate) diameter_mm: Option<Spanned<f64>>,
