@@ -664,6 +664,56 @@ fn a_static_fire_curves_negative_tail_is_clamped_when_asked_and_refused_otherwis
         note.contains("2 negative thrusts") && note.contains("+0.065 N·s"),
         "{note}"
     );
+    // The same static fire as .eng and .rse files: refused with a pointer to the option,
+    // clamped when asked, and then the flight of the zeros by hand.
+    sandbox.write(
+        "drift.eng",
+        "T20 18 70 P 0.0108 0.0231 Test\n0.1 20\n1.0 20\n1.1 -0.5\n1.2 -0.3\n",
+    );
+    sandbox.write(
+        "drift.rse",
+        "<engine-database><engine-list>\n<engine code=\"T20\" mfg=\"Test\" dia=\"18\" len=\"70\" delays=\"P\" propWt=\"10.8\" initWt=\"23.1\">\n<data>\n<eng-data t=\"0.1\" f=\"20\"/>\n<eng-data t=\"1.0\" f=\"20\"/>\n<eng-data t=\"1.1\" f=\"-0.5\"/>\n<eng-data t=\"1.2\" f=\"-0.3\"/>\n</data></engine>\n</engine-list></engine-database>\n",
+    );
+    for file in ["drift.eng", "drift.rse"] {
+        let refused = sandbox.run(&["info", &sandbox.path(file).display().to_string()]);
+        assert_eq!(refused.code, Some(1), "{file}");
+        assert!(
+            refused.stderr.contains("--clamp-negative"),
+            "{}",
+            refused.stderr
+        );
+        let path = sandbox.path(file).display().to_string();
+        let info = &sandbox.json(&["info", &path, "--clamp-negative", "--format", "json"])[0];
+        // The clamped trapezoids: ½·0.1·20 + 0.9·20 + ½·0.1·20 = 20 N·s.
+        assert!(
+            (number(info, "total_impulse_ns") - 20.0).abs() < 1e-9,
+            "{info}"
+        );
+        let flown = fly_on(
+            &sandbox,
+            &format!("{file}.toml"),
+            &format!("file = \"{file}\"\nclamp_negative = true\n"),
+        );
+        let apogee = number(&flown, "apogee_m");
+        assert!((apogee - b).abs() <= 1e-9 * b, "{file}: {apogee} vs {b}");
+    }
+    // Imported with the option, the library keeps the curve as read, which reads plainly.
+    let library = sandbox.library();
+    let eng = sandbox.path("drift.eng").display().to_string();
+    let import = sandbox.run(&[
+        "import",
+        &eng,
+        "--clamp-negative",
+        "--library",
+        library.to_str().unwrap(),
+    ]);
+    assert_eq!(import.code, Some(0), "{}", import.stderr);
+    let kept = library.join("Test_T20.eng");
+    let motor = &sandbox.json(&["info", kept.to_str().unwrap(), "--format", "json"])[0];
+    assert!(
+        (number(motor, "total_impulse_ns") - 20.0).abs() < 1e-9,
+        "{motor}"
+    );
 }
 
 #[test]

@@ -49,7 +49,18 @@ impl CurveFlags {
         read: impl FnOnce() -> std::result::Result<FileMotors, thrust_library::LibraryError>,
     ) -> Result<FileMotors> {
         let path = Path::new(argument);
-        let forced = |format| Ok(thrust_library::read_file_as(path, format)?);
+        let options = thrust_parser::ReadOptions {
+            clamp_negative: self.clamp_negative,
+        };
+        let forced = |format| Ok(thrust_library::read_file_with(path, Some(format), options)?);
+        // A file's negative thrusts clamped; a library motor reads as it is.
+        let read = || {
+            if self.clamp_negative && path.is_file() {
+                thrust_library::read_file_with(path, None, options)
+            } else {
+                read()
+            }
+        };
         match self.input_format {
             _ if self.reads_csv(argument) => read_csv_file(path, self, flown),
             Some(InputFormat::Eng) => forced(thrust_parser::SourceFormat::Eng),
@@ -483,7 +494,10 @@ fn import_one(
         InputFormat::Rse => thrust_parser::SourceFormat::Rse,
         InputFormat::Csv => thrust_parser::SourceFormat::Csv,
     });
-    let imported = importer.import(path, force, dry_run, metadata.as_ref(), forced)?;
+    let options = thrust_parser::ReadOptions {
+        clamp_negative: flags.clamp_negative,
+    };
+    let imported = importer.import(path, force, dry_run, metadata.as_ref(), (forced, options))?;
     let mut lines = Vec::new();
     for loaded in &imported.motors {
         let summary = Summary::new(loaded);

@@ -539,7 +539,8 @@ pub struct CurveFlags {
     /// Delays as in .eng (`3-5-7`, `P`; CSV input).
     #[arg(long)]
     delays: Option<String>,
-    /// Read a CSV curve's negative thrusts (a load cell's drift) as zero, with a note.
+    /// Read a motor file's negative thrusts (a static fire's load-cell drift) as zero, with a
+    /// note giving the impulse change (CSV, .eng and .rse).
     #[arg(long)]
     clamp_negative: bool,
 }

@@ -147,7 +147,8 @@ impl Importer {
     }
 
     /// Checks `path` and writes it into the library (a CSV curve, by its name or its content,
-    /// with `metadata`, as `MANUFACTURER_DESIGNATION.eng`; any other file as it is). A different file of the same
+    /// with `metadata`, or a curve whose negative thrusts `options` clamped, as
+    /// `MANUFACTURER_DESIGNATION.eng`; any other file as it is). A different file of the same
     /// name is replaced only with `force`; `dry_run` writes nothing.
     pub fn import(
         &mut self,
@@ -155,7 +156,10 @@ impl Importer {
         force: bool,
         dry_run: bool,
         metadata: Option<&CurveMetadata>,
-        forced: Option<thrust_parser::SourceFormat>,
+        (forced, options): (
+            Option<thrust_parser::SourceFormat>,
+            thrust_parser::ReadOptions,
+        ),
     ) -> Result<Imported, LibraryError> {
         let origin = path.display().to_string();
         // A CSV curve by its name or, whatever its name, by its content.
@@ -169,16 +173,24 @@ impl Importer {
             // A reader forced (`--input-format`): whatever the name or the content says.
             match format {
                 thrust_parser::SourceFormat::Csv => (as_csv()?, true),
-                other => (crate::read_file_as(path, other)?, false),
+                other => (crate::read_file_with(path, Some(other), options)?, false),
             }
         } else if is_csv(&origin) {
             (as_csv()?, true)
         } else {
-            match read_file(path) {
+            match crate::read_file_with(path, None, options) {
                 Err(LibraryError::CsvCurve { .. }) => (as_csv()?, true),
                 other => (other?, false),
             }
         };
+        // A clamped curve is not the file's: the library keeps what was read.
+        let clamped = file.motors.iter().any(|m| {
+            m.parsed
+                .warnings
+                .iter()
+                .any(|w| w.kind == thrust_parser::WarningKind::CurveModified)
+        });
+        let csv = csv || clamped;
         if let Some(first) = file.errors.first() {
             let more = file.errors.len() - 1;
             let others = if more > 0 {

@@ -13,7 +13,8 @@
 
 use std::path::{Path, PathBuf};
 use thrust_parser::{
-    Error, Motor, Parsed, SelectedDelay, SourceFormat, find_motor, read_motor_entries,
+    Error, Motor, Parsed, ReadOptions, SelectedDelay, SourceFormat, find_motor,
+    read_motor_entries_with,
 };
 
 mod import;
@@ -164,33 +165,25 @@ pub fn content_format(bytes: &[u8]) -> SourceFormat {
 
 /// Reads every motor of a `.eng`/`.rse` file's bytes.
 pub fn read_file_bytes(origin: &str, bytes: &[u8]) -> Result<FileMotors, PositionedError> {
-    let format = match content_format(bytes) {
-        SourceFormat::Rse => SourceFormat::Rse,
-        _ => format_of(origin).unwrap_or(SourceFormat::Eng),
-    };
-    read_bytes_as(origin, bytes, format)
+    read_file_bytes_with(origin, bytes, None, ReadOptions::default())
 }
 
-/// Reads a `.eng` or `.rse` file from disk as that format, whatever its name and content say
-/// (`--input-format`, `[motor] format`).
-pub fn read_file_as(path: &Path, format: SourceFormat) -> Result<FileMotors, LibraryError> {
-    let origin = path.display().to_string();
-    let bytes = std::fs::read(path).map_err(|source| LibraryError::Read {
-        path: origin.clone(),
-        source,
-    })?;
-    Ok(read_bytes_as(&origin, &bytes, format)?)
-}
-
-fn read_bytes_as(
+/// [`read_file_bytes`] as `format` when given (else by content and name), with `options`.
+pub fn read_file_bytes_with(
     origin: &str,
     bytes: &[u8],
-    format: SourceFormat,
+    format: Option<SourceFormat>,
+    options: ReadOptions,
 ) -> Result<FileMotors, PositionedError> {
-    let entries = read_motor_entries(bytes, format).map_err(|error| PositionedError {
-        origin: origin.into(),
-        error,
-    })?;
+    let format = format.unwrap_or_else(|| match content_format(bytes) {
+        SourceFormat::Rse => SourceFormat::Rse,
+        _ => format_of(origin).unwrap_or(SourceFormat::Eng),
+    });
+    let entries =
+        read_motor_entries_with(bytes, format, options).map_err(|error| PositionedError {
+            origin: origin.into(),
+            error,
+        })?;
     let mut result = FileMotors {
         motors: Vec::new(),
         errors: Vec::new(),
@@ -211,19 +204,35 @@ fn read_bytes_as(
     Ok(result)
 }
 
+/// Reads a `.eng` or `.rse` file from disk as that format, whatever its name and content say
+/// (`--input-format`, `[motor] format`).
+pub fn read_file_as(path: &Path, format: SourceFormat) -> Result<FileMotors, LibraryError> {
+    read_file_with(path, Some(format), ReadOptions::default())
+}
+
 /// Reads a motor file from disk; a CSV curve (by its content) is [`LibraryError::CsvCurve`]:
 /// [`read_csv_file`] reads it with its metadata.
 pub fn read_file(path: &Path) -> Result<FileMotors, LibraryError> {
+    read_file_with(path, None, ReadOptions::default())
+}
+
+/// Reads a `.eng`/`.rse` file from disk as `format` (else by its content and name, a CSV
+/// curve by content being [`LibraryError::CsvCurve`]) with `options`: a static fire's
+/// negative tail clamped (`--clamp-negative`, `[motor] clamp_negative`).
+pub fn read_file_with(
+    path: &Path,
+    format: Option<SourceFormat>,
+    options: ReadOptions,
+) -> Result<FileMotors, LibraryError> {
+    let origin = path.display().to_string();
     let bytes = std::fs::read(path).map_err(|source| LibraryError::Read {
-        path: path.display().to_string(),
+        path: origin.clone(),
         source,
     })?;
-    if content_format(&bytes) == SourceFormat::Csv {
-        return Err(LibraryError::CsvCurve {
-            path: path.display().to_string(),
-        });
+    if format.is_none() && content_format(&bytes) == SourceFormat::Csv {
+        return Err(LibraryError::CsvCurve { path: origin });
     }
-    Ok(read_file_bytes(&path.display().to_string(), &bytes)?)
+    Ok(read_file_bytes_with(&origin, &bytes, format, options)?)
 }
 
 /// The motors of a library, and the files that did not read.
@@ -499,6 +508,15 @@ pub trait MotorResolver: Sync {
     /// The motors `argument` names: every motor of a file, or the one library motor of a name.
     fn resolve(&self, argument: &str) -> Result<FileMotors, LibraryError>;
 
+    /// The `.eng`/`.rse` file at the path `argument`, read as `format` (else by its content)
+    /// with `options`.
+    fn resolve_file_with(
+        &self,
+        argument: &str,
+        format: Option<SourceFormat>,
+        options: ReadOptions,
+    ) -> Result<FileMotors, LibraryError>;
+
     /// The CSV curve at the path `argument`, read with its `metadata`.
     fn resolve_csv(
         &self,
@@ -517,6 +535,19 @@ pub struct Library<'a> {
 impl MotorResolver for Library<'_> {
     fn resolve(&self, argument: &str) -> Result<FileMotors, LibraryError> {
         resolve(argument, self.user_dir)
+    }
+
+    fn resolve_file_with(
+        &self,
+        argument: &str,
+        format: Option<SourceFormat>,
+        options: ReadOptions,
+    ) -> Result<FileMotors, LibraryError> {
+        let path = Path::new(argument);
+        if !path.is_file() {
+            return Err(LibraryError::NoSuchFile(argument.to_string()));
+        }
+        read_file_with(path, format, options)
     }
 
     fn resolve_csv(

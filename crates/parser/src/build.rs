@@ -9,6 +9,14 @@ use crate::limits::{
 };
 use crate::motor::{CurvePoint, Delays, Motor, MotorType, SourceFormat};
 
+/// How a reader treats what the rules would otherwise refuse; the default is the rules.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct ReadOptions {
+    /// Negative thrusts (a static fire's load-cell drift) read as zero, with a
+    /// `curve_modified` note giving the impulse change, instead of an error.
+    pub clamp_negative: bool,
+}
+
 /// A number read from a file with its position.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct At<T> {
@@ -40,6 +48,8 @@ pub(crate) struct RawMotor {
     pub comments: String,
     pub motor_type: MotorType,
     pub source_format: SourceFormat,
+    /// Negative thrusts read as zero (with a note) instead of refused.
+    pub clamp_negative: bool,
 }
 
 /// Densest plausible loaded motor, kg/m³ (lead is 11,340; real motors are 1,000–2,500).
@@ -142,7 +152,11 @@ impl RawMotor {
                 delays = from_name;
             }
         }
-        let points = normalise_curve(self.points, designation, self.designation.span, warnings)?;
+        let mut points = self.points;
+        if self.clamp_negative {
+            clamp_negative_thrusts(&mut points, warnings);
+        }
+        let points = normalise_curve(points, designation, self.designation.span, warnings)?;
         warnings.sort_by_key(|w| w.span.map_or((u32::MAX, 0), |s| (s.line, s.column)));
         Ok(Motor {
             designation: designation.to_string(),
@@ -260,6 +274,39 @@ pub fn common_name(designation: &str) -> String {
 
 fn point_span(points: &[RawPoint], index: usize, fallback: Option<Span>) -> Option<Span> {
     points.get(index).map(|p| p.span).or(fallback)
+}
+
+/// Negative thrusts (a load cell's drift) read as zero, with one `curve_modified` note at the
+/// first giving how many, the lowest and the impulse they took off (by the trapezoids they
+/// bound).
+fn clamp_negative_thrusts(points: &mut [RawPoint], warnings: &mut Vec<Warning>) {
+    let as_read: Vec<f64> = points.iter().map(|p| p.point.thrust_n).collect();
+    let negative: Vec<usize> = (0..points.len()).filter(|&i| as_read[i] < 0.0).collect();
+    let (Some(&first), Some(lowest)) = (
+        negative.first(),
+        negative.iter().map(|&i| as_read[i]).reduce(f64::min),
+    ) else {
+        return;
+    };
+    for &i in &negative {
+        points[i].point.thrust_n = 0.0;
+    }
+    let lost: f64 = (1..points.len())
+        .map(|i| {
+            let dt = points[i].point.time_s - points[i - 1].point.time_s;
+            0.5 * dt
+                * ((points[i - 1].point.thrust_n + points[i].point.thrust_n)
+                    - (as_read[i - 1] + as_read[i]))
+        })
+        .sum();
+    warnings.push(Warning::new(
+        WarningKind::CurveModified,
+        Some(points[first].thrust_span),
+        format!(
+            "{} negative thrusts (down to {lowest} N) read as 0: impulse {lost:+.3} N·s",
+            negative.len()
+        ),
+    ));
 }
 
 /// Applies the curve conventions: reject negatives, sort (stable), drop exact duplicates,

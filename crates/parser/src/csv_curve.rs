@@ -106,7 +106,6 @@ pub fn read_csv_curve(text: &str, metadata: &CurveMetadata) -> Result<Parsed<Mot
     let mut factors = (1.0, 1.0);
     let mut points = Vec::new();
     let mut warned_columns = false;
-    let mut clamped: Vec<(usize, f64)> = Vec::new();
     for (index, row) in rows.iter().enumerate() {
         let first_span = row.fields.first().map_or(Span::new(row.line, 1), |f| f.1);
         if row.fields.len() < 2 {
@@ -149,44 +148,12 @@ pub fn read_csv_curve(text: &str, metadata: &CurveMetadata) -> Result<Parsed<Mot
                 ),
             ));
         }
-        let mut thrust_n = number_field(thrust.0, "thrust", thrust.1)? * factors.1;
-        if metadata.clamp_negative && thrust_n < 0.0 {
-            clamped.push((points.len(), thrust_n));
-            thrust_n = 0.0;
-        }
+        let thrust_n = number_field(thrust.0, "thrust", thrust.1)? * factors.1;
         points.push(RawPoint {
             point: CurvePoint::new(number_field(time.0, "time", time.1)? * factors.0, thrust_n),
             span: time.1,
             thrust_span: thrust.1,
         });
-    }
-    if let (Some(&(first, _)), Some(lowest)) = (
-        clamped.first(),
-        clamped.iter().map(|c| c.1).reduce(f64::min),
-    ) {
-        // The impulse the negative points took off, by the trapezoids they bound.
-        let as_read = |i: usize| {
-            clamped
-                .iter()
-                .find(|c| c.0 == i)
-                .map_or(points[i].point.thrust_n, |c| c.1)
-        };
-        let lost: f64 = (1..points.len())
-            .map(|i| {
-                let dt = points[i].point.time_s - points[i - 1].point.time_s;
-                0.5 * dt
-                    * ((points[i - 1].point.thrust_n + points[i].point.thrust_n)
-                        - (as_read(i - 1) + as_read(i)))
-            })
-            .sum();
-        warnings.push(Warning::new(
-            WarningKind::CurveModified,
-            Some(points[first].thrust_span),
-            format!(
-                "{} negative thrusts (down to {lowest} N) read as 0: impulse {lost:+.3} N·s",
-                clamped.len()
-            ),
-        ));
     }
     let (delays, delay_warnings) = crate::delays::parse_delays(&metadata.delays, None);
     warnings.extend(delay_warnings);
@@ -210,6 +177,7 @@ pub fn read_csv_curve(text: &str, metadata: &CurveMetadata) -> Result<Parsed<Mot
         comments: String::new(),
         motor_type: MotorType::Unknown,
         source_format: SourceFormat::Csv,
+        clamp_negative: metadata.clamp_negative,
     };
     let value = raw.build(&mut warnings)?;
     // A CSV curve's casing of 0 is the caller saying "unknown" (it enters no flight).

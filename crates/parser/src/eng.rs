@@ -1,6 +1,6 @@
 //! RASP `.eng`: a raw document of fields as written, its interpretation, and the writer.
 
-use crate::build::{At, RawMotor, RawPoint};
+use crate::build::{At, RawMotor, RawPoint, ReadOptions};
 use crate::error::{Error, ErrorKind, Parsed, Result, Span, Warning, WarningKind};
 use crate::limits::MAX_MOTORS_PER_FILE;
 use crate::motor::{CurvePoint, Motor, MotorType, SourceFormat};
@@ -206,6 +206,11 @@ impl EngEntry<'_> {
     /// # Ok::<(), thrust_parser::Error>(())
     /// ```
     pub fn to_motor(&self) -> Result<Parsed<Motor>> {
+        self.to_motor_with(ReadOptions::default())
+    }
+
+    /// [`EngEntry::to_motor`] with `options` (negative thrusts clamped).
+    pub fn to_motor_with(&self, options: ReadOptions) -> Result<Parsed<Motor>> {
         let mut warnings = self.warnings.clone();
         let number_at = |index: usize| -> Result<At<f64>> {
             let field = self.header[index];
@@ -248,6 +253,7 @@ impl EngEntry<'_> {
             comments,
             motor_type: MotorType::Unknown,
             source_format: SourceFormat::Eng,
+            clamp_negative: options.clamp_negative,
         };
         let value = raw.build(&mut warnings)?;
         Ok(Parsed { value, warnings })

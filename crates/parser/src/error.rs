@@ -195,7 +195,10 @@ impl Error {
             ErrorKind::ZeroImpulse { .. } => {
                 "give the curve's non-zero thrust values at increasing times".into()
             }
-            ErrorKind::Negative { .. } => "times and thrusts are never negative".into(),
+            ErrorKind::Negative { field: "thrust", .. } => {
+                "thrusts are never negative; a static fire's load-cell drift reads as 0 with --clamp-negative or [motor] clamp_negative = true".into()
+            }
+            ErrorKind::Negative { .. } => "times are never negative".into(),
             ErrorKind::PropellantAboveTotal { propellant_kg, .. } => {
                 if *propellant_kg > 1.0 {
                     "masses are in kilograms; this looks like grams (divide by 1000)".into()

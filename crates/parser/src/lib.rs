@@ -40,7 +40,7 @@ mod rse;
 mod text;
 mod write;
 
-pub use build::{common_name, split_designation_delay};
+pub use build::{ReadOptions, common_name, split_designation_delay};
 pub use csv_curve::{CurveMetadata, read_csv_curve, write_csv_curve};
 pub use delays::{PLUGGED_THRESHOLD_S, parse_delays};
 pub use eng::{EngDocument, EngEntry, Field, parse_eng_document, read_eng, write_eng};
@@ -92,17 +92,38 @@ pub fn read_motor_entries(
     bytes: &[u8],
     format: SourceFormat,
 ) -> Result<Vec<Result<Parsed<Motor>>>> {
+    read_motor_entries_with(bytes, format, ReadOptions::default())
+}
+
+/// [`read_motor_entries`] with `options`: a static fire's negative tail clamped, say.
+///
+/// ```
+/// use thrust_parser::{ReadOptions, SourceFormat, read_motor_entries_with};
+/// let text = "S1 38 300 0 0.1 0.3 Test\n0.1 100\n1 100\n1.1 -2\n1.2 0\n";
+/// assert!(read_motor_entries_with(text.as_bytes(), SourceFormat::Eng, ReadOptions::default())?[0].is_err());
+/// let clamped = read_motor_entries_with(text.as_bytes(), SourceFormat::Eng, ReadOptions { clamp_negative: true })?;
+/// let motor = clamped[0].as_ref().unwrap();
+/// assert_eq!(motor.value.points[3].thrust_n, 0.0);
+/// // The trapezoids around the clamped point lose 2 × 0.1 / 2 twice: +0.2 N·s.
+/// assert!(motor.warnings.iter().any(|w| w.message.contains("impulse +0.200 N·s")));
+/// # Ok::<(), thrust_parser::Error>(())
+/// ```
+pub fn read_motor_entries_with(
+    bytes: &[u8],
+    format: SourceFormat,
+    options: ReadOptions,
+) -> Result<Vec<Result<Parsed<Motor>>>> {
     let (text, file_warnings) = text::decode(bytes)?;
     let mut motors: Vec<Result<Parsed<Motor>>> = match format {
         SourceFormat::Eng => parse_eng_document(&text)?
             .entries
             .iter()
-            .map(EngEntry::to_motor)
+            .map(|entry| entry.to_motor_with(options))
             .collect(),
         SourceFormat::Rse => parse_rse_document(&text)?
             .engines
             .iter()
-            .map(RseEngine::to_motor)
+            .map(|engine| engine.to_motor_with(options))
             .collect(),
         SourceFormat::Csv => {
             return Err(Error::new(

@@ -1,6 +1,6 @@
 //! RockSim `.rse`: a raw document of attributes as written, its interpretation, the writer.
 
-use crate::build::{At, RawMotor, RawPoint};
+use crate::build::{At, RawMotor, RawPoint, ReadOptions};
 use crate::error::{Error, ErrorKind, Parsed, Result, Span, Warning, WarningKind};
 use crate::limits::{MAX_MOTORS_PER_FILE, MAX_POINTS_PER_MOTOR, MAX_XML_ATTRIBUTES, MAX_XML_DEPTH};
 use crate::motor::{CurvePoint, Motor, MotorType, SourceFormat};
@@ -355,6 +355,11 @@ impl RseEngine {
     /// # Ok::<(), thrust_parser::Error>(())
     /// ```
     pub fn to_motor(&self) -> Result<Parsed<Motor>> {
+        self.to_motor_with(ReadOptions::default())
+    }
+
+    /// [`RseEngine::to_motor`] with `options` (negative thrusts clamped).
+    pub fn to_motor_with(&self, options: ReadOptions) -> Result<Parsed<Motor>> {
         let mut warnings = self.warnings.clone();
         let designation = trim_ascii(self.required("code")?).to_string();
         let manufacturer = trim_ascii(self.required("mfg")?).to_string();
@@ -428,6 +433,7 @@ impl RseEngine {
             comments: self.comments.trim().to_string(),
             motor_type,
             source_format: SourceFormat::Rse,
+            clamp_negative: options.clamp_negative,
         };
         let value = raw.build(&mut warnings)?;
         Ok(Parsed { value, warnings })

@@ -328,6 +328,29 @@ impl MotorResolver for ServerMotors<'_> {
         thrust_library::resolve_name(argument, self.library)
     }
 
+    fn resolve_file_with(
+        &self,
+        argument: &str,
+        format: Option<thrust_parser::SourceFormat>,
+        options: thrust_parser::ReadOptions,
+    ) -> Result<FileMotors, LibraryError> {
+        match argument
+            .strip_prefix("examples/")
+            .and_then(|inside| EXAMPLES.get_file(inside))
+        {
+            Some(file) => Ok(thrust_library::read_file_bytes_with(
+                argument,
+                file.contents(),
+                format,
+                options,
+            )?),
+            None => Err(LibraryError::Lookup(format!(
+                "{}: a posted rocket may name only library motors and embedded example files",
+                argument.trim_start_matches("examples/")
+            ))),
+        }
+    }
+
     fn resolve_csv(
         &self,
         argument: &str,
