@@ -161,6 +161,17 @@ fn sim_and_aero_answer_what_the_command_line_prints() {
         "json",
     ]);
     assert_eq!(answered, expected);
+    // A team's static-fire CSV curve embedded beside its example, clamped as asked.
+    let example = "static_fire/h128_static_fire";
+    let body = json!({"rocket": text_of(example), "example": example}).to_string();
+    let answered = server.json("POST", "/api/sim", "application/json", body.as_bytes());
+    let expected = cli_json(&[
+        "sim",
+        &format!("examples/{example}.toml"),
+        "--format",
+        "json",
+    ]);
+    assert_eq!(answered, expected);
     // Another motor, as --motor.
     let body = json!({"rocket": alpha, "motor": "B6-4"}).to_string();
     let answered = server.json("POST", "/api/sim", "application/json", body.as_bytes());

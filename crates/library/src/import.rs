@@ -81,8 +81,14 @@ pub fn read_csv_file(path: &Path, metadata: &CurveMetadata) -> Result<FileMotors
         path: origin.clone(),
         source,
     })?;
-    let (text, decode_warnings) = thrust_parser::decode_text(&bytes);
-    Ok(match read_csv_curve(&text, metadata) {
+    Ok(read_csv_bytes(&origin, &bytes, metadata))
+}
+
+/// [`read_csv_file`] on a file's bytes, `origin` naming it.
+pub fn read_csv_bytes(origin: &str, bytes: &[u8], metadata: &CurveMetadata) -> FileMotors {
+    let origin = origin.to_string();
+    let (text, decode_warnings) = thrust_parser::decode_text(bytes);
+    match read_csv_curve(&text, metadata) {
         Ok(mut parsed) => {
             parsed.warnings.splice(0..0, decode_warnings);
             FileMotors {
@@ -98,7 +104,7 @@ pub fn read_csv_file(path: &Path, metadata: &CurveMetadata) -> Result<FileMotors
             motors: Vec::new(),
             errors: vec![PositionedError { origin, error }],
         },
-    })
+    }
 }
 
 /// A file name safe on every platform: letters, digits, `_`, `-`, `.`.

@@ -21,7 +21,8 @@ mod import;
 mod store;
 
 pub use import::{
-    CurveInfo, Imported, Importer, is_csv, read_csv_file, safe_file_name, same_motor,
+    CurveInfo, Imported, Importer, is_csv, read_csv_bytes, read_csv_file, safe_file_name,
+    same_motor,
 };
 pub use store::{Outcome, StoreError, write_atomically};
 

@@ -354,12 +354,22 @@ impl MotorResolver for ServerMotors<'_> {
     fn resolve_csv(
         &self,
         argument: &str,
-        _metadata: &thrust_parser::CurveMetadata,
+        metadata: &thrust_parser::CurveMetadata,
     ) -> Result<FileMotors, LibraryError> {
-        Err(LibraryError::Lookup(format!(
-            "{}: a posted rocket may not read a CSV curve; import it into the library",
-            argument.trim_start_matches("examples/")
-        )))
+        match argument
+            .strip_prefix("examples/")
+            .and_then(|inside| EXAMPLES.get_file(inside))
+        {
+            Some(file) => Ok(thrust_library::read_csv_bytes(
+                argument,
+                file.contents(),
+                metadata,
+            )),
+            None => Err(LibraryError::Lookup(format!(
+                "{}: a posted rocket may read a CSV curve only from the embedded examples; import it into the library",
+                argument.trim_start_matches("examples/")
+            ))),
+        }
     }
 }
 
