@@ -910,24 +910,21 @@ fn first_positive(excess: impl Fn(f64) -> f64, times: &[f64]) -> Option<f64> {
     if excess(0.0) > 0.0 {
         return Some(0.0);
     }
-    let mut previous = 0.0;
+    let (mut previous, mut before) = (0.0, excess(0.0));
     for sample in search_grid(times) {
-        if excess(sample) > 0.0 {
-            let (mut low, mut high) = (previous, sample);
-            for _ in 0..200 {
-                let middle = 0.5 * (low + high);
-                if excess(middle) > 0.0 {
-                    high = middle
-                } else {
-                    low = middle
-                }
-                if high - low < 1e-13 {
-                    break;
-                }
-            }
-            return Some(high);
+        let after = excess(sample);
+        if after > 0.0 {
+            // Illinois rather than bisection: a handful of evaluations where bisection took 40.
+            let tau = crate::integrator::find_root_to(
+                |tau| excess(previous + tau),
+                sample - previous,
+                before,
+                after,
+                1e-13,
+            );
+            return Some(previous + tau);
         }
-        previous = sample;
+        (previous, before) = (sample, after);
     }
     None
 }

@@ -537,10 +537,21 @@ impl<const N: usize, C: Copy + PartialEq> Stepper<N, C> {
 /// The step fraction τ in (0, h] where `value` crosses zero, by the Illinois method, to
 /// 1e-10 s.
 pub(crate) fn find_root(value: impl Fn(f64) -> f64, h: f64, at_zero: f64, at_h: f64) -> f64 {
+    find_root_to(value, h, at_zero, at_h, 1e-10)
+}
+
+/// [`find_root`] to `tolerance`, s.
+pub(crate) fn find_root_to(
+    value: impl Fn(f64) -> f64,
+    h: f64,
+    at_zero: f64,
+    at_h: f64,
+    tolerance: f64,
+) -> f64 {
     let (mut a, mut fa, mut b, mut fb) = (0.0, at_zero, h, at_h);
     let mut side = 0;
     for _ in 0..200 {
-        if (b - a).abs() < 1e-10 {
+        if (b - a).abs() < tolerance {
             break;
         }
         let c = if fb != fa {

@@ -191,9 +191,11 @@ impl Dynamics<4> for Planar<'_> {
             _ => &bottom.airframe.drag,
         };
         let mut drag_area = drag_model.cd(mach) * bottom.airframe.reference_area_m2;
-        for (index, device) in self.devices() {
-            if mode.is_deployed(index) {
-                drag_area += device.drag_area_m2;
+        if mode.deployed != 0 {
+            for (index, device) in self.devices() {
+                if mode.is_deployed(index) {
+                    drag_area += device.drag_area_m2;
+                }
             }
         }
         let q = 0.5 * air.density_kgpm3 * v_air * v_air;
