@@ -56,6 +56,12 @@ pub trait ThrustModel {
     fn total_impulse_ns(&self) -> f64 {
         self.impulse_ns(self.burn_end_s())
     }
+    /// Thrust and impulse at `time_s` together (a model may find its place on the curve once
+    /// for both), the same values as [`ThrustModel::thrust_n`] and
+    /// [`ThrustModel::impulse_ns`].
+    fn thrust_and_impulse(&self, time_s: f64) -> (f64, f64) {
+        (self.thrust_n(time_s), self.impulse_ns(time_s))
+    }
 }
 
 /// Propellant left at `time_s`, kg: m_p0 · (1 − I(t)/I_total), with I the model's own
@@ -76,10 +82,22 @@ pub fn propellant_mass_kg(
     initial_propellant_kg: f64,
     time_s: f64,
 ) -> f64 {
-    let total = model.total_impulse_ns();
-    if total <= 0.0 {
+    propellant_left_kg(
+        initial_propellant_kg,
+        model.impulse_ns(time_s),
+        model.total_impulse_ns(),
+    )
+}
+
+/// [`propellant_mass_kg`] from the impulse delivered so far and the burn's, N·s.
+///
+/// ```
+/// assert_eq!(thrust_interp::propellant_left_kg(0.01, 2.5, 10.0), 0.0075);
+/// ```
+pub fn propellant_left_kg(initial_propellant_kg: f64, impulse_ns: f64, total_ns: f64) -> f64 {
+    if total_ns <= 0.0 {
         return initial_propellant_kg;
     }
-    let fraction = (model.impulse_ns(time_s) / total).clamp(0.0, 1.0);
+    let fraction = (impulse_ns / total_ns).clamp(0.0, 1.0);
     initial_propellant_kg * (1.0 - fraction)
 }

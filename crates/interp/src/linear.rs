@@ -108,6 +108,26 @@ impl ThrustModel for LinearThrust {
         }
     }
 
+    fn thrust_and_impulse(&self, time_s: f64) -> (f64, f64) {
+        let Some(i) = self.segment(time_s) else {
+            let delivered = if time_s >= self.burn_end_s() {
+                self.total_impulse_ns()
+            } else {
+                0.0
+            };
+            return (0.0, delivered);
+        };
+        let thrust = self.thrust_in(i, time_s);
+        if time_s >= self.burn_end_s() {
+            return (thrust, self.total_impulse_ns());
+        }
+        let (t0, f0) = (self.times_s[i], self.thrusts_n[i]);
+        (
+            thrust,
+            self.cumulative_ns[i] + 0.5 * (f0 + thrust) * (time_s - t0),
+        )
+    }
+
     fn burn_end_s(&self) -> f64 {
         self.times_s.last().copied().unwrap_or(0.0)
     }

@@ -128,6 +128,14 @@ impl ThrustModel for AnyThrust {
             AnyThrust::Polynomial(m) => m.burn_end_s(),
         }
     }
+    fn thrust_and_impulse(&self, time_s: f64) -> (f64, f64) {
+        match self {
+            AnyThrust::Linear(m) => m.thrust_and_impulse(time_s),
+            AnyThrust::Spline(m) => m.thrust_and_impulse(time_s),
+            AnyThrust::Polynomial(m) => m.thrust_and_impulse(time_s),
+        }
+    }
+
     fn total_impulse_ns(&self) -> f64 {
         match self {
             AnyThrust::Linear(m) => m.total_impulse_ns(),

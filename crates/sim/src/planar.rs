@@ -179,8 +179,12 @@ impl Dynamics<4> for Planar<'_> {
         let mut thrust = 0.0;
         for j in self.stack.low..self.stack.high {
             let (stage, timeline) = (&self.stages[j], &self.timelines[j]);
-            mass += stage.mass_kg(timeline, t);
-            thrust += stage.thrust_n(timeline, thrust_time_s, air.pressure_pa);
+            // The mass is continuous: taken where the thrust is (a step's end seen from
+            // inside), the curve is looked up once.
+            let (stage_thrust, stage_mass) =
+                stage.thrust_and_mass_kg(timeline, thrust_time_s, air.pressure_pa);
+            mass += stage_mass;
+            thrust += stage_thrust;
         }
         let (u_air, w_air) = (u - self.wind_at(h).0, w);
         let v_air = (u_air * u_air + w_air * w_air).sqrt();

@@ -288,6 +288,27 @@ impl Stage {
         }
     }
 
+    /// Thrust and mass at `t` together: [`Stage::thrust_n`] and [`Stage::mass_kg`], a motor's
+    /// curve looked up once.
+    pub(crate) fn thrust_and_mass_kg(
+        &self,
+        timeline: &Timeline,
+        t: f64,
+        pressure_pa: f64,
+    ) -> (f64, f64) {
+        match &self.propulsion {
+            StagePropulsion::Motors { propulsion, count } if t >= timeline.ignition_s => {
+                let (thrust, mass) = propulsion.thrust_and_mass_kg(t - timeline.ignition_s);
+                let n = f64::from(*count);
+                (n * thrust, self.airframe.dry_mass_kg + n * mass)
+            }
+            _ => (
+                self.thrust_n(timeline, t, pressure_pa),
+                self.mass_kg(timeline, t),
+            ),
+        }
+    }
+
     pub(crate) fn mass_kg(&self, timeline: &Timeline, t: f64) -> f64 {
         let tau = (t - timeline.ignition_s).max(0.0);
         self.airframe.dry_mass_kg

@@ -1,6 +1,6 @@
 //! What flies: the airframe, its drag, its recovery devices and its motor.
 
-use thrust_interp::{AnyThrust, ThrustModel, propellant_mass_kg};
+use thrust_interp::{AnyThrust, ThrustModel, propellant_left_kg};
 use thrust_parser::Motor;
 
 /// Drag coefficient of the airframe.
@@ -206,9 +206,26 @@ impl Propulsion {
         }
     }
 
+    /// Thrust and motor mass at `time_s` together (the curve looked up once), the values of
+    /// [`Propulsion::thrust_n`] and [`Propulsion::mass_kg`].
+    pub fn thrust_and_mass_kg(&self, time_s: f64) -> (f64, f64) {
+        if self.mass_flow == MassFlow::Impulse && time_s >= self.model.burn_end_s() {
+            return (self.thrust_n(time_s), self.mass_kg(time_s));
+        }
+        let (thrust, impulse) = self.model.thrust_and_impulse(time_s);
+        let (oxidizer, rest) = self.burned_given(time_s, || impulse);
+        (thrust, self.motor.total_mass_kg - (oxidizer + rest))
+    }
+
     /// Propellant burnt by `time_s`, kg: (a hybrid's oxidiser, the rest).
     fn burned_kg(&self, time_s: f64) -> (f64, f64) {
-        let with_impulse = |kg: f64| kg - propellant_mass_kg(&self.model, kg, time_s);
+        self.burned_given(time_s, || self.model.impulse_ns(time_s))
+    }
+
+    /// [`Propulsion::burned_kg`] with the impulse delivered by then, N·s, from `impulse_ns`.
+    fn burned_given(&self, time_s: f64, impulse_ns: impl Fn() -> f64) -> (f64, f64) {
+        let total = self.model.total_impulse_ns();
+        let with_impulse = |kg: f64| kg - propellant_left_kg(kg, impulse_ns(), total);
         let share = |t: f64, over: f64| {
             if over > 0.0 {
                 (t / over).clamp(0.0, 1.0)

@@ -69,8 +69,9 @@ impl Dynamics<2> for Vertical<'_> {
         let altitude_asl = environment.site_altitude_m + h;
         let air = environment.atmosphere.air(altitude_asl);
         let g = gravity_mps2(environment.body, environment.gravity, altitude_asl);
-        let mass = self.vehicle.dry_mass_kg + self.propulsion.mass_kg(t);
-        let thrust = self.propulsion.thrust_n(thrust_time_s);
+        // The mass is continuous: taken where the thrust is, the curve is looked up once.
+        let (thrust, motor_mass) = self.propulsion.thrust_and_mass_kg(thrust_time_s);
+        let mass = self.vehicle.dry_mass_kg + motor_mass;
         let mach = air.speed_of_sound_mps.map(|a| v.abs() / a);
         let drag_model = match &self.vehicle.power_on_drag {
             Some(power_on) if thrust > 0.0 => power_on,
