@@ -94,9 +94,15 @@ pub fn check_sample_count(samples: usize) -> Result<(), ScenarioError> {
 /// move the results by percents.
 pub const MONTE_CARLO_RTOL: f64 = 1e-4;
 
+/// Monte Carlo's rtol = atol through the burn, where a thrust curve's points already cut the
+/// steps short (its statistics still agree with an rtol 1e-10 run to 0.1 %: tested; at 1e-2
+/// a staged booster's landing p95 moves 0.5 %).
+pub const MONTE_CARLO_BURN_RTOL: f64 = 1e-3;
+
 /// How Monte Carlo flies a sample of a rocket whose own flights use `flight`: Bogacki–
-/// Shampine 3(2) through the burn (a thrust curve's points cut it into short steps), Dormand–
-/// Prince 5(4) after it, both at [`MONTE_CARLO_RTOL`], the canopy's steady fall integrated
+/// Shampine 3(2) through the burn (a thrust curve's points cut it into short steps) at
+/// [`MONTE_CARLO_BURN_RTOL`], Dormand–Prince 5(4) after it at [`MONTE_CARLO_RTOL`], the
+/// canopy's steady fall integrated
 /// over height, only the maxima it reports tracked, nothing recorded. A fixed-step
 /// integrator chosen in the file is kept.
 ///
@@ -104,6 +110,7 @@ pub const MONTE_CARLO_RTOL: f64 = 1e-4;
 /// use thrust_sim::{Method, Settings};
 /// let settings = thrust_design::monte_carlo_settings(&Settings::default());
 /// assert_eq!((settings.method, settings.coast_method), (Method::Bs23, Some(Method::Dp45)));
+/// assert_eq!((settings.rtol, settings.coast_tolerances), (1e-3, Some((1e-4, 1e-4))));
 /// assert!(settings.steady_descent && !settings.maxima && !settings.record);
 /// ```
 pub fn monte_carlo_settings(flight: &Settings) -> Settings {
@@ -115,8 +122,9 @@ pub fn monte_carlo_settings(flight: &Settings) -> Settings {
             flight.method
         },
         coast_method: adaptive.then_some(Method::Dp45),
-        rtol: MONTE_CARLO_RTOL,
-        atol: MONTE_CARLO_RTOL,
+        rtol: MONTE_CARLO_BURN_RTOL,
+        atol: MONTE_CARLO_BURN_RTOL,
+        coast_tolerances: Some((MONTE_CARLO_RTOL, MONTE_CARLO_RTOL)),
         record: false,
         steady_descent: true,
         maxima: false,

@@ -23,6 +23,7 @@ fn reference(settings: &Settings) -> Settings {
     Settings {
         method: Method::Dp45,
         coast_method: None,
+        coast_tolerances: None,
         rtol: 1e-10,
         atol: 1e-10,
         steady_descent: false,

@@ -414,14 +414,17 @@ pub fn run<const N: usize, D: Dynamics<N>>(
     } = *conditions;
     let mut breakpoints =
         Breakpoints::new(model.breakpoints().into_iter(), t0, settings.max_time_s);
-    let coasting = |t: f64| t >= model.final_burnout_s() && settings.coast_method.is_some();
+    let coasting = |t: f64| t >= model.final_burnout_s();
     let mut stepper = Stepper::<N, Crossing>::new(
         Control {
             method: match settings.coast_method {
                 Some(coast) if coasting(t0) => coast,
                 _ => settings.method,
             },
-            tolerances: (settings.rtol, settings.atol),
+            tolerances: match settings.coast_tolerances {
+                Some(coast) if coasting(t0) => coast,
+                _ => (settings.rtol, settings.atol),
+            },
         },
         settings.dt_s,
     );
@@ -673,6 +676,9 @@ pub fn run<const N: usize, D: Dynamics<N>>(
                     track.burnout = Some(k);
                     if let Some(coast) = settings.coast_method {
                         stepper.switch_to(coast);
+                    }
+                    if let Some(coast) = settings.coast_tolerances {
+                        stepper.set_tolerances(coast);
                     }
                 }
                 reshaped = model.at_breakpoint(t, &y, &mut happenings);

@@ -129,6 +129,9 @@ pub struct Settings {
     /// points cut the burn into short steps a low-order method takes cheaply, while the
     /// smooth coast and descent favour a high order.
     pub coast_method: Option<Method>,
+    /// (rtol, atol) after the last burnout, when not `rtol` and `atol`: a burn cut short by
+    /// its curve's points is stepped as finely at a looser tolerance.
+    pub coast_tolerances: Option<(f64, f64)>,
     /// Fixed step (Euler, RK4) or first step (DP45), s.
     pub dt_s: f64,
     /// DP45 relative tolerance.
@@ -161,6 +164,7 @@ impl Default for Settings {
         Settings {
             method: Method::Dp45,
             coast_method: None,
+            coast_tolerances: None,
             dt_s: 0.001,
             rtol: 1e-8,
             atol: 1e-8,

@@ -425,6 +425,11 @@ impl<const N: usize, C: Copy + PartialEq> Stepper<N, C> {
         self.control.method = method;
     }
 
+    /// Steps on at (rtol, atol) `tolerances` from now.
+    pub fn set_tolerances(&mut self, tolerances: (f64, f64)) {
+        self.control.tolerances = tolerances;
+    }
+
     /// The state was moved outside the stepper: the next step evaluates afresh.
     pub fn forget(&mut self) {
         self.f_here = None;

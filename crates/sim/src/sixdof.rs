@@ -852,6 +852,7 @@ mod tests {
             record: true,
             steady_descent: false,
             coast_method: None,
+            coast_tolerances: None,
             maxima: true,
             deadline: None,
         };

@@ -74,6 +74,7 @@ fn settings(method: Method, dt_s: f64, rtol: f64, stop: Stop) -> Settings {
         record: false,
         steady_descent: false,
         coast_method: None,
+        coast_tolerances: None,
         maxima: true,
         deadline: None,
     }

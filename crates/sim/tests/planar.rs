@@ -45,6 +45,7 @@ fn tight(method: Method, dt_s: f64, tolerance: f64) -> Settings {
         record: false,
         steady_descent: false,
         coast_method: None,
+        coast_tolerances: None,
         maxima: true,
         deadline: None,
     }
@@ -113,6 +114,7 @@ fn specific_energy_is_conserved_in_a_vacuum_coast() {
         record: true,
         steady_descent: false,
         coast_method: None,
+        coast_tolerances: None,
         maxima: true,
         deadline: None,
         ..tight(Method::Dp45, 0.01, 1e-12)
@@ -154,6 +156,7 @@ fn a_circular_orbit_keeps_its_altitude_for_one_orbit() {
         record: true,
         steady_descent: false,
         coast_method: None,
+        coast_tolerances: None,
         maxima: true,
         deadline: None,
         max_time_s: period,
@@ -404,6 +407,7 @@ fn a_throttle_schedule_scales_impulse_and_propellant_by_its_integral() {
         record: true,
         steady_descent: false,
         coast_method: None,
+        coast_tolerances: None,
         maxima: true,
         deadline: None,
         ..tight(Method::Dp45, 0.01, 1e-11)
@@ -462,6 +466,7 @@ fn staging_drops_exactly_the_spent_stage_and_the_rest_flies_on() {
         record: true,
         steady_descent: false,
         coast_method: None,
+        coast_tolerances: None,
         maxima: true,
         deadline: None,
         ..tight(Method::Dp45, 0.01, 1e-13)

@@ -1059,6 +1059,7 @@ impl RocketSpec {
             record: false,
             steady_descent: false,
             coast_method: None,
+            coast_tolerances: None,
             maxima: true,
             deadline: None,
         }
