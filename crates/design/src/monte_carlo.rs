@@ -102,7 +102,7 @@ pub const MONTE_CARLO_BURN_RTOL: f64 = 1e-3;
 /// How Monte Carlo flies a sample of a rocket whose own flights use `flight`: Bogacki–
 /// Shampine 3(2) through the burn (a thrust curve's points cut it into short steps) at
 /// [`MONTE_CARLO_BURN_RTOL`], Dormand–Prince 5(4) after it at [`MONTE_CARLO_RTOL`], the
-/// canopy's steady fall integrated
+/// events' states from the steps' interpolants, the canopy's steady fall integrated
 /// over height, only the maxima it reports tracked, nothing recorded. A fixed-step
 /// integrator chosen in the file is kept.
 ///
@@ -111,6 +111,7 @@ pub const MONTE_CARLO_BURN_RTOL: f64 = 1e-3;
 /// let settings = thrust_design::monte_carlo_settings(&Settings::default());
 /// assert_eq!((settings.method, settings.coast_method), (Method::Bs23, Some(Method::Dp45)));
 /// assert_eq!((settings.rtol, settings.coast_tolerances), (1e-3, Some((1e-4, 1e-4))));
+/// assert!(settings.interpolated_events);
 /// assert!(settings.steady_descent && !settings.maxima && !settings.record);
 /// ```
 pub fn monte_carlo_settings(flight: &Settings) -> Settings {
@@ -125,6 +126,7 @@ pub fn monte_carlo_settings(flight: &Settings) -> Settings {
         rtol: MONTE_CARLO_BURN_RTOL,
         atol: MONTE_CARLO_BURN_RTOL,
         coast_tolerances: Some((MONTE_CARLO_RTOL, MONTE_CARLO_RTOL)),
+        interpolated_events: adaptive,
         record: false,
         steady_descent: true,
         maxima: false,

@@ -24,6 +24,7 @@ fn reference(settings: &Settings) -> Settings {
         method: Method::Dp45,
         coast_method: None,
         coast_tolerances: None,
+        interpolated_events: false,
         rtol: 1e-10,
         atol: 1e-10,
         steady_descent: false,

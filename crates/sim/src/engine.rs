@@ -425,6 +425,7 @@ pub fn run<const N: usize, D: Dynamics<N>>(
                 Some(coast) if coasting(t0) => coast,
                 _ => (settings.rtol, settings.atol),
             },
+            interpolated_events: settings.interpolated_events,
         },
         settings.dt_s,
     );
@@ -572,7 +573,8 @@ pub fn run<const N: usize, D: Dynamics<N>>(
             Some(Crossing::RailExit) => model.rail_exit_keeps_forces(),
             _ => false,
         };
-        if keeps {
+        // An interpolated event's slope is the interpolant's, not the model's: not handed on.
+        if keeps && !settings.interpolated_events {
             // Nothing in the forces changes there.
             stepper.keep(advanced.f_end);
         }

@@ -132,6 +132,10 @@ pub struct Settings {
     /// (rtol, atol) after the last burnout, when not `rtol` and `atol`: a burn cut short by
     /// its curve's points is stepped as finely at a looser tolerance.
     pub coast_tolerances: Option<(f64, f64)>,
+    /// Take an event's state (rail exit, a peak, apogee) from the step's cubic Hermite
+    /// interpolant rather than integrate the step again to its instant: a few evaluations
+    /// fewer an event, to the interpolant's accuracy (what a Monte Carlo run needs).
+    pub interpolated_events: bool,
     /// Fixed step (Euler, RK4) or first step (DP45), s.
     pub dt_s: f64,
     /// DP45 relative tolerance.
@@ -165,6 +169,7 @@ impl Default for Settings {
             method: Method::Dp45,
             coast_method: None,
             coast_tolerances: None,
+            interpolated_events: false,
             dt_s: 0.001,
             rtol: 1e-8,
             atol: 1e-8,

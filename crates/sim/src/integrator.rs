@@ -187,6 +187,9 @@ pub struct StepStats {
 pub(crate) struct Control {
     pub method: Method,
     pub tolerances: (f64, f64),
+    /// An event's state taken from the step's cubic Hermite interpolant instead of the step
+    /// integrated again to its instant.
+    pub interpolated_events: bool,
 }
 
 /// A step's outcome: the new state, the scaled error norm (adaptive method; ≤ 1 is
@@ -504,6 +507,11 @@ impl<const N: usize, C: Copy + PartialEq> Stepper<N, C> {
         }
         let f = |time: f64, state: &[f64; N]| model.derivative(time, state, bounds);
         let (t_next, y_next, f_end) = match earliest {
+            Some((_, tau)) if self.control.interpolated_events => {
+                let state = dense(y, &result.f_start, &result.y, &result.f_end, h_step, tau);
+                let rate = dense_rate(y, &result.f_start, &result.y, &result.f_end, h_step, tau);
+                (t + tau, state, rate)
+            }
             Some((_, tau)) => {
                 let cut = step(
                     self.control,
@@ -618,6 +626,7 @@ mod tests {
             let control = Control {
                 method,
                 tolerances: (1e-9, 1e-9),
+                interpolated_events: false,
             };
             y = step(control, &f, f64::from(i) * h, &y, h, &mut stats, None).y;
         }

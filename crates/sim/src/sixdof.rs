@@ -853,6 +853,7 @@ mod tests {
             steady_descent: false,
             coast_method: None,
             coast_tolerances: None,
+            interpolated_events: false,
             maxima: true,
             deadline: None,
         };

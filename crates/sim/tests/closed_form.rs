@@ -75,6 +75,7 @@ fn settings(method: Method, dt_s: f64, rtol: f64, stop: Stop) -> Settings {
         steady_descent: false,
         coast_method: None,
         coast_tolerances: None,
+        interpolated_events: false,
         maxima: true,
         deadline: None,
     }

@@ -46,6 +46,7 @@ fn tight(method: Method, dt_s: f64, tolerance: f64) -> Settings {
         steady_descent: false,
         coast_method: None,
         coast_tolerances: None,
+        interpolated_events: false,
         maxima: true,
         deadline: None,
     }
@@ -115,6 +116,7 @@ fn specific_energy_is_conserved_in_a_vacuum_coast() {
         steady_descent: false,
         coast_method: None,
         coast_tolerances: None,
+        interpolated_events: false,
         maxima: true,
         deadline: None,
         ..tight(Method::Dp45, 0.01, 1e-12)
@@ -157,6 +159,7 @@ fn a_circular_orbit_keeps_its_altitude_for_one_orbit() {
         steady_descent: false,
         coast_method: None,
         coast_tolerances: None,
+        interpolated_events: false,
         maxima: true,
         deadline: None,
         max_time_s: period,
@@ -408,6 +411,7 @@ fn a_throttle_schedule_scales_impulse_and_propellant_by_its_integral() {
         steady_descent: false,
         coast_method: None,
         coast_tolerances: None,
+        interpolated_events: false,
         maxima: true,
         deadline: None,
         ..tight(Method::Dp45, 0.01, 1e-11)
@@ -467,6 +471,7 @@ fn staging_drops_exactly_the_spent_stage_and_the_rest_flies_on() {
         steady_descent: false,
         coast_method: None,
         coast_tolerances: None,
+        interpolated_events: false,
         maxima: true,
         deadline: None,
         ..tight(Method::Dp45, 0.01, 1e-13)

@@ -1060,6 +1060,7 @@ impl RocketSpec {
             steady_descent: false,
             coast_method: None,
             coast_tolerances: None,
+            interpolated_events: false,
             maxima: true,
             deadline: None,
         }
