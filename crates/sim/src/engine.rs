@@ -913,7 +913,8 @@ fn search_grid(times: &[f64]) -> impl Iterator<Item = f64> + '_ {
 }
 
 /// The first time `excess` turns positive, from 0 through `times`: the first grid sample above
-/// zero brackets it with the one before, then bisection to 1e-13 s. `None` if it never does.
+/// zero brackets it with the one before, then the Illinois method to 1e-13 s. `None` if it
+/// never does.
 fn first_positive(excess: impl Fn(f64) -> f64, times: &[f64]) -> Option<f64> {
     if excess(0.0) > 0.0 {
         return Some(0.0);
