@@ -150,28 +150,21 @@ fn sim_and_aero_answer_what_the_command_line_prints() {
         cli_json(&["sim", "examples/alpha_c6.toml", "--format", "json"])
     );
     // JSON naming the example it came from: its motor file and data files are the embedded
-    // ones beside it.
-    let example = "flights/bella-lui-2020/bella-lui";
-    let body = json!({"rocket": text_of(example), "example": example}).to_string();
-    let answered = server.json("POST", "/api/sim", "application/json", body.as_bytes());
-    let expected = cli_json(&[
-        "sim",
-        &format!("examples/{example}.toml"),
-        "--format",
-        "json",
-    ]);
-    assert_eq!(answered, expected);
-    // A team's static-fire CSV curve embedded beside its example, clamped as asked.
-    let example = "static_fire/h128_static_fire";
-    let body = json!({"rocket": text_of(example), "example": example}).to_string();
-    let answered = server.json("POST", "/api/sim", "application/json", body.as_bytes());
-    let expected = cli_json(&[
-        "sim",
-        &format!("examples/{example}.toml"),
-        "--format",
-        "json",
-    ]);
-    assert_eq!(answered, expected);
+    // ones beside it (a team's static-fire CSV curve among them, clamped as asked).
+    for example in [
+        "flights/bella-lui-2020/bella-lui",
+        "static_fire/h128_static_fire",
+    ] {
+        let body = json!({"rocket": text_of(example), "example": example}).to_string();
+        let answered = server.json("POST", "/api/sim", "application/json", body.as_bytes());
+        let expected = cli_json(&[
+            "sim",
+            &format!("examples/{example}.toml"),
+            "--format",
+            "json",
+        ]);
+        assert_eq!(answered, expected, "{example}");
+    }
     // Another motor, as --motor.
     let body = json!({"rocket": alpha, "motor": "B6-4"}).to_string();
     let answered = server.json("POST", "/api/sim", "application/json", body.as_bytes());

@@ -469,6 +469,19 @@ fn the_crew_vehicle_and_mercury_redstone_come_near_their_flights() {
     assert!((mass_at(separation + 5.0) - 4_500.0).abs() < 1e-6);
 }
 
+/// Each rocket text of `cases`, written as `{stem}N.toml`, is refused (exit 1) with its
+/// message, positioned in that file.
+fn each_refused(sandbox: &Sandbox, stem: &str, cases: &[(String, &str)]) {
+    for (index, (text, message)) in cases.iter().enumerate() {
+        let name = format!("{stem}{index}.toml");
+        sandbox.write(&name, text);
+        let run = sandbox.run(&["sim", &name]);
+        assert_eq!(run.code, Some(1), "{text}");
+        assert!(run.stderr.contains(message), "{message}\n{}", run.stderr);
+        assert!(run.stderr.contains(&format!("{name}:")), "{}", run.stderr);
+    }
+}
+
 #[test]
 fn stage_and_engine_tables_are_checked_with_positions() {
     let sandbox = Sandbox::new();
@@ -499,14 +512,7 @@ fn stage_and_engine_tables_are_checked_with_positions() {
             "deploy = \"ejection\" (the default) needs a motor",
         ),
     ];
-    for (index, (text, message)) in cases.iter().enumerate() {
-        let name = format!("bad{index}.toml");
-        sandbox.write(&name, text);
-        let run = sandbox.run(&["sim", &name]);
-        assert_eq!(run.code, Some(1), "{text}");
-        assert!(run.stderr.contains(message), "{message}\n{}", run.stderr);
-        assert!(run.stderr.contains(&format!("{name}:")), "{}", run.stderr);
-    }
+    each_refused(&sandbox, "bad", &cases);
 }
 
 #[test]
@@ -996,14 +1002,7 @@ fn apogee_separation_is_refused_where_it_cannot_release_a_payload() {
             "separation = \"apex\": use one of burnout, apogee",
         ),
     ];
-    for (index, (text, message)) in cases.iter().enumerate() {
-        let name = format!("payload{index}.toml");
-        sandbox.write(&name, text);
-        let run = sandbox.run(&["sim", &name]);
-        assert_eq!(run.code, Some(1), "{text}");
-        assert!(run.stderr.contains(message), "{message}\n{}", run.stderr);
-        assert!(run.stderr.contains(&format!("{name}:")), "{}", run.stderr);
-    }
+    each_refused(&sandbox, "payload", &cases);
 }
 
 #[test]

@@ -303,6 +303,23 @@ struct ServerMotors<'a> {
     library: &'a [LoadedMotor],
 }
 
+/// The embedded example file `argument` names (`examples/...`), or a refusal saying what a
+/// posted rocket `may` do instead.
+fn embedded(
+    argument: &str,
+    may: &str,
+) -> Result<&'static include_dir::File<'static>, LibraryError> {
+    argument
+        .strip_prefix("examples/")
+        .and_then(|inside| EXAMPLES.get_file(inside))
+        .ok_or_else(|| {
+            LibraryError::Lookup(format!(
+                "{}: a posted rocket {may}",
+                argument.trim_start_matches("examples/")
+            ))
+        })
+}
+
 impl MotorResolver for ServerMotors<'_> {
     fn resolve(&self, argument: &str) -> Result<FileMotors, LibraryError> {
         if let Some(inside) = argument.strip_prefix("examples/")
@@ -334,21 +351,16 @@ impl MotorResolver for ServerMotors<'_> {
         format: Option<thrust_parser::SourceFormat>,
         options: thrust_parser::ReadOptions,
     ) -> Result<FileMotors, LibraryError> {
-        match argument
-            .strip_prefix("examples/")
-            .and_then(|inside| EXAMPLES.get_file(inside))
-        {
-            Some(file) => Ok(thrust_library::read_file_bytes_with(
-                argument,
-                file.contents(),
-                format,
-                options,
-            )?),
-            None => Err(LibraryError::Lookup(format!(
-                "{}: a posted rocket may name only library motors and embedded example files",
-                argument.trim_start_matches("examples/")
-            ))),
-        }
+        let file = embedded(
+            argument,
+            "may name only library motors and embedded example files",
+        )?;
+        Ok(thrust_library::read_file_bytes_with(
+            argument,
+            file.contents(),
+            format,
+            options,
+        )?)
     }
 
     fn resolve_csv(
@@ -356,20 +368,15 @@ impl MotorResolver for ServerMotors<'_> {
         argument: &str,
         metadata: &thrust_parser::CurveMetadata,
     ) -> Result<FileMotors, LibraryError> {
-        match argument
-            .strip_prefix("examples/")
-            .and_then(|inside| EXAMPLES.get_file(inside))
-        {
-            Some(file) => Ok(thrust_library::read_csv_bytes(
-                argument,
-                file.contents(),
-                metadata,
-            )),
-            None => Err(LibraryError::Lookup(format!(
-                "{}: a posted rocket may read a CSV curve only from the embedded examples; import it into the library",
-                argument.trim_start_matches("examples/")
-            ))),
-        }
+        let file = embedded(
+            argument,
+            "may read a CSV curve only from the embedded examples; import it into the library",
+        )?;
+        Ok(thrust_library::read_csv_bytes(
+            argument,
+            file.contents(),
+            metadata,
+        ))
     }
 }
 

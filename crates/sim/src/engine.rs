@@ -438,6 +438,20 @@ pub fn run<const N: usize, D: Dynamics<N>>(
     };
     let mut canopy_open = false;
     let mut pending: Vec<(f64, usize)> = Vec::new();
+    // What a breakpoint, a crossing or the descent may change, at `t` in state `k`.
+    macro_rules! happenings {
+        ($t:expr, $k:expr) => {
+            Happenings {
+                mode: &mut mode,
+                events: &mut track.events,
+                canopy_open: &mut canopy_open,
+                ejection_time_s: &mut track.ejection_time_s,
+                pending: &mut pending,
+                t: $t,
+                kinematics: $k,
+            }
+        };
+    }
     // The running maxima live in locals (registers) while stepping; the track gets them at
     // the end.
     let (mut max_speed, mut max_q) = (track.max_speed, track.max_q);
@@ -452,15 +466,7 @@ pub fn run<const N: usize, D: Dynamics<N>>(
         // apogee is now.
         track.apogee = Some((t, start.altitude_m));
         track.apogee_position_m = (start.downrange_m, start.crossrange_m);
-        let mut happenings = Happenings {
-            mode: &mut mode,
-            events: &mut track.events,
-            canopy_open: &mut canopy_open,
-            ejection_time_s: &mut track.ejection_time_s,
-            pending: &mut pending,
-            t,
-            kinematics: start,
-        };
+        let mut happenings = happenings!(t, start);
         pass_apogee(model, &y, &mut happenings);
     }
     let site = environment.site_altitude_m;
@@ -504,15 +510,7 @@ pub fn run<const N: usize, D: Dynamics<N>>(
             // The stepper starts afresh from the new state.
             stepper.forget();
             let k = model.kinematics(&y);
-            let mut happenings = Happenings {
-                mode: &mut mode,
-                events: &mut track.events,
-                canopy_open: &mut canopy_open,
-                ejection_time_s: &mut track.ejection_time_s,
-                pending: &mut pending,
-                t,
-                kinematics: k,
-            };
+            let mut happenings = happenings!(t, k);
             match fell.opens {
                 Some(index) => happenings.open(model.devices(), |i, _| i == index),
                 None => {
@@ -638,15 +636,7 @@ pub fn run<const N: usize, D: Dynamics<N>>(
             track.samples.push(drifted(now.sample, track.drift_m));
         }
         let deployed_before = mode.deployed;
-        let mut happenings = Happenings {
-            mode: &mut mode,
-            events: &mut track.events,
-            canopy_open: &mut canopy_open,
-            ejection_time_s: &mut track.ejection_time_s,
-            pending: &mut pending,
-            t,
-            kinematics: k,
-        };
+        let mut happenings = happenings!(t, k);
         let mut reshaped = false;
         match earliest {
             // Cutting the step there was the point: the maxima above saw the peak.
