@@ -407,6 +407,17 @@ fn a_csv_curve_flies_by_its_content_with_masses_from_the_rocket_file() {
     sandbox.write("bare.txt", "0.1 12\n0.5 6\n1.6 4.5\n1.7 0\n");
     let reference = fly_on(&sandbox, "eng.toml", "file = \"curve.eng\"\n");
     let masses = "propellant_mass_kg = 0.0108\ntotal_mass_kg = 0.0231\n";
+    // A RASP file whose name says .rse reads as what `format` says, not as its name says.
+    sandbox.write(
+        "misnamed.rse",
+        "T10 18 70 P 0.0108 0.0231 Test\n0.1 12\n0.5 6\n1.6 4.5\n1.7 0\n",
+    );
+    let forced = fly_on(
+        &sandbox,
+        "forced.toml",
+        "file = \"misnamed.rse\"\nformat = \"eng\"\n",
+    );
+    assert_eq!(number(&forced, "apogee_m"), number(&reference, "apogee_m"));
     for motor in [
         format!("file = \"static_fire.eng\"\n{masses}"),
         format!("file = \"bare.txt\"\nformat = \"csv\"\n{masses}"),
