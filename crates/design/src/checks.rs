@@ -438,32 +438,29 @@ pub fn flight_warnings(scenario: &Scenario, flight: &Flight) -> Vec<Diagnostic> 
                 speed,
             ));
         }
-        // A spent stage or a released booster that carries its own recovery comes down on it.
-        for dropped in &flight.stages {
-            let own: Vec<&thrust_sim::RecoveryDevice> = scenario
-                .stages
-                .iter()
-                .filter(|stage| stage.name == dropped.name)
-                .flat_map(|stage| &stage.airframe.recovery)
-                .collect();
+        // A spent stage or a released booster that carries its own recovery comes down on
+        // it. Stages drop lowest first: the k-th dropped is the k-th stage.
+        for (dropped, stage) in flight.stages.iter().zip(&scenario.stages) {
+            let own: Vec<&thrust_sim::RecoveryDevice> = stage.airframe.recovery.iter().collect();
+            let (false, Some(landing_s), Some(speed)) = (
+                own.is_empty(),
+                dropped.landing_time_s,
+                dropped.landing_speed_mps,
+            ) else {
+                continue;
+            };
             let opened: Vec<&thrust_sim::Event> = dropped
                 .events
                 .iter()
                 .filter(|e| e.kind == EventKind::Deployment)
                 .collect();
-            if let (false, Some(landing_s), Some(speed)) = (
-                own.is_empty(),
-                dropped.landing_time_s,
-                dropped.landing_speed_mps,
-            ) {
-                found.extend(landing_findings(
-                    Some(&dropped.name),
-                    &own,
-                    &opened,
-                    landing_s,
-                    speed,
-                ));
-            }
+            found.extend(landing_findings(
+                Some(&dropped.name),
+                &own,
+                &opened,
+                landing_s,
+                speed,
+            ));
         }
     }
     found

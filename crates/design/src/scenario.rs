@@ -343,30 +343,26 @@ fn pick_motor(
         read.map_err(|e| invalid(format!("[motor]: {e}")))
     };
     let named_csv = thrust_library::is_csv(&argument);
-    // A reader forced, or negative thrusts clamped: the file read with those options.
-    let read_with = |format: Option<thrust_parser::SourceFormat>| {
-        let read_options = thrust_parser::ReadOptions {
-            clamp_negative: spec.clamp_negative,
-        };
-        options
-            .resolver
-            .resolve_file_with(&argument, format, read_options)
+    let read_options = thrust_parser::ReadOptions {
+        clamp_negative: spec.clamp_negative,
     };
     let file = match spec.format {
         Some(thrust_parser::SourceFormat::Csv) if from_file => read_csv()?,
         None if from_file && named_csv => read_csv()?,
-        Some(format) if from_file => {
-            read_with(Some(format)).map_err(|e| invalid(format!("[motor]: {e}")))?
-        }
-        None if from_file && spec.clamp_negative => match read_with(None) {
-            Err(thrust_library::LibraryError::CsvCurve { .. }) => read_csv()?,
-            other => other.map_err(|e| invalid(format!("[motor]: {e}")))?,
-        },
-        format => match options.resolver.resolve(&argument) {
-            // A CSV curve by its content, whatever its name says.
-            Err(thrust_library::LibraryError::CsvCurve { .. }) if from_file && format.is_none() => {
-                read_csv()?
+        // A reader forced, or negative thrusts clamped: the file read with those options (a
+        // CSV curve found by its content only when no reader is forced).
+        format if from_file && (format.is_some() || spec.clamp_negative) => {
+            match options
+                .resolver
+                .resolve_file_with(&argument, format, read_options)
+            {
+                Err(thrust_library::LibraryError::CsvCurve { .. }) => read_csv()?,
+                other => other.map_err(|e| invalid(format!("[motor]: {e}")))?,
             }
+        }
+        _ => match options.resolver.resolve(&argument) {
+            // A CSV curve by its content, whatever its name says.
+            Err(thrust_library::LibraryError::CsvCurve { .. }) if from_file => read_csv()?,
             other => other.map_err(|e| invalid(format!("[motor]: {e}")))?,
         },
     };

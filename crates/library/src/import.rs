@@ -196,7 +196,8 @@ impl Importer {
                 .iter()
                 .any(|w| w.kind == thrust_parser::WarningKind::CurveModified)
         });
-        let csv = csv || clamped;
+        // Written out as read (a CSV curve, a clamped one) rather than copied as it is.
+        let rewritten = csv || clamped;
         if let Some(first) = file.errors.first() {
             let more = file.errors.len() - 1;
             let others = if more > 0 {
@@ -208,7 +209,7 @@ impl Importer {
                 "{first}{others}; not imported"
             )));
         }
-        let (name, bytes) = if csv {
+        let (name, bytes) = if rewritten {
             let motors: Vec<_> = file.motors.iter().map(|m| m.parsed.value.clone()).collect();
             let Some(motor) = motors.first() else {
                 return Err(LibraryError::NotImported(format!("{origin}: no motor")));
