@@ -89,19 +89,20 @@ pub fn check_sample_count(samples: usize) -> Result<(), ScenarioError> {
     Ok(())
 }
 
-/// The tolerance (rtol = atol) a Monte Carlo sample is flown at. Its statistics agree with
-/// flights at 1e-10 to far better than 0.1 % and 1 m (a test), while the spreads themselves
-/// move the results by percents.
+/// The tolerance (rtol = atol) a Monte Carlo sample is flown at after the last burnout. Its
+/// statistics agree with flights at 1e-10 to better than 0.1 % and 1 m (a test), while the
+/// spreads themselves move the results by percents (at 1e-3 a staged booster's mean landing
+/// distance moves 0.4 %).
 pub const MONTE_CARLO_RTOL: f64 = 1e-4;
 
-/// Monte Carlo's rtol = atol through the burn, where a thrust curve's points already cut the
-/// steps short (its statistics still agree with an rtol 1e-10 run to 0.1 %: tested; at 1e-2
-/// a staged booster's landing p95 moves 0.5 %).
+/// Monte Carlo's rtol = atol through the burn, stepped in the frame of the thrust's impulse
+/// (its statistics agree with an rtol 1e-10 run to 0.1 %: tested).
 pub const MONTE_CARLO_BURN_RTOL: f64 = 1e-3;
 
 /// How Monte Carlo flies a sample of a rocket whose own flights use `flight`: Bogacki–
-/// Shampine 3(2) through the burn (a thrust curve's points cut it into short steps) at
-/// [`MONTE_CARLO_BURN_RTOL`], Dormand–Prince 5(4) after it at [`MONTE_CARLO_RTOL`], the
+/// Shampine 3(2) through the burn at [`MONTE_CARLO_BURN_RTOL`], in the frame of the thrust's
+/// known impulse (a piecewise-linear curve's points then end no step:
+/// [`Settings::impulse_frame`]), Dormand–Prince 5(4) after it at [`MONTE_CARLO_RTOL`], the
 /// events' states from the steps' interpolants, the canopy's steady fall integrated
 /// over height, only the maxima it reports tracked, nothing recorded. A fixed-step
 /// integrator chosen in the file is kept.
@@ -111,7 +112,7 @@ pub const MONTE_CARLO_BURN_RTOL: f64 = 1e-3;
 /// let settings = thrust_design::monte_carlo_settings(&Settings::default());
 /// assert_eq!((settings.method, settings.coast_method), (Method::Bs23, Some(Method::Dp45)));
 /// assert_eq!((settings.rtol, settings.coast_tolerances), (1e-3, Some((1e-4, 1e-4))));
-/// assert!(settings.interpolated_events);
+/// assert!(settings.interpolated_events && settings.impulse_frame);
 /// assert!(settings.steady_descent && !settings.maxima && !settings.record);
 /// ```
 pub fn monte_carlo_settings(flight: &Settings) -> Settings {
@@ -127,6 +128,7 @@ pub fn monte_carlo_settings(flight: &Settings) -> Settings {
         atol: MONTE_CARLO_BURN_RTOL,
         coast_tolerances: Some((MONTE_CARLO_RTOL, MONTE_CARLO_RTOL)),
         interpolated_events: adaptive,
+        impulse_frame: adaptive,
         record: false,
         steady_descent: true,
         maxima: false,

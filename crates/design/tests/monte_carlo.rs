@@ -25,6 +25,7 @@ fn reference(settings: &Settings) -> Settings {
         coast_method: None,
         coast_tolerances: None,
         interpolated_events: false,
+        impulse_frame: false,
         rtol: 1e-10,
         atol: 1e-10,
         steady_descent: false,

@@ -13,6 +13,7 @@ use crate::flight::{
     Environment, Event, EventKind, Flight, Launch, Sample, Settings, SimError, Stop,
     flight_path_deg, specific_energy_jpkg,
 };
+use crate::impulse_frame::{Frame, Push, PushTable, minus, plus};
 use crate::integrator::{Breakpoints, Control, StepStats, Stepped, Stepper};
 use crate::vehicle::{Deploy, RecoveryDevice};
 
@@ -160,6 +161,33 @@ pub trait Dynamics<const N: usize> {
     /// The default says no.
     fn continuous_at(&self, _t: f64) -> bool {
         false
+    }
+
+    /// Breakpoints where the thrust only bends, a piecewise-linear curve's points (each one
+    /// where [`Dynamics::continuous_at`] holds): in the impulse frame
+    /// ([`Settings::impulse_frame`]) a step may cross them. The default has none.
+    fn kinks(&self) -> Vec<f64> {
+        Vec::new()
+    }
+
+    /// The thrust's acceleration (thrust over mass) of what flies now at `t`, as a function
+    /// of time alone (at ambient pressure `pressure_pa`), m/s²: the impulse frame's table.
+    fn thrust_acceleration_mps2(&self, _t: f64, _pressure_pa: f64) -> f64 {
+        0.0
+    }
+
+    /// The thrust's direction at state `y` (its derivative `f`) under `mode` at `t`, as
+    /// state-space vectors: its unit vector in the position components, in the velocity
+    /// components, and the rates both turn at. `None` (the default): no impulse frame for
+    /// this model.
+    fn thrust_push(
+        &self,
+        _mode: &Mode,
+        _t: f64,
+        _y: &Self::State,
+        _f: &Self::State,
+    ) -> Option<[Self::State; 4]> {
+        None
     }
 
     /// The steady fall at `altitude_m` above the site under `mode` once the motor is spent:
@@ -348,6 +376,49 @@ impl<const N: usize, D: Dynamics<N>> Stepped<N> for Frozen<'_, D, N> {
     }
 }
 
+/// A model's step seen in a step's impulse frame (none: the model itself).
+struct Framed<'a, S, const N: usize> {
+    inner: &'a S,
+    frame: Option<&'a Frame<'a, N>>,
+}
+
+impl<const N: usize, S: Stepped<N>> Stepped<N> for Framed<'_, S, N> {
+    type Event = S::Event;
+
+    fn derivative(&self, t: f64, z: &[f64; N], bounds: (f64, f64)) -> [f64; N] {
+        match self.frame {
+            None => self.inner.derivative(t, z, bounds),
+            Some(frame) => {
+                let (gamma, rate) = frame.shift(t, bounds);
+                minus(&self.inner.derivative(t, &plus(z, &gamma), bounds), &rate)
+            }
+        }
+    }
+
+    fn event_value(
+        &self,
+        event: S::Event,
+        t: f64,
+        z: &[f64; N],
+        f: Option<&[f64; N]>,
+        bounds: (f64, f64),
+    ) -> f64 {
+        match self.frame {
+            None => self.inner.event_value(event, t, z, f, bounds),
+            Some(frame) => {
+                let (gamma, rate) = frame.shift(t, bounds);
+                let f = f.map(|f| plus(f, &rate));
+                self.inner
+                    .event_value(event, t, &plus(z, &gamma), f.as_ref(), bounds)
+            }
+        }
+    }
+
+    fn rising(&self, event: S::Event) -> bool {
+        self.inner.rising(event)
+    }
+}
+
 /// One body flown from its start to its end.
 #[derive(Debug, Clone, Default)]
 pub struct Track {
@@ -398,6 +469,15 @@ pub struct Conditions<'a> {
     pub settings: &'a Settings,
 }
 
+/// The most curve points a step in the impulse frame crosses. The frame leaves a bend's
+/// effect on the drag to the integrator, whose error estimate sees it only in part; a
+/// curve's points are dense where its thrust bends hard, so counting them keeps the steps
+/// short there and long through a smooth burn.
+const MAX_KINKS_PER_STEP: usize = 4;
+
+/// The first step after a canopy opens, as a fraction of its fall's settling time v/g.
+const STEP_PER_SETTLING: f64 = 0.3;
+
 /// Flies `model` from (t0, y0) under `mode` to landing (or apogee, per `settings.stop`). At
 /// the time guard: an error when `strict`, else the track so far.
 pub fn run<const N: usize, D: Dynamics<N>>(
@@ -412,8 +492,24 @@ pub fn run<const N: usize, D: Dynamics<N>>(
         launch,
         settings,
     } = *conditions;
+    // In the impulse frame a curve's points where the thrust only bends end no step; every
+    // breakpoint is still a node of the frame's table.
+    let mut kinks = if settings.impulse_frame && settings.method.is_adaptive() {
+        model.kinks()
+    } else {
+        Vec::new()
+    };
+    kinks.sort_by(f64::total_cmp);
     let mut breakpoints =
         Breakpoints::new(model.breakpoints().into_iter(), t0, settings.max_time_s);
+    let every_breakpoint = if kinks.is_empty() {
+        Vec::new()
+    } else {
+        let every = breakpoints.times().to_vec();
+        breakpoints.remove(|t| kinks.binary_search_by(|k| k.total_cmp(&t)).is_ok());
+        every
+    };
+    let mut push_table: Option<PushTable> = None;
     let coasting = |t: f64| t >= model.final_burnout_s();
     let mut stepper = Stepper::<N, Crossing>::new(
         Control {
@@ -431,6 +527,8 @@ pub fn run<const N: usize, D: Dynamics<N>>(
     );
     let start = model.kinematics(&y0);
     let mut track = Track {
+        // Rail exit, burnout, ejection, apogee, a deployment, landing: room for most flights.
+        events: Vec::with_capacity(8),
         max_speed: (0.0, t0, start.altitude_m),
         max_q: (0.0, t0, start.altitude_m),
         apogee: mode.apogee,
@@ -526,6 +624,14 @@ pub fn run<const N: usize, D: Dynamics<N>>(
             .map(|p| p.0)
             .filter(|&at| at > t)
             .fold(breakpoints.after(t), f64::min);
+        let target = if kinks.is_empty() {
+            target
+        } else {
+            let next = kinks.partition_point(|&k| k <= t);
+            kinks
+                .get(next + MAX_KINKS_PER_STEP)
+                .map_or(target, |&kink| target.min(kink))
+        };
         let here = model.kinematics(&y);
         let climbing = mode.apogee.is_none() && here.vertical_velocity_mps > 0.0;
         let marks = model.altitude_marks();
@@ -564,7 +670,50 @@ pub fn run<const N: usize, D: Dynamics<N>>(
             guided_length_m: launch.guided_length_m,
             site_altitude_m: site,
         };
-        let advanced = stepper.advance(t, &y.into(), target, &frozen, watched);
+        let frame = if !kinks.is_empty() && t < model.final_burnout_s() {
+            // The step's first derivative, which the frame's turn is read from.
+            let f = D::State::from(stepper.derivative_here(t, &y.into(), &frozen, (t, target)));
+            model.thrust_push(&mode, t, &y, &f).map(|push| {
+                let table = push_table.get_or_insert_with(|| {
+                    let pressure = environment.atmosphere.air(site).pressure_pa;
+                    let burnout = model.final_burnout_s();
+                    let nodes: Vec<f64> = std::iter::once(t)
+                        .chain(every_breakpoint.iter().copied())
+                        .filter(|&node| node == t || (node > t && node <= burnout))
+                        .collect();
+                    PushTable::new(&nodes, &kinks, |at| {
+                        model.thrust_acceleration_mps2(at, pressure)
+                    })
+                });
+                let [position, velocity, position_rate, velocity_rate] = push.map(Into::into);
+                let push = Push {
+                    position,
+                    velocity,
+                    position_rate,
+                    velocity_rate,
+                };
+                Frame::new(table, t, push)
+            })
+        } else {
+            None
+        };
+        if let Some(frame) = &frame {
+            let start = frame.rate_at_start();
+            stepper.map_kept(|f| minus(f, &start));
+        }
+        let framed = Framed {
+            inner: &frozen,
+            frame: frame.as_ref(),
+        };
+        let mut advanced = stepper.advance(t, &y.into(), target, &framed, watched);
+        if let Some(frame) = &frame {
+            // The step's end as the step saw it (the thrust's left-hand limit there).
+            let (gamma, rate) = frame.shift(advanced.t, (t, advanced.t));
+            advanced.y = plus(&advanced.y, &gamma);
+            advanced.f_end = plus(&advanced.f_end, &rate);
+            stepper.map_kept(|f| plus(f, &rate));
+        }
+
         let earliest = advanced.event;
         let keeps = match earliest {
             Some(Crossing::SpeedPeak | Crossing::QPeak) => true,
@@ -680,6 +829,18 @@ pub fn run<const N: usize, D: Dynamics<N>>(
             }
         }
         happenings.open_due(model.devices());
+        if mode.deployed != deployed_before
+            && let Some(fall) = model.steady_fall(&mode, t, k.altitude_m)
+        {
+            // A canopy opened: the fall settles over about v/g (drag ∝ v²), a scale the step
+            // before it knew nothing of.
+            let g = gravity_mps2(environment.body, environment.gravity, site + k.altitude_m);
+            stepper.try_step(STEP_PER_SETTLING * fall.descent_mps / g);
+        }
+        if reshaped {
+            // What flies on has its own thrust over mass.
+            push_table = None;
+        }
         if settings.record && (mode.deployed != deployed_before || reshaped) {
             // A device opened or a stage dropped: the sample above is the left limit, this
             // the right one, so interpolation never spans the change.

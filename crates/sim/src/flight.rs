@@ -136,6 +136,10 @@ pub struct Settings {
     /// interpolant rather than integrate the step again to its instant: a few evaluations
     /// fewer an event, to the interpolant's accuracy (what a Monte Carlo run needs).
     pub interpolated_events: bool,
+    /// Step the burn in the frame of the thrust's known impulse (adaptive methods, the models
+    /// that offer it: 1-DOF and 3-DOF): a piecewise-linear curve's points then no longer end
+    /// the steps (what a Monte Carlo run needs; see the engine's `impulse_frame`).
+    pub impulse_frame: bool,
     /// Fixed step (Euler, RK4) or first step (DP45), s.
     pub dt_s: f64,
     /// DP45 relative tolerance.
@@ -170,6 +174,7 @@ impl Default for Settings {
             coast_method: None,
             coast_tolerances: None,
             interpolated_events: false,
+            impulse_frame: false,
             dt_s: 0.001,
             rtol: 1e-8,
             atol: 1e-8,

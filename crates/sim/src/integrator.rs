@@ -114,15 +114,6 @@ impl Method {
     /// Every method's name, as [`FromStr`] takes it.
     pub const NAMES: [&'static str; 4] = ["euler", "rk4", "dp45", "bs23"];
 
-    fn tableau(self) -> &'static Tableau {
-        match self {
-            Method::Euler => &EULER,
-            Method::Rk4 => &RK4,
-            Method::Dp45 => &DP45,
-            Method::Bs23 => &BS23,
-        }
-    }
-
     /// True for the adaptive methods.
     pub fn is_adaptive(self) -> bool {
         matches!(self, Method::Dp45 | Method::Bs23)
@@ -214,7 +205,27 @@ pub(crate) fn step<const N: usize>(
     stats: &mut StepStats,
     f_start: Option<&[f64; N]>,
 ) -> Step<N> {
-    let (tableau, tolerances) = (control.method.tableau(), control.tolerances);
+    // One copy of the routine per method: with its tableau a constant, the stage loops
+    // unroll and the zero coefficients drop out.
+    let tolerances = control.tolerances;
+    match control.method {
+        Method::Euler => step_with(&EULER, tolerances, derivative, (t, y, h), stats, f_start),
+        Method::Rk4 => step_with(&RK4, tolerances, derivative, (t, y, h), stats, f_start),
+        Method::Dp45 => step_with(&DP45, tolerances, derivative, (t, y, h), stats, f_start),
+        Method::Bs23 => step_with(&BS23, tolerances, derivative, (t, y, h), stats, f_start),
+    }
+}
+
+/// [`step`] with the tableau `tableau` at (rtol, atol) `tolerances`.
+#[inline(always)]
+fn step_with<const N: usize>(
+    tableau: &'static Tableau,
+    tolerances: (f64, f64),
+    derivative: &impl Fn(f64, &[f64; N]) -> [f64; N],
+    (t, y, h): (f64, &[f64; N], f64),
+    stats: &mut StepStats,
+    f_start: Option<&[f64; N]>,
+) -> Step<N> {
     let mut stages = [[0.0; N]; 7];
     for (i, &c) in tableau.c.iter().enumerate() {
         if i == 0
@@ -344,9 +355,24 @@ impl Breakpoints {
     pub fn new(times: impl Iterator<Item = f64>, t0: f64, guard_s: f64) -> Breakpoints {
         let mut times: Vec<f64> = times.filter(|&t| t > t0 && t < guard_s).collect();
         times.push(guard_s);
-        times.sort_by(f64::total_cmp);
+        // Mostly in order already (a curve's points): sorted only when not.
+        if !times.is_sorted_by(|a, b| a <= b) {
+            times.sort_by(f64::total_cmp);
+        }
         times.dedup();
         Breakpoints { times, next: 0 }
+    }
+
+    /// Every breakpoint, the guard last.
+    pub fn times(&self) -> &[f64] {
+        &self.times
+    }
+
+    /// Drops the breakpoints `drop` picks (never the guard).
+    pub fn remove(&mut self, drop: impl Fn(f64) -> bool) {
+        let guard = self.times.pop();
+        self.times.retain(|&t| !drop(t));
+        self.times.extend(guard);
     }
 
     /// The first breakpoint after `t` (the guard once they are all behind).
@@ -433,10 +459,44 @@ impl<const N: usize, C: Copy + PartialEq> Stepper<N, C> {
         self.control.tolerances = tolerances;
     }
 
+    /// Rewrites the derivative the next step would start from, if one is kept (the state
+    /// changing frame: see [`crate::impulse_frame`]).
+    pub fn map_kept(&mut self, rewrite: impl FnOnce(&[f64; N]) -> [f64; N]) {
+        if let Some(f) = &mut self.f_here {
+            *f = rewrite(f);
+        }
+    }
+
+    /// The next adaptive step tries `h_s` (the forces changed their time scale: a canopy
+    /// opened).
+    pub fn try_step(&mut self, h_s: f64) {
+        if h_s > 0.0 && h_s.is_finite() {
+            self.h = h_s;
+        }
+    }
+
     /// The state was moved outside the stepper: the next step evaluates afresh.
     pub fn forget(&mut self) {
         self.f_here = None;
         self.last_event = None;
+    }
+
+    /// The derivative at (t, y) the next step starts from: the one kept, else `model`'s over
+    /// `bounds`, evaluated now and kept.
+    pub fn derivative_here(
+        &mut self,
+        t: f64,
+        y: &[f64; N],
+        model: &impl Stepped<N>,
+        bounds: (f64, f64),
+    ) -> [f64; N] {
+        if let Some(f) = self.f_here {
+            return f;
+        }
+        let f = model.derivative(t, y, bounds);
+        self.stats.evaluations += 1;
+        self.f_here = Some(f);
+        f
     }
 
     /// The next step may start from `f`, the derivative at the current state (an event
@@ -456,6 +516,7 @@ impl<const N: usize, C: Copy + PartialEq> Stepper<N, C> {
         watched: impl Iterator<Item = C>,
     ) -> Advanced<N, C> {
         let adaptive = self.control.method.is_adaptive();
+        let mut refused = false;
         let (h_try, h_step, bounds, result) = loop {
             let h_try = if adaptive { self.h } else { self.dt_s };
             let h_step = h_try.min(target - t);
@@ -472,6 +533,7 @@ impl<const N: usize, C: Copy + PartialEq> Stepper<N, C> {
             );
             if adaptive && result.error > 1.0 {
                 self.stats.rejected += 1;
+                refused = true;
                 self.h = next_step_size(self.control.method, h_step, result.error).max(1e-12);
                 self.f_here = Some(result.f_start);
                 continue;
@@ -529,6 +591,9 @@ impl<const N: usize, C: Copy + PartialEq> Stepper<N, C> {
         if adaptive && earliest.is_none() {
             self.h = if h_step < h_try {
                 h_try
+            } else if refused {
+                // Just cut back: no growth straight away (Hairer, Nørsett & Wanner, II.4).
+                next_step_size(self.control.method, h_step, result.error).min(h_step)
             } else {
                 next_step_size(self.control.method, h_step, result.error)
             };

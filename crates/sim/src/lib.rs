@@ -20,6 +20,7 @@ pub mod engine;
 mod environment;
 mod flight;
 mod flight_log;
+mod impulse_frame;
 mod integrator;
 mod planar;
 mod sixdof;

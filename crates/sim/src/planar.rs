@@ -88,12 +88,32 @@ struct Planar<'a> {
     heading_deg: f64,
     /// Body radius plus the site's altitude, m.
     site_radius_m: f64,
+    /// The air pressure at the site (what the thrust on the pad is taken at), Pa.
+    site_pressure_pa: f64,
     final_burnout_s: f64,
     dropped: Vec<Dropped>,
 }
 
 impl Planar<'_> {
     /// The wind at height `h` above the site: (in the launch plane, across it), m/s.
+    /// The thrust's unit direction in the plane: along the rail, else the pitch program's,
+    /// else along the air velocity (`u_air`, `w_air`, its size `v_air`).
+    fn thrust_direction(
+        &self,
+        on_rail: bool,
+        t: f64,
+        (u_air, w_air, v_air): (f64, f64, f64),
+    ) -> (f64, f64) {
+        if on_rail {
+            return self.rail;
+        }
+        match self.guidance.pitch_deg(t) {
+            Some(pitch) => direction(pitch),
+            None if v_air > 0.0 => (u_air / v_air, w_air / v_air),
+            None => self.rail,
+        }
+    }
+
     fn wind_at(&self, h: f64) -> (f64, f64) {
         if self.environment.wind_varies() {
             along_heading(
@@ -217,11 +237,7 @@ impl Dynamics<4> for Planar<'_> {
             du = a * c;
             dw = a * s;
         } else {
-            let (tx, tz) = match self.guidance.pitch_deg(t) {
-                Some(pitch) => direction(pitch),
-                None if v_air > 0.0 => (u_air / v_air, w_air / v_air),
-                None => self.rail,
-            };
+            let (tx, tz) = self.thrust_direction(false, t, (u_air, w_air, v_air));
             let (dx, dz) = if v_air > 0.0 {
                 (-u_air / v_air, -w_air / v_air)
             } else {
@@ -296,10 +312,17 @@ impl Dynamics<4> for Planar<'_> {
             Guidance::GravityTurn => Vec::new(),
         };
         let Stack { low, high } = self.stack;
-        (low..high)
-            .flat_map(|j| self.stages[j].breakpoints(&self.timelines[j], j + 1 < high))
-            .chain(turn)
-            .collect()
+        let mut times = Vec::with_capacity(
+            (low..high)
+                .map(|j| self.stages[j].breakpoint_count())
+                .sum::<usize>()
+                + turn.len(),
+        );
+        for j in low..high {
+            self.stages[j].push_breakpoints(&self.timelines[j], j + 1 < high, &mut times);
+        }
+        times.extend(turn);
+        times
     }
 
     fn devices(&self) -> impl Iterator<Item = (usize, &RecoveryDevice)> {
@@ -390,6 +413,72 @@ impl Dynamics<4> for Planar<'_> {
         })
     }
 
+    fn kinks(&self) -> Vec<f64> {
+        let Stack { low, high } = self.stack;
+        let mut events: Vec<f64> = (low..high)
+            .flat_map(|j| {
+                let timeline = &self.timelines[j];
+                [
+                    timeline.ignition_s,
+                    timeline.burnout_s,
+                    timeline.separation_s,
+                ]
+                .into_iter()
+                .chain(timeline.ejection_s)
+            })
+            .collect();
+        if let Guidance::PitchProgram { start_s, end_s, .. } = self.guidance {
+            events.extend([start_s, end_s]);
+        }
+        let mut kinks =
+            Vec::with_capacity((low..high).map(|j| self.stages[j].breakpoint_count()).sum());
+        for j in low..high {
+            self.stages[j].push_kinks(&self.timelines[j], &mut kinks);
+        }
+        kinks.retain(|t| !events.contains(t));
+        kinks
+    }
+
+    fn thrust_acceleration_mps2(&self, t: f64, pressure_pa: f64) -> f64 {
+        let (mut thrust, mut mass) = (0.0, 0.0);
+        for j in self.stack.low..self.stack.high {
+            let (stage_thrust, stage_mass) =
+                self.stages[j].thrust_and_mass_kg(&self.timelines[j], t, pressure_pa);
+            thrust += stage_thrust;
+            mass += stage_mass;
+        }
+        thrust / mass
+    }
+
+    fn thrust_push(
+        &self,
+        mode: &Mode,
+        t: f64,
+        y: &PlanarState,
+        f: &PlanarState,
+    ) -> Option<[PlanarState; 4]> {
+        let u_air = y.horizontal_velocity_mps - self.wind_at(y.altitude_m).0;
+        let w_air = y.vertical_velocity_mps;
+        let v_air = (u_air * u_air + w_air * w_air).sqrt();
+        let (c, s) = self.thrust_direction(mode.on_rail, t, (u_air, w_air, v_air));
+        // Along the air velocity, the direction turns with the acceleration across it over
+        // the speed (the wind's change with height left to the integrator).
+        let along_air = !mode.on_rail && self.guidance.pitch_deg(t).is_none() && v_air > 0.0;
+        let (dc, ds) = if along_air {
+            let (du, dw) = (f.horizontal_velocity_mps, f.vertical_velocity_mps);
+            let along = du * c + dw * s;
+            ((du - along * c) / v_air, (dw - along * s) / v_air)
+        } else {
+            (0.0, 0.0)
+        };
+        Some([
+            PlanarState::from([c, s, 0.0, 0.0]),
+            PlanarState::from([0.0, 0.0, c, s]),
+            PlanarState::from([dc, ds, 0.0, 0.0]),
+            PlanarState::from([0.0, 0.0, dc, ds]),
+        ])
+    }
+
     fn steady_fall(&self, mode: &Mode, t: f64, altitude_m: f64) -> Option<SteadyFall> {
         let Stack { low, high } = self.stack;
         let mass: f64 = (low..high)
@@ -444,13 +533,8 @@ impl Dynamics<4> for Planar<'_> {
     }
 
     fn pad_thrust_n(&self, t: f64) -> f64 {
-        let site_pressure = self
-            .environment
-            .atmosphere
-            .air(self.environment.site_altitude_m)
-            .pressure_pa;
         (0..self.stages.len())
-            .map(|j| self.stages[j].thrust_n(&self.timelines[j], t, site_pressure))
+            .map(|j| self.stages[j].thrust_n(&self.timelines[j], t, self.site_pressure_pa))
             .sum()
     }
 
@@ -529,6 +613,10 @@ impl Plan {
             wind_cross_mps: environment.wind_mps * towards.sin(),
             heading_deg: launch.heading_deg,
             site_radius_m: environment.body.radius_m + environment.site_altitude_m,
+            site_pressure_pa: environment
+                .atmosphere
+                .air(environment.site_altitude_m)
+                .pressure_pa,
             final_burnout_s: self.final_burnout_s,
             dropped: Vec::new(),
         }

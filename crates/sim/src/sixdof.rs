@@ -854,6 +854,7 @@ mod tests {
             coast_method: None,
             coast_tolerances: None,
             interpolated_events: false,
+            impulse_frame: false,
             maxima: true,
             deadline: None,
         };

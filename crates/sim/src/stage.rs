@@ -332,10 +332,52 @@ impl Stage {
             }
     }
 
+    /// A motor's curve points where its thrust only bends (see [`Propulsion::kinks`]) on the
+    /// flight clock, none at the stage's own ignition, burnout, ejection or separation:
+    /// appended to `times`.
+    pub(crate) fn push_kinks(&self, timeline: &Timeline, times: &mut Vec<f64>) {
+        let StagePropulsion::Motors { propulsion, .. } = &self.propulsion else {
+            return;
+        };
+        let events = [
+            Some(timeline.ignition_s),
+            Some(timeline.burnout_s),
+            Some(timeline.separation_s),
+            timeline.ejection_s,
+        ];
+        times.extend(
+            propulsion
+                .kinks()
+                .map(|t| timeline.ignition_s + t)
+                .filter(|&t| !events.contains(&Some(t))),
+        );
+    }
+
     /// Instants where the stage's forces change abruptly: ignition, curve points, throttle
-    /// points, burnout, ejection, separation.
+    /// points, burnout, ejection, separation (in that order, so mostly increasing).
     pub(crate) fn breakpoints(&self, timeline: &Timeline, separates: bool) -> Vec<f64> {
-        let mut times = vec![timeline.ignition_s, timeline.burnout_s];
+        let mut times = Vec::new();
+        self.push_breakpoints(timeline, separates, &mut times);
+        times
+    }
+
+    /// At most how many breakpoints [`Stage::breakpoints`] gives.
+    pub(crate) fn breakpoint_count(&self) -> usize {
+        4 + match &self.propulsion {
+            StagePropulsion::Motors { propulsion, .. } => propulsion.motor.points.len(),
+            StagePropulsion::Liquid { engine, .. } => engine.throttle.len(),
+            StagePropulsion::Unpowered => 0,
+        }
+    }
+
+    /// [`Stage::breakpoints`] appended to `times`.
+    pub(crate) fn push_breakpoints(
+        &self,
+        timeline: &Timeline,
+        separates: bool,
+        times: &mut Vec<f64>,
+    ) {
+        times.push(timeline.ignition_s);
         match &self.propulsion {
             StagePropulsion::Motors { propulsion, .. } => times.extend(
                 propulsion
@@ -353,11 +395,11 @@ impl Stage {
             ),
             StagePropulsion::Unpowered => {}
         }
+        times.push(timeline.burnout_s);
         times.extend(timeline.ejection_s);
         if separates && timeline.separation_s.is_finite() {
             times.push(timeline.separation_s);
         }
-        times
     }
 }
 

@@ -209,7 +209,15 @@ impl Propulsion {
     /// Thrust and motor mass at `time_s` together (the curve looked up once), the values of
     /// [`Propulsion::thrust_n`] and [`Propulsion::mass_kg`].
     pub fn thrust_and_mass_kg(&self, time_s: f64) -> (f64, f64) {
-        if self.mass_flow == MassFlow::Impulse && time_s >= self.model.burn_end_s() {
+        let burn_end = self.model.burn_end_s();
+        if time_s > burn_end && !matches!(self.mass_flow, MassFlow::Hybrid { .. }) {
+            // Spent: no thrust past the curve's end, every kilogram of propellant gone.
+            return (
+                0.0,
+                self.motor.total_mass_kg - (0.0 + self.motor.propellant_mass_kg),
+            );
+        }
+        if self.mass_flow == MassFlow::Impulse && time_s >= burn_end {
             return (self.thrust_n(time_s), self.mass_kg(time_s));
         }
         let (thrust, impulse) = self.model.thrust_and_impulse(time_s);
@@ -283,9 +291,27 @@ impl Propulsion {
             && self.ejection_s() != Some(time_s)
     }
 
+    /// The curve's points inside the burn where a piecewise-linear thrust only bends (where
+    /// [`Propulsion::continuous_at`] holds), increasing; none for the smooth models, whose
+    /// curves do not bend there.
+    pub(crate) fn kinks(&self) -> impl Iterator<Item = f64> + '_ {
+        let points = &self.motor.points;
+        let linear = matches!(self.model, AnyThrust::Linear(_));
+        let (burnout, ejection) = (self.burnout_s(), self.ejection_s());
+        (0..if linear { points.len() } else { 0 })
+            .filter(move |&i| {
+                let t = points[i].time_s;
+                let alone = (i == 0 || points[i - 1].time_s != t)
+                    && points.get(i + 1).is_none_or(|next| next.time_s != t);
+                alone && t > 0.0 && t < burnout && ejection != Some(t)
+            })
+            .map(|i| points[i].time_s)
+    }
+
     /// A one-motor model's breakpoints: the curve's points, burnout and the ejection charge.
     pub(crate) fn breakpoints(&self) -> Vec<f64> {
-        let mut times = self.curve_times();
+        let mut times = Vec::with_capacity(self.motor.points.len() + 2);
+        times.extend(self.motor.points.iter().map(|p| p.time_s));
         times.push(self.burnout_s());
         times.extend(self.ejection_s());
         times

@@ -165,6 +165,32 @@ impl Dynamics<2> for Vertical<'_> {
         self.propulsion.continuous_at(t)
     }
 
+    fn kinks(&self) -> Vec<f64> {
+        self.propulsion.kinks().collect()
+    }
+
+    fn thrust_acceleration_mps2(&self, t: f64, _pressure_pa: f64) -> f64 {
+        let (thrust, motor_mass) = self.propulsion.thrust_and_mass_kg(t);
+        thrust / (self.vehicle.dry_mass_kg + motor_mass)
+    }
+
+    fn thrust_push(
+        &self,
+        _: &Mode,
+        _: f64,
+        _: &VerticalState,
+        _: &VerticalState,
+    ) -> Option<[VerticalState; 4]> {
+        // Straight up, on the rail and off it, never turning.
+        let still = VerticalState::default();
+        Some([
+            VerticalState::from([1.0, 0.0]),
+            VerticalState::from([0.0, 1.0]),
+            still,
+            still,
+        ])
+    }
+
     fn steady_fall(&self, mode: &Mode, t: f64, altitude_m: f64) -> Option<SteadyFall> {
         let vehicle = self.vehicle;
         let canopies: f64 = (vehicle.recovery.iter().enumerate())

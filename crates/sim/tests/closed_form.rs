@@ -76,6 +76,7 @@ fn settings(method: Method, dt_s: f64, rtol: f64, stop: Stop) -> Settings {
         coast_method: None,
         coast_tolerances: None,
         interpolated_events: false,
+        impulse_frame: false,
         maxima: true,
         deadline: None,
     }
@@ -83,6 +84,20 @@ fn settings(method: Method, dt_s: f64, rtol: f64, stop: Stop) -> Settings {
 
 fn relative(a: f64, b: f64) -> f64 {
     (a - b).abs() / b.abs()
+}
+
+/// The highest speed (at burnout, for these flights) and the apogee, each within `rtol`.
+fn assert_burnout_and_apogee(flight: &Flight, burnout_mps: f64, apogee_m: f64, rtol: f64) {
+    assert!(
+        relative(flight.max_speed_mps, burnout_mps) < rtol,
+        "{} vs {burnout_mps}",
+        flight.max_speed_mps
+    );
+    assert!(
+        relative(flight.apogee_m, apogee_m) < rtol,
+        "{} vs {apogee_m}",
+        flight.apogee_m
+    );
 }
 
 #[test]
@@ -105,16 +120,7 @@ fn vacuum_rocket_equation() {
         &settings(Method::Dp45, 1e-3, 1e-12, Stop::Apogee),
     )
     .unwrap();
-    assert!(
-        relative(flight.max_speed_mps, vb) < 1e-6,
-        "{} vs {vb}",
-        flight.max_speed_mps
-    );
-    assert!(
-        relative(flight.apogee_m, apogee) < 1e-6,
-        "{} vs {apogee}",
-        flight.apogee_m
-    );
+    assert_burnout_and_apogee(&flight, vb, apogee, 1e-6);
     assert!(relative(flight.apogee_time_s, burn + vb / G) < 1e-6);
     assert_eq!(flight.max_mach, None, "no Mach in vacuum");
 }
@@ -333,4 +339,98 @@ fn a_flight_past_its_deadline_stops() {
         })
         .is_ok()
     );
+}
+
+/// A zigzag curve of `points` thrusts around 100 N, 0.05 s apart, cut off at the last, with no
+/// propellant (so the mass, 2 kg, stays put and the thrust's acceleration is exactly
+/// piecewise linear): the motor, and its ∫T dt and ∫∫T dt² to burnout worked segment by
+/// segment here (a linear piece from T₀ to T₁ over w adds w(T₀+T₁)/2 to the first and
+/// I₀w + w²(T₀/3 + T₁/6) to the second).
+fn zigzag(points: usize) -> (Propulsion, f64, f64, f64) {
+    let curve: Vec<(f64, f64)> = (0..points)
+        .map(|k| {
+            let thrust = if k % 2 == 0 { 130.0 } else { 70.0 };
+            (0.05 * k as f64, thrust)
+        })
+        .collect();
+    let (mut impulse, mut second) = (0.0, 0.0);
+    for pair in curve.windows(2) {
+        let ((t0, f0), (t1, f1)) = (pair[0], pair[1]);
+        let w = t1 - t0;
+        second += impulse * w + w * w * (f0 / 3.0 + f1 / 6.0);
+        impulse += 0.5 * w * (f0 + f1);
+    }
+    let mut propulsion = constant_thrust(100.0, 1.0, 0.0, 0.5);
+    propulsion.motor.points = curve.iter().map(|&(t, f)| CurvePoint::new(t, f)).collect();
+    propulsion.model = AnyThrust::new(&propulsion.motor, ModelKind::Linear).unwrap();
+    let burn_s = curve.last().map_or(0.0, |p| p.0);
+    (propulsion, impulse, second, burn_s)
+}
+
+#[test]
+fn the_impulse_frame_flies_a_zigzag_curve_exactly_in_a_few_steps() {
+    // In vacuum, straight up, a constant mass, the thrust above the weight to the cut-off
+    // (the highest speed there): v_b = I/m − g t_b, z_b = (∫∫T)/m − g t_b²/2,
+    // apogee z_b + v_b²/2g. In the impulse frame only gravity is left to integrate, which
+    // Bogacki–Shampine does exactly however long the steps: at a loose tolerance, only
+    // every fourth of the curve's 20 bends ends a step. (Flown in the rocket's own state, a step ends at each
+    // bend, and is exact too: straight lines are what a third-order method integrates
+    // exactly.)
+    let (propulsion, impulse, second, burn_s) = zigzag(21);
+    let mass = 2.0;
+    let v_b = impulse / mass - G * burn_s;
+    let z_b = second / mass - 0.5 * G * burn_s * burn_s;
+    let apogee = z_b + v_b * v_b / (2.0 * G);
+    let airframe = vehicle(mass - 0.5, 0.5, 0.01, vec![]);
+    let framed = Settings {
+        impulse_frame: true,
+        ..settings(Method::Bs23, 1e-3, 1e-3, Stop::Apogee)
+    };
+    let plain = Settings {
+        impulse_frame: false,
+        ..framed
+    };
+    let vacuum = environment(Atmosphere::Vacuum);
+    let flights =
+        [framed, plain].map(|s| fly(&airframe, &propulsion, &vacuum, &LAUNCH, &s).unwrap());
+    for flight in &flights {
+        assert_burnout_and_apogee(flight, v_b, apogee, 1e-9);
+    }
+    // Stepped in the rocket's own state, every segment costs a step of three evaluations;
+    // in the frame a step crosses up to four bends.
+    let (framed_steps, plain_steps) = (flights[0].stats, flights[1].stats);
+    assert!(plain_steps.accepted > 20, "{plain_steps:?}");
+    assert!(
+        2 * framed_steps.evaluations < plain_steps.evaluations,
+        "{framed_steps:?} against {plain_steps:?}"
+    );
+    // The same in 3-DOF, off a rail tilted 10°: the thrust along the velocity (the air is
+    // gone, so along the flight path) turns with it, which the frame leaves to the
+    // integrator. Against Dormand–Prince at 1e-11: within the loose tolerance in a few
+    // steps, and converging with it (the frame changes the variables, not the equations).
+    let tilted = Launch {
+        elevation_deg: 80.0,
+        ..LAUNCH
+    };
+    let stage = Stage::single("zigzag", &airframe, &propulsion);
+    let tight = Settings {
+        rtol: 1e-9,
+        atol: 1e-9,
+        ..framed
+    };
+    let reference = settings(Method::Dp45, 1e-3, 1e-11, Stop::Apogee);
+    let planar = [framed, tight, reference].map(|s| {
+        fly_planar(
+            std::slice::from_ref(&stage),
+            Guidance::GravityTurn,
+            &vacuum,
+            &tilted,
+            &s,
+        )
+        .unwrap()
+    });
+    assert!(relative(planar[0].apogee_m, planar[2].apogee_m) < 1e-3);
+    assert!(planar[0].stats.accepted < 15, "{:?}", planar[0].stats);
+    assert!(relative(planar[1].apogee_m, planar[2].apogee_m) < 1e-8);
+    assert!(relative(planar[1].max_speed_mps, planar[2].max_speed_mps) < 1e-8);
 }

@@ -47,6 +47,7 @@ fn tight(method: Method, dt_s: f64, tolerance: f64) -> Settings {
         coast_method: None,
         coast_tolerances: None,
         interpolated_events: false,
+        impulse_frame: false,
         maxima: true,
         deadline: None,
     }
@@ -117,6 +118,7 @@ fn specific_energy_is_conserved_in_a_vacuum_coast() {
         coast_method: None,
         coast_tolerances: None,
         interpolated_events: false,
+        impulse_frame: false,
         maxima: true,
         deadline: None,
         ..tight(Method::Dp45, 0.01, 1e-12)
@@ -160,6 +162,7 @@ fn a_circular_orbit_keeps_its_altitude_for_one_orbit() {
         coast_method: None,
         coast_tolerances: None,
         interpolated_events: false,
+        impulse_frame: false,
         maxima: true,
         deadline: None,
         max_time_s: period,
@@ -412,6 +415,7 @@ fn a_throttle_schedule_scales_impulse_and_propellant_by_its_integral() {
         coast_method: None,
         coast_tolerances: None,
         interpolated_events: false,
+        impulse_frame: false,
         maxima: true,
         deadline: None,
         ..tight(Method::Dp45, 0.01, 1e-11)
@@ -472,6 +476,7 @@ fn staging_drops_exactly_the_spent_stage_and_the_rest_flies_on() {
         coast_method: None,
         coast_tolerances: None,
         interpolated_events: false,
+        impulse_frame: false,
         maxima: true,
         deadline: None,
         ..tight(Method::Dp45, 0.01, 1e-13)

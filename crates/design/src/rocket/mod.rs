@@ -1061,6 +1061,7 @@ impl RocketSpec {
             coast_method: None,
             coast_tolerances: None,
             interpolated_events: false,
+            impulse_frame: false,
             maxima: true,
             deadline: None,
         }
