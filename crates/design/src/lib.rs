@@ -40,10 +40,11 @@ pub use landing::{
     fraction_beyond, landing_ellipses, latitude_longitude_deg,
 };
 pub use monte_carlo::{
-    BATCH, MAX_SAMPLES, MONTE_CARLO_BURN_RTOL, MONTE_CARLO_RTOL, McRequest, MonteCarlo, Outcome,
-    Run, SHARD_FORMAT, Shard, ShardError, ShardRun, ShardSample, StageLanding, check_radius,
-    check_request, check_sample_count, fnv1a64_hex, full_integration_settings,
-    monte_carlo_settings, offset_drag, perturbed_vehicle, require_pad, shard_range, worker_pool,
+    BATCH, MAX_SAMPLES, MONTE_CARLO_BURN_RTOL, MONTE_CARLO_FIRST_STEP_S, MONTE_CARLO_RTOL,
+    McRequest, MonteCarlo, Outcome, Run, SHARD_FORMAT, Shard, ShardError, ShardRun, ShardSample,
+    StageLanding, check_radius, check_request, check_sample_count, fnv1a64_hex,
+    full_integration_settings, monte_carlo_settings, offset_drag, perturbed_vehicle, require_pad,
+    shard_range, worker_pool,
 };
 pub use rocket::{
     BUILD_UP_MAX_MACH, MotorPlacement, MotorSource, MotorSpec, PropulsionSpec, RocketFileError,

@@ -99,10 +99,14 @@ pub const MONTE_CARLO_RTOL: f64 = 1e-4;
 /// (its statistics agree with an rtol 1e-10 run to 0.1 %: tested).
 pub const MONTE_CARLO_BURN_RTOL: f64 = 1e-3;
 
+/// The first step Monte Carlo's adaptive integrators try, s (1 ms by default for `sim`).
+pub const MONTE_CARLO_FIRST_STEP_S: f64 = 0.005;
+
 /// How Monte Carlo flies a sample of a rocket whose own flights use `flight`: Bogacki–
 /// Shampine 3(2) through the burn at [`MONTE_CARLO_BURN_RTOL`], in the frame of the thrust's
 /// known impulse (a piecewise-linear curve's points then end no step:
-/// [`Settings::impulse_frame`]), Dormand–Prince 5(4) after it at [`MONTE_CARLO_RTOL`], the
+/// [`Settings::impulse_frame`]; the first step [`MONTE_CARLO_FIRST_STEP_S`]),
+/// Dormand–Prince 5(4) after it at [`MONTE_CARLO_RTOL`], the
 /// events' states from the steps' interpolants, the canopy's steady fall integrated
 /// over height, only the maxima it reports tracked, nothing recorded. A fixed-step
 /// integrator chosen in the file is kept.
@@ -129,6 +133,12 @@ pub fn monte_carlo_settings(flight: &Settings) -> Settings {
         coast_tolerances: Some((MONTE_CARLO_RTOL, MONTE_CARLO_RTOL)),
         interpolated_events: adaptive,
         impulse_frame: adaptive,
+        // The first step: with the thrust's impulse taken out, lift-off is no jolt.
+        dt_s: if adaptive {
+            flight.dt_s.max(MONTE_CARLO_FIRST_STEP_S)
+        } else {
+            flight.dt_s
+        },
         record: false,
         steady_descent: true,
         maxima: false,
