@@ -133,18 +133,37 @@ pub(crate) fn fall_steadily<const N: usize, D: Dynamics<N>>(
     let allowed = (STEADY_MISS_M * g_here)
         .sqrt()
         .min(STEADY_FRACTION * fall.descent_mps);
-    if !(top > 0.0 && off <= allowed) {
+    if top.is_nan() || top <= 0.0 {
         return None;
     }
+    // The velocity's offset from the steady fall: (along, across, up), m/s.
+    let offset = [
+        here.horizontal_velocity_mps - steady.horizontal_velocity_mps,
+        here.crossrange_velocity_mps - steady.crossrange_velocity_mps,
+        here.vertical_velocity_mps - steady.vertical_velocity_mps,
+    ];
+    let settled = if off <= allowed {
+        Settling {
+            elapsed_s: 0.0,
+            moved_m: [0.0; 3],
+            offset,
+            fall,
+            max_speed_mps: here.speed_mps(),
+        }
+    } else {
+        settle(model, mode, (t, top), offset, g_here, allowed)?
+    };
+    let (t, fall) = (t + settled.elapsed_s, settled.fall);
+    let offset = settled.offset;
     // The transient's remainder, linearised about the steady fall (drag ∝ v², so a
     // horizontal offset decays at g/v and a vertical one at 2g/v): it carries the body a
     // further offset · v/g sideways and offset · v/(2g) down.
     let decay_s = fall.descent_mps / g_here;
     let lead_m = (
-        (here.horizontal_velocity_mps - steady.horizontal_velocity_mps) * decay_s,
-        (here.crossrange_velocity_mps - steady.crossrange_velocity_mps) * decay_s,
+        settled.moved_m[0] + offset[0] * decay_s,
+        settled.moved_m[1] + offset[1] * decay_s,
     );
-    let top = top + (here.vertical_velocity_mps - steady.vertical_velocity_mps) * 0.5 * decay_s;
+    let top = top + settled.moved_m[2] + offset[2] * 0.5 * decay_s;
     // The next deployment on the way down: an altitude rule; any other rule still waiting
     // is judged on the state, so the stepper keeps the descent.
     let mut floor = (0.0, None);
@@ -179,7 +198,7 @@ pub(crate) fn fall_steadily<const N: usize, D: Dynamics<N>>(
         );
     }
     cuts.sort_by(|a, b| b.total_cmp(a));
-    let (mut elapsed, mut drift, mut max_speed) = (0.0, lead_m, here.speed_mps());
+    let (mut elapsed, mut drift, mut max_speed) = (0.0, lead_m, settled.max_speed_mps);
     for pair in cuts.windows(2) {
         let (upper, lower) = (pair[0], pair[1]);
         let panels = ((upper - lower) / PANEL_M).ceil().max(1.0) as usize;
@@ -214,4 +233,104 @@ pub(crate) fn fall_steadily<const N: usize, D: Dynamics<N>>(
         max_speed_mps: max_speed,
         opens,
     })
+}
+
+/// Where a canopy's transient leaves the body: the time it took, how far it moved (along,
+/// across, up; m), its velocity's offset from the steady fall there, that steady fall, and
+/// the highest ground speed on the way.
+struct Settling {
+    elapsed_s: f64,
+    moved_m: [f64; 3],
+    offset: [f64; 3],
+    fall: SteadyFall,
+    max_speed_mps: f64,
+}
+
+/// The most steps [`settle`] takes before it leaves the descent to the stepper.
+const SETTLE_STEPS: usize = 2000;
+
+/// How far [`settle`] lets the body drop before it reads the steady fall again, m: the air's
+/// density changes by about 0.025 % over it, the descent speed by half that.
+const SETTLE_REFRESH_M: f64 = 2.0;
+
+/// A canopy's transient from `top` m above the site, its velocity `offset` from the steady
+/// fall there, flown to within a quarter of `allowed` of it: the air velocity a obeys
+/// a' = g − (g/v²)|a|a, v the steady descent speed, with v and the wind the model's own,
+/// read again every [`SETTLE_REFRESH_M`] of height (`g_mps2` held: the transient lasts a few
+/// v/g). Classic
+/// Runge–Kutta, steps of a fifth of the settling time v/g and shorter while the body is
+/// faster than v (|a|·h·g/v² ≤ 0.2). `None` when it reaches the ground or the next deployment
+/// first, or does not settle.
+fn settle<const N: usize, D: Dynamics<N>>(
+    model: &D,
+    mode: &Mode,
+    (t, top): (f64, f64),
+    offset: [f64; 3],
+    g_mps2: f64,
+    allowed: f64,
+) -> Option<Settling> {
+    let (mut fall, mut fall_height) = (model.steady_fall(mode, t, top)?, top);
+    let mut velocity = [offset[0], offset[1], offset[2] - fall.descent_mps];
+    let (mut elapsed, mut moved, mut max_speed) = (0.0, [0.0; 3], 0.0f64);
+    let floor = model
+        .devices()
+        .filter(|(index, _)| !mode.is_deployed(*index))
+        .filter_map(|(_, device)| match device.deploy {
+            Deploy::Altitude(height) => Some(height),
+            _ => None,
+        })
+        .fold(0.0, f64::max);
+    for _ in 0..SETTLE_STEPS {
+        let v = fall.descent_mps;
+        let ground = |a: [f64; 3]| [a[0] + fall.drift_mps.0, a[1] + fall.drift_mps.1, a[2]];
+        let speed_of = |a: [f64; 3]| (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]).sqrt();
+        max_speed = max_speed.max(speed_of(ground(velocity)));
+        let off = (velocity[0].abs())
+            .max(velocity[1].abs())
+            .max((velocity[2] + v).abs());
+        if off <= 0.25 * allowed {
+            return Some(Settling {
+                elapsed_s: elapsed,
+                moved_m: moved,
+                offset: [velocity[0], velocity[1], velocity[2] + v],
+                fall,
+                max_speed_mps: max_speed,
+            });
+        }
+        let k = g_mps2 / (v * v);
+        let h = 0.2 * v / g_mps2 / (speed_of(velocity) / v).max(1.0);
+        let rate = |a: [f64; 3]| {
+            let drag = k * speed_of(a);
+            [-drag * a[0], -drag * a[1], -g_mps2 - drag * a[2]]
+        };
+        let along = |a: [f64; 3], r: [f64; 3], f: f64| std::array::from_fn(|i| a[i] + f * r[i]);
+        let k1 = rate(velocity);
+        let a2 = along(velocity, k1, 0.5 * h);
+        let k2 = rate(a2);
+        let a3 = along(velocity, k2, 0.5 * h);
+        let k3 = rate(a3);
+        let a4 = along(velocity, k3, h);
+        let k4 = rate(a4);
+        for i in 0..3 {
+            // The displacement integrates the velocity the stages met (ground: plus wind).
+            let wind = [fall.drift_mps.0, fall.drift_mps.1, 0.0][i];
+            moved[i] += h * ((velocity[i] + 2.0 * a2[i] + 2.0 * a3[i] + a4[i]) / 6.0 + wind);
+            velocity[i] += h * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]) / 6.0;
+        }
+        elapsed += h;
+        let height = top + moved[2];
+        if height.is_nan() || height <= floor {
+            return None;
+        }
+        // The steady fall where the body is now, once it has dropped far enough for the air
+        // to have changed: denser air, perhaps another wind (the ground velocity carries on,
+        // so the air velocity takes the wind's change).
+        if (height - fall_height).abs() >= SETTLE_REFRESH_M {
+            let now = model.steady_fall(mode, t + elapsed, height)?;
+            velocity[0] += fall.drift_mps.0 - now.drift_mps.0;
+            velocity[1] += fall.drift_mps.1 - now.drift_mps.1;
+            (fall, fall_height) = (now, height);
+        }
+    }
+    None
 }

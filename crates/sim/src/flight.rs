@@ -152,9 +152,11 @@ pub struct Settings {
     pub max_time_s: f64,
     /// Keep every step's state (for CSV and plots).
     pub record: bool,
-    /// Once a canopy has brought the fall to its steady speed (weight and drag balanced, the
-    /// drift the wind's), integrate the rest of the descent by quadrature over height
-    /// instead of stepping it (the models that have a steady fall; not while recording).
+    /// Once a canopy is open past apogee, fly its transient by a settling model (the air
+    /// velocity relaxing under quadratic drag towards the steady fall, weight and drag
+    /// balanced, the drift the wind's) and integrate the rest of the descent by quadrature
+    /// over height instead of stepping it (the models that have a steady fall; not while
+    /// recording).
     pub steady_descent: bool,
     /// Track the dynamic-pressure, Mach, acceleration and angle-of-attack maxima (each step
     /// then evaluates the model once more); without, those figures read 0 or `None` and only

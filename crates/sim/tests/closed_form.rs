@@ -168,9 +168,9 @@ fn quadratic_drag_tanh_and_coast_apogee() {
     );
 }
 
-#[test]
-fn terminal_speed_under_a_canopy() {
-    // Up on a short burn, down under a 1.2 m parachute (C_D 0.8) opened at apogee.
+/// Up on a short burn, down under a 1.2 m parachute (C_D 0.8) opened at apogee: the airframe,
+/// the motor, and the terminal speed in sea-level air.
+fn parachute_case() -> (Vehicle, Propulsion, f64) {
     let (mass, cd, diameter) = (2.0, 0.8, 1.2);
     let area = std::f64::consts::PI * diameter * diameter / 4.0;
     let chute = RecoveryDevice {
@@ -181,9 +181,16 @@ fn terminal_speed_under_a_canopy() {
         lag_s: 0.0,
     };
     let terminal = (2.0 * mass * G / (1.225 * (cd * area + 0.5 * 0.002))).sqrt();
+    let airframe = vehicle(mass, 0.5, 0.002, vec![chute]);
+    (airframe, constant_thrust(100.0, 1.5, 0.0, 0.0), terminal)
+}
+
+#[test]
+fn terminal_speed_under_a_canopy() {
+    let (airframe, motor, terminal) = parachute_case();
     let flight = fly(
-        &vehicle(mass, 0.5, 0.002, vec![chute]),
-        &constant_thrust(100.0, 1.5, 0.0, 0.0),
+        &airframe,
+        &motor,
         &environment(Atmosphere::Constant),
         &LAUNCH,
         &settings(Method::Dp45, 1e-3, 1e-10, Stop::Landing),
@@ -433,4 +440,30 @@ fn the_impulse_frame_flies_a_zigzag_curve_exactly_in_a_few_steps() {
     assert!(planar[0].stats.accepted < 15, "{:?}", planar[0].stats);
     assert!(relative(planar[1].apogee_m, planar[2].apogee_m) < 1e-8);
     assert!(relative(planar[1].max_speed_mps, planar[2].max_speed_mps) < 1e-8);
+}
+
+#[test]
+fn a_fall_from_apogee_under_a_canopy_takes_the_closed_form_time() {
+    // From rest at apogee H in constant air, quadratic drag: the height fallen by t is
+    // (v²/g) ln cosh(g t / v), so the ground comes after (v/g) arcosh(exp(g H / v²)). The
+    // descent stepped to the ground (to 1e-9 s), and the Monte Carlo shortcut (the
+    // transient flown by the settling model, then quadrature over height: to 0.1 ms of a
+    // 37 s fall), against it.
+    let (airframe, motor, terminal) = parachute_case();
+    let stepped = settings(Method::Dp45, 1e-3, 1e-10, Stop::Landing);
+    let shortcut = Settings {
+        steady_descent: true,
+        ..stepped
+    };
+    let air = environment(Atmosphere::Constant);
+    for (name, s, tolerance_s) in [("stepped", stepped, 1e-9), ("shortcut", shortcut, 1e-4)] {
+        let flight = fly(&airframe, &motor, &air, &LAUNCH, &s).unwrap();
+        let fall_s = terminal / G * (G * flight.apogee_m / (terminal * terminal)).exp().acosh();
+        let landing_s = flight.landing_time_s.unwrap();
+        assert!(
+            (landing_s - flight.apogee_time_s - fall_s).abs() < tolerance_s,
+            "{name}: lands {landing_s} s, apogee {} s + fall {fall_s} s",
+            flight.apogee_time_s
+        );
+    }
 }
