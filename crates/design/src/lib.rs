@@ -53,5 +53,5 @@ pub use rocket::{
 };
 pub use scenario::{
     OpenRocketRun, Overrides, RocketSource, Scenario, ScenarioError, StageMotor, fly_single,
-    prepare, prepare_from,
+    fly_single_owned, prepare, prepare_from,
 };

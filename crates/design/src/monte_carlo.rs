@@ -1,8 +1,9 @@
 //! Monte Carlo dispersion of a one-motor rocket: sample i draws its offsets from its own
 //! generator seeded by (seed, i), so a seed gives the same samples on any number of threads.
 
-use crate::{Dispersion, Perturbation, Scenario, ScenarioError, Statistics, fly_single};
+use crate::{Dispersion, Perturbation, Scenario, ScenarioError, Statistics, fly_single_owned};
 use rayon::prelude::*;
+use std::borrow::Cow;
 use thrust_interp::{AnyThrust, ModelKind};
 use thrust_sim::{
     Drag, Environment, Flight, Launch, Method, Propulsion, Settings, SimError, Vehicle,
@@ -444,12 +445,10 @@ impl<'a> MonteCarlo<'a> {
             Some(propulsion) => {
                 let vehicle = perturbed_vehicle(&self.vehicle, p)?;
                 let scaled = scaled_propulsion(propulsion, self.kind, p)?;
-                fly_single(
-                    &vehicle,
-                    scaled.as_ref().unwrap_or(propulsion),
-                    &environment,
-                    &launch,
-                    &settings,
+                let motor = scaled.map_or(Cow::Borrowed(propulsion), Cow::Owned);
+                fly_single_owned(
+                    (Cow::Owned(vehicle), motor),
+                    (&environment, &launch, &settings),
                     scenario.planar(),
                     scenario.spec.guidance,
                 )?

@@ -6,6 +6,7 @@
 use crate::{
     MotorSource, MotorSpec, PropulsionSpec, RocketFileError, RocketSpec, read_rocket_file_in,
 };
+use std::borrow::Cow;
 use std::path::Path;
 use thrust_interp::AnyThrust;
 use thrust_library::{LoadedMotor, MotorResolver};
@@ -304,10 +305,27 @@ pub fn fly_single(
     planar: bool,
     guidance: Guidance,
 ) -> Result<Flight, SimError> {
+    let conditions = (environment, launch, settings);
+    fly_single_owned(
+        (Cow::Borrowed(vehicle), Cow::Borrowed(propulsion)),
+        conditions,
+        planar,
+        guidance,
+    )
+}
+
+/// [`fly_single`] of a vehicle and motor that may be handed over (a Monte Carlo sample's),
+/// copied only where a 3-DOF stage needs them owned.
+pub fn fly_single_owned(
+    (vehicle, propulsion): (Cow<'_, Vehicle>, Cow<'_, Propulsion>),
+    (environment, launch, settings): (&Environment, &Launch, &Settings),
+    planar: bool,
+    guidance: Guidance,
+) -> Result<Flight, SimError> {
     if !planar && launch.elevation_deg == 90.0 {
-        return fly(vehicle, propulsion, environment, launch, settings);
+        return fly(&vehicle, &propulsion, environment, launch, settings);
     }
-    let stage = Stage::single("rocket", vehicle, propulsion);
+    let stage = Stage::single_owned("rocket", vehicle.into_owned(), propulsion.into_owned());
     fly_planar(&[stage], guidance, environment, launch, settings)
 }
 

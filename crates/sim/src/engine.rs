@@ -1060,31 +1060,42 @@ fn push_maxima(
 fn search_grid(times: &[f64]) -> impl Iterator<Item = f64> + '_ {
     times
         .windows(2)
-        .flat_map(|pair| (1..=16).map(move |k| pair[0] + (pair[1] - pair[0]) * f64::from(k) / 16.0))
+        .flat_map(|pair| interval_grid(pair[0], pair[1], 1..=16))
 }
 
-/// The first time `excess` turns positive, from 0 through `times`: the first grid sample above
-/// zero brackets it with the one before, then the Illinois method to 1e-13 s. `None` if it
-/// never does.
+/// The instants `parts` sixteenths of the way from `a` to `b`.
+fn interval_grid(a: f64, b: f64, parts: impl Iterator<Item = u8>) -> impl Iterator<Item = f64> {
+    parts.map(move |k| a + (b - a) * f64::from(k) / 16.0)
+}
+
+/// The first time `excess` turns positive, from 0 through `times`, by the Illinois method to
+/// 1e-13 s. An interval of `times` whose end is above zero holds one crossing (a curve less
+/// a slowly falling weight bends too little for more), bracketed at once; one whose end is
+/// not is searched on its 16 grid samples for a rise above zero inside it. `None` if it
+/// never turns positive.
 fn first_positive(excess: impl Fn(f64) -> f64, times: &[f64]) -> Option<f64> {
-    if excess(0.0) > 0.0 {
+    let start = excess(0.0);
+    if start > 0.0 {
         return Some(0.0);
     }
-    let (mut previous, mut before) = (0.0, excess(0.0));
-    for sample in search_grid(times) {
-        let after = excess(sample);
-        if after > 0.0 {
-            // Illinois rather than bisection: a handful of evaluations where bisection took 40.
-            let tau = crate::integrator::find_root_to(
-                |tau| excess(previous + tau),
-                sample - previous,
-                before,
-                after,
-                1e-13,
-            );
-            return Some(previous + tau);
+    // Illinois rather than bisection: a handful of evaluations where bisection took 40.
+    let root = |(a, at_a): (f64, f64), (b, at_b): (f64, f64)| {
+        a + crate::integrator::find_root_to(|tau| excess(a + tau), b - a, at_a, at_b, 1e-13)
+    };
+    let mut before = (0.0, start);
+    for pair in times.windows(2) {
+        let end = (pair[1], excess(pair[1]));
+        if end.1 > 0.0 && end.0 > before.0 {
+            return Some(root(before, end));
         }
-        (previous, before) = (sample, after);
+        for sample in interval_grid(pair[0], pair[1], 1..=15) {
+            let after = (sample, excess(sample));
+            if after.1 > 0.0 {
+                return Some(root(before, after));
+            }
+            before = after;
+        }
+        before = end;
     }
     None
 }

@@ -180,11 +180,16 @@ pub struct Stage {
 impl Stage {
     /// A one-motor rocket as a stage: lit at 0, never separating.
     pub fn single(name: &str, airframe: &Vehicle, propulsion: &Propulsion) -> Stage {
+        Stage::single_owned(name, airframe.clone(), propulsion.clone())
+    }
+
+    /// [`Stage::single`] of an airframe and motor handed over.
+    pub fn single_owned(name: &str, airframe: Vehicle, propulsion: Propulsion) -> Stage {
         Stage {
             name: name.into(),
-            airframe: airframe.clone(),
+            airframe,
             propulsion: StagePropulsion::Motors {
-                propulsion: propulsion.clone(),
+                propulsion,
                 count: 1,
             },
             ignition_delay_s: 0.0,
