@@ -677,10 +677,12 @@ pub fn run<const N: usize, D: Dynamics<N>>(
                 let table = push_table.get_or_insert_with(|| {
                     let pressure = environment.atmosphere.air(site).pressure_pa;
                     let burnout = model.final_burnout_s();
-                    let nodes: Vec<f64> = std::iter::once(t)
-                        .chain(every_breakpoint.iter().copied())
-                        .filter(|&node| node == t || (node > t && node <= burnout))
-                        .collect();
+                    let mut nodes = Vec::with_capacity(every_breakpoint.len() + 1);
+                    nodes.push(t);
+                    nodes.extend(
+                        (every_breakpoint.iter().copied())
+                            .filter(|&node| node > t && node <= burnout),
+                    );
                     PushTable::new(&nodes, &kinks, |at| {
                         model.thrust_acceleration_mps2(at, pressure)
                     })

@@ -151,8 +151,10 @@ pub(crate) struct Frame<'a, const N: usize> {
     push: Push<N>,
     /// Γ'(t₀), a step from t₀ seeing the thrust after it.
     rate_at_start: [f64; N],
-    /// The last shift worked out: the stepper asks for each event at a step's end in turn.
-    last: std::cell::Cell<Option<Shift<N>>>,
+    /// The last shift worked out, at (t, the step's end): the stepper asks for each event at
+    /// a step's end in turn.
+    last_at: std::cell::Cell<(f64, f64)>,
+    last: std::cell::Cell<([f64; N], [f64; N])>,
 }
 
 /// The thrust's unit direction in the position components and in the velocity components
@@ -169,9 +171,6 @@ pub(crate) struct Push<const N: usize> {
     pub velocity_rate: [f64; N],
 }
 
-/// (t, the step's end, Γ(t), Γ'(t)).
-type Shift<const N: usize> = (f64, f64, [f64; N], [f64; N]);
-
 impl<'a, const N: usize> Frame<'a, N> {
     /// The frame of a step from `t0` pushing along `push`.
     pub fn new(table: &'a PushTable, t0: f64, push: Push<N>) -> Frame<'a, N> {
@@ -183,7 +182,8 @@ impl<'a, const N: usize> Frame<'a, N> {
             at_start: [v0, p0, q0],
             rate_at_start: push.velocity.map(|v| v * a0),
             push,
-            last: std::cell::Cell::new(None),
+            last_at: std::cell::Cell::new((f64::NAN, f64::NAN)),
+            last: std::cell::Cell::new(([0.0; N], [0.0; N])),
         }
     }
 
@@ -192,11 +192,8 @@ impl<'a, const N: usize> Frame<'a, N> {
         if t == self.t0 {
             return ([0.0; N], self.rate_at_start);
         }
-        if let Some((at, end, gamma, rate)) = self.last.get()
-            && at == t
-            && end == bounds.1
-        {
-            return (gamma, rate);
+        if self.last_at.get() == (t, bounds.1) {
+            return self.last.get();
         }
         let [a, v, p, q] = self.table.at(t, bounds);
         let [v0, p0, q0] = self.at_start;
@@ -224,7 +221,8 @@ impl<'a, const N: usize> Frame<'a, N> {
                 + position_rate[k] * turn_v
                 + velocity_rate[k] * tau * a;
         }
-        self.last.set(Some((t, bounds.1, gamma, rate)));
+        self.last_at.set((t, bounds.1));
+        self.last.set((gamma, rate));
         (gamma, rate)
     }
 

@@ -415,18 +415,15 @@ impl Dynamics<4> for Planar<'_> {
 
     fn kinks(&self) -> Vec<f64> {
         let Stack { low, high } = self.stack;
-        let mut events: Vec<f64> = (low..high)
-            .flat_map(|j| {
-                let timeline = &self.timelines[j];
-                [
-                    timeline.ignition_s,
-                    timeline.burnout_s,
-                    timeline.separation_s,
-                ]
-                .into_iter()
-                .chain(timeline.ejection_s)
-            })
-            .collect();
+        let mut events = Vec::with_capacity(4 * (high - low) + 2);
+        for timeline in &self.timelines[low..high] {
+            events.extend([
+                timeline.ignition_s,
+                timeline.burnout_s,
+                timeline.separation_s,
+            ]);
+            events.extend(timeline.ejection_s);
+        }
         if let Guidance::PitchProgram { start_s, end_s, .. } = self.guidance {
             events.extend([start_s, end_s]);
         }

@@ -361,7 +361,7 @@ impl Stage {
     /// Instants where the stage's forces change abruptly: ignition, curve points, throttle
     /// points, burnout, ejection, separation (in that order, so mostly increasing).
     pub(crate) fn breakpoints(&self, timeline: &Timeline, separates: bool) -> Vec<f64> {
-        let mut times = Vec::new();
+        let mut times = Vec::with_capacity(self.breakpoint_count());
         self.push_breakpoints(timeline, separates, &mut times);
         times
     }
