@@ -164,24 +164,7 @@ pub(crate) fn fall_steadily<const N: usize, D: Dynamics<N>>(
         settled.moved_m[1] + offset[1] * decay_s,
     );
     let top = top + settled.moved_m[2] + offset[2] * 0.5 * decay_s;
-    // The next deployment on the way down: an altitude rule; any other rule still waiting
-    // is judged on the state, so the stepper keeps the descent.
-    let mut floor = (0.0, None);
-    for (index, device) in model.devices() {
-        if mode.is_deployed(index) {
-            continue;
-        }
-        match device.deploy {
-            Deploy::Altitude(height) if height < top => {
-                if height > floor.0 {
-                    floor = (height, Some(index));
-                }
-            }
-            Deploy::Altitude(_) | Deploy::Ejection | Deploy::Apogee => {}
-            Deploy::Trigger { .. } => return None,
-        }
-    }
-    let (bottom, opens) = floor;
+    let (bottom, opens) = next_deployment(model, mode, top)?;
     if top.is_nan() || top <= bottom {
         // The transient's remainder reaches the ground (or the next deployment) first.
         return None;
@@ -235,6 +218,32 @@ pub(crate) fn fall_steadily<const N: usize, D: Dynamics<N>>(
     })
 }
 
+/// The next deployment on the way down from `top` m above the site: the highest altitude
+/// rule below it, with its device (the ground, 0 m and `None`, when there is none). `None`
+/// while any other rule waits: it is judged on the state, so the stepper keeps the descent.
+fn next_deployment<const N: usize, D: Dynamics<N>>(
+    model: &D,
+    mode: &Mode,
+    top: f64,
+) -> Option<(f64, Option<usize>)> {
+    let mut floor = (0.0, None);
+    for (index, device) in model.devices() {
+        if mode.is_deployed(index) {
+            continue;
+        }
+        match device.deploy {
+            Deploy::Altitude(height) if height < top => {
+                if height > floor.0 {
+                    floor = (height, Some(index));
+                }
+            }
+            Deploy::Altitude(_) | Deploy::Ejection | Deploy::Apogee => {}
+            Deploy::Trigger { .. } => return None,
+        }
+    }
+    Some(floor)
+}
+
 /// Where a canopy's transient leaves the body: the time it took, how far it moved (along,
 /// across, up; m), its velocity's offset from the steady fall there, that steady fall, and
 /// the highest ground speed on the way.
@@ -260,7 +269,7 @@ const SETTLE_REFRESH_M: f64 = 2.0;
 /// v/g). Classic
 /// Runge–Kutta, steps of a fifth of the settling time v/g and shorter while the body is
 /// faster than v (|a|·h·g/v² ≤ 0.2). `None` when it reaches the ground or the next deployment
-/// first, or does not settle.
+/// ([`next_deployment`]) first, or does not settle.
 fn settle<const N: usize, D: Dynamics<N>>(
     model: &D,
     mode: &Mode,
@@ -272,14 +281,7 @@ fn settle<const N: usize, D: Dynamics<N>>(
     let (mut fall, mut fall_height) = (model.steady_fall(mode, t, top)?, top);
     let mut velocity = [offset[0], offset[1], offset[2] - fall.descent_mps];
     let (mut elapsed, mut moved, mut max_speed) = (0.0, [0.0; 3], 0.0f64);
-    let floor = model
-        .devices()
-        .filter(|(index, _)| !mode.is_deployed(*index))
-        .filter_map(|(_, device)| match device.deploy {
-            Deploy::Altitude(height) => Some(height),
-            _ => None,
-        })
-        .fold(0.0, f64::max);
+    let (floor, _) = next_deployment(model, mode, top)?;
     for _ in 0..SETTLE_STEPS {
         let v = fall.descent_mps;
         let ground = |a: [f64; 3]| [a[0] + fall.drift_mps.0, a[1] + fall.drift_mps.1, a[2]];

@@ -13,7 +13,7 @@ use crate::flight::{
     Environment, Event, EventKind, Flight, Launch, Sample, Settings, SimError, Stop,
     flight_path_deg, specific_energy_jpkg,
 };
-use crate::impulse_frame::{Frame, Push, PushTable, minus, plus};
+use crate::impulse_frame::{Burn, Framed, minus, plus};
 use crate::integrator::{Breakpoints, Control, StepStats, Stepped, Stepper};
 use crate::vehicle::{Deploy, RecoveryDevice};
 
@@ -376,49 +376,6 @@ impl<const N: usize, D: Dynamics<N>> Stepped<N> for Frozen<'_, D, N> {
     }
 }
 
-/// A model's step seen in a step's impulse frame (none: the model itself).
-struct Framed<'a, S, const N: usize> {
-    inner: &'a S,
-    frame: Option<&'a Frame<'a, N>>,
-}
-
-impl<const N: usize, S: Stepped<N>> Stepped<N> for Framed<'_, S, N> {
-    type Event = S::Event;
-
-    fn derivative(&self, t: f64, z: &[f64; N], bounds: (f64, f64)) -> [f64; N] {
-        match self.frame {
-            None => self.inner.derivative(t, z, bounds),
-            Some(frame) => {
-                let (gamma, rate) = frame.shift(t, bounds);
-                minus(&self.inner.derivative(t, &plus(z, &gamma), bounds), &rate)
-            }
-        }
-    }
-
-    fn event_value(
-        &self,
-        event: S::Event,
-        t: f64,
-        z: &[f64; N],
-        f: Option<&[f64; N]>,
-        bounds: (f64, f64),
-    ) -> f64 {
-        match self.frame {
-            None => self.inner.event_value(event, t, z, f, bounds),
-            Some(frame) => {
-                let (gamma, rate) = frame.shift(t, bounds);
-                let f = f.map(|f| plus(f, &rate));
-                self.inner
-                    .event_value(event, t, &plus(z, &gamma), f.as_ref(), bounds)
-            }
-        }
-    }
-
-    fn rising(&self, event: S::Event) -> bool {
-        self.inner.rising(event)
-    }
-}
-
 /// One body flown from its start to its end.
 #[derive(Debug, Clone, Default)]
 pub struct Track {
@@ -469,12 +426,6 @@ pub struct Conditions<'a> {
     pub settings: &'a Settings,
 }
 
-/// The most curve points a step in the impulse frame crosses. The frame leaves a bend's
-/// effect on the drag to the integrator, whose error estimate sees it only in part; a
-/// curve's points are dense where its thrust bends hard, so counting them keeps the steps
-/// short there and long through a smooth burn.
-const MAX_KINKS_PER_STEP: usize = 4;
-
 /// The first step after a canopy opens, as a fraction of its fall's settling time v/g.
 const STEP_PER_SETTLING: f64 = 0.3;
 
@@ -492,24 +443,17 @@ pub fn run<const N: usize, D: Dynamics<N>>(
         launch,
         settings,
     } = *conditions;
-    // In the impulse frame a curve's points where the thrust only bends end no step; every
-    // breakpoint is still a node of the frame's table.
-    let mut kinks = if settings.impulse_frame && settings.method.is_adaptive() {
-        model.kinks()
-    } else {
-        Vec::new()
-    };
-    kinks.sort_by(f64::total_cmp);
     let mut breakpoints =
         Breakpoints::new(model.breakpoints().into_iter(), t0, settings.max_time_s);
-    let every_breakpoint = if kinks.is_empty() {
-        Vec::new()
-    } else {
-        let every = breakpoints.times().to_vec();
-        breakpoints.remove(|t| kinks.binary_search_by(|k| k.total_cmp(&t)).is_ok());
-        every
-    };
-    let mut push_table: Option<PushTable> = None;
+    // In the impulse frame a curve's points where the thrust only bends end no step.
+    let mut burn = Burn::new(
+        if settings.impulse_frame && settings.method.is_adaptive() {
+            model.kinks()
+        } else {
+            Vec::new()
+        },
+        &mut breakpoints,
+    );
     let coasting = |t: f64| t >= model.final_burnout_s();
     let mut stepper = Stepper::<N, Crossing>::new(
         Control {
@@ -568,6 +512,12 @@ pub fn run<const N: usize, D: Dynamics<N>>(
         pass_apogee(model, &y, &mut happenings);
     }
     let site = environment.site_altitude_m;
+    // What the frame's table takes the thrust at (a motor's does not depend on it).
+    let site_pressure_pa = if burn.is_on() {
+        environment.atmosphere.air(site).pressure_pa
+    } else {
+        0.0
+    };
     let mark_count = model.altitude_marks().len();
     let mut steps: u32 = 0;
     loop {
@@ -624,13 +574,10 @@ pub fn run<const N: usize, D: Dynamics<N>>(
             .map(|p| p.0)
             .filter(|&at| at > t)
             .fold(breakpoints.after(t), f64::min);
-        let target = if kinks.is_empty() {
-            target
+        let target = if burn.is_on() {
+            burn.limit(t, target)
         } else {
-            let next = kinks.partition_point(|&k| k <= t);
-            kinks
-                .get(next + MAX_KINKS_PER_STEP)
-                .map_or(target, |&kink| target.min(kink))
+            target
         };
         let here = model.kinematics(&y);
         let climbing = mode.apogee.is_none() && here.vertical_velocity_mps > 0.0;
@@ -670,31 +617,13 @@ pub fn run<const N: usize, D: Dynamics<N>>(
             guided_length_m: launch.guided_length_m,
             site_altitude_m: site,
         };
-        let frame = if !kinks.is_empty() && t < model.final_burnout_s() {
+        let frame = if burn.is_on() && t < model.final_burnout_s() {
             // The step's first derivative, which the frame's turn is read from.
             let f = D::State::from(stepper.derivative_here(t, &y.into(), &frozen, (t, target)));
             model.thrust_push(&mode, t, &y, &f).map(|push| {
-                let table = push_table.get_or_insert_with(|| {
-                    let pressure = environment.atmosphere.air(site).pressure_pa;
-                    let burnout = model.final_burnout_s();
-                    let mut nodes = Vec::with_capacity(every_breakpoint.len() + 1);
-                    nodes.push(t);
-                    nodes.extend(
-                        (every_breakpoint.iter().copied())
-                            .filter(|&node| node > t && node <= burnout),
-                    );
-                    PushTable::new(&nodes, &kinks, |at| {
-                        model.thrust_acceleration_mps2(at, pressure)
-                    })
-                });
-                let [position, velocity, position_rate, velocity_rate] = push.map(Into::into);
-                let push = Push {
-                    position,
-                    velocity,
-                    position_rate,
-                    velocity_rate,
-                };
-                Frame::new(table, t, push)
+                burn.frame(t, model.final_burnout_s(), push.map(Into::into), |at| {
+                    model.thrust_acceleration_mps2(at, site_pressure_pa)
+                })
             })
         } else {
             None
@@ -841,7 +770,7 @@ pub fn run<const N: usize, D: Dynamics<N>>(
         }
         if reshaped {
             // What flies on has its own thrust over mass.
-            push_table = None;
+            burn.restack();
         }
         if settings.record && (mode.deployed != deployed_before || reshaped) {
             // A device opened or a stage dropped: the sample above is the left limit, this

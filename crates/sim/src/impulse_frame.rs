@@ -19,6 +19,8 @@
 //! difference stays on the right-hand side, which is integrated as before: the table decides
 //! how long the steps may be, never what the answer is.
 
+use crate::integrator::{Breakpoints, Stepped};
+
 /// a(t) tabulated, with its first and second integrals at each node.
 #[derive(Debug, Clone, PartialEq)]
 pub(crate) struct PushTable {
@@ -229,6 +231,129 @@ impl<'a, const N: usize> Frame<'a, N> {
     /// Γ'(t₀): a derivative of the state at the step's start, less this, is the frame's.
     pub fn rate_at_start(&self) -> [f64; N] {
         self.rate_at_start
+    }
+}
+
+/// The most curve points a step in the impulse frame crosses. The frame leaves a bend's
+/// effect on the drag to the integrator, whose error estimate sees it only in part; a
+/// curve's points are dense where its thrust bends hard, so counting them keeps the steps
+/// short there and long through a smooth burn.
+const MAX_KINKS_PER_STEP: usize = 4;
+
+/// A run's impulse frame: the curve points its steps may cross, every breakpoint (the
+/// table's nodes), and the table once built for what flies now.
+pub(crate) struct Burn {
+    /// Sorted.
+    kinks: Vec<f64>,
+    nodes: Vec<f64>,
+    table: Option<PushTable>,
+}
+
+impl Burn {
+    /// The frame over `kinks`, taken out of `breakpoints` (they end no step now). No kinks:
+    /// no frame, and `breakpoints` as they were.
+    pub fn new(mut kinks: Vec<f64>, breakpoints: &mut Breakpoints) -> Burn {
+        kinks.sort_by(f64::total_cmp);
+        let nodes = if kinks.is_empty() {
+            Vec::new()
+        } else {
+            let every = breakpoints.times().to_vec();
+            breakpoints.remove(|t| kinks.binary_search_by(|k| k.total_cmp(&t)).is_ok());
+            every
+        };
+        Burn {
+            kinks,
+            nodes,
+            table: None,
+        }
+    }
+
+    /// True when steps fly in the frame.
+    pub fn is_on(&self) -> bool {
+        !self.kinks.is_empty()
+    }
+
+    /// `target` for a step from `t`, brought in to cross at most [`MAX_KINKS_PER_STEP`]
+    /// curve points.
+    pub fn limit(&self, t: f64, target: f64) -> f64 {
+        let next = self.kinks.partition_point(|&k| k <= t);
+        self.kinks
+            .get(next + MAX_KINKS_PER_STEP)
+            .map_or(target, |&kink| target.min(kink))
+    }
+
+    /// The frame of a step from `t` pushing along `push` (the thrust's direction in the
+    /// position and velocity components, and their rates), the table built from
+    /// `acceleration` over the nodes from `t` to `burnout` when there is none yet.
+    pub fn frame<const N: usize>(
+        &mut self,
+        t: f64,
+        burnout: f64,
+        [position, velocity, position_rate, velocity_rate]: [[f64; N]; 4],
+        acceleration: impl Fn(f64) -> f64,
+    ) -> Frame<'_, N> {
+        let (nodes, kinks) = (&self.nodes, &self.kinks);
+        let table = self.table.get_or_insert_with(|| {
+            let mut from_t = Vec::with_capacity(nodes.len() + 1);
+            from_t.push(t);
+            from_t.extend((nodes.iter().copied()).filter(|&node| node > t && node <= burnout));
+            PushTable::new(&from_t, kinks, acceleration)
+        });
+        let push = Push {
+            position,
+            velocity,
+            position_rate,
+            velocity_rate,
+        };
+        Frame::new(table, t, push)
+    }
+
+    /// What flies changed (a stage dropped): the table is built again for the next step.
+    pub fn restack(&mut self) {
+        self.table = None;
+    }
+}
+
+/// A model's step seen in a step's impulse frame (none: the model itself).
+pub(crate) struct Framed<'a, S, const N: usize> {
+    pub inner: &'a S,
+    pub frame: Option<&'a Frame<'a, N>>,
+}
+
+impl<const N: usize, S: Stepped<N>> Stepped<N> for Framed<'_, S, N> {
+    type Event = S::Event;
+
+    fn derivative(&self, t: f64, z: &[f64; N], bounds: (f64, f64)) -> [f64; N] {
+        match self.frame {
+            None => self.inner.derivative(t, z, bounds),
+            Some(frame) => {
+                let (gamma, rate) = frame.shift(t, bounds);
+                minus(&self.inner.derivative(t, &plus(z, &gamma), bounds), &rate)
+            }
+        }
+    }
+
+    fn event_value(
+        &self,
+        event: S::Event,
+        t: f64,
+        z: &[f64; N],
+        f: Option<&[f64; N]>,
+        bounds: (f64, f64),
+    ) -> f64 {
+        match self.frame {
+            None => self.inner.event_value(event, t, z, f, bounds),
+            Some(frame) => {
+                let (gamma, rate) = frame.shift(t, bounds);
+                let f = f.map(|f| plus(f, &rate));
+                self.inner
+                    .event_value(event, t, &plus(z, &gamma), f.as_ref(), bounds)
+            }
+        }
+    }
+
+    fn rising(&self, event: S::Event) -> bool {
+        self.inner.rising(event)
     }
 }
 

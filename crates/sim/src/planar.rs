@@ -95,7 +95,6 @@ struct Planar<'a> {
 }
 
 impl Planar<'_> {
-    /// The wind at height `h` above the site: (in the launch plane, across it), m/s.
     /// The thrust's unit direction in the plane: along the rail, else the pitch program's,
     /// else along the air velocity (`u_air`, `w_air`, its size `v_air`).
     fn thrust_direction(
@@ -114,6 +113,7 @@ impl Planar<'_> {
         }
     }
 
+    /// The wind at height `h` above the site: (in the launch plane, across it), m/s.
     fn wind_at(&self, h: f64) -> (f64, f64) {
         if self.environment.wind_varies() {
             along_heading(

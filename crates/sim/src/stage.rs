@@ -338,24 +338,11 @@ impl Stage {
     }
 
     /// A motor's curve points where its thrust only bends (see [`Propulsion::kinks`]) on the
-    /// flight clock, none at the stage's own ignition, burnout, ejection or separation:
-    /// appended to `times`.
+    /// flight clock, appended to `times` (the stack takes out those at any stage's events).
     pub(crate) fn push_kinks(&self, timeline: &Timeline, times: &mut Vec<f64>) {
-        let StagePropulsion::Motors { propulsion, .. } = &self.propulsion else {
-            return;
-        };
-        let events = [
-            Some(timeline.ignition_s),
-            Some(timeline.burnout_s),
-            Some(timeline.separation_s),
-            timeline.ejection_s,
-        ];
-        times.extend(
-            propulsion
-                .kinks()
-                .map(|t| timeline.ignition_s + t)
-                .filter(|&t| !events.contains(&Some(t))),
-        );
+        if let StagePropulsion::Motors { propulsion, .. } = &self.propulsion {
+            times.extend(propulsion.kinks().map(|t| timeline.ignition_s + t));
+        }
     }
 
     /// Instants where the stage's forces change abruptly: ignition, curve points, throttle

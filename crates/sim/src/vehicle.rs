@@ -310,8 +310,7 @@ impl Propulsion {
 
     /// A one-motor model's breakpoints: the curve's points, burnout and the ejection charge.
     pub(crate) fn breakpoints(&self) -> Vec<f64> {
-        let mut times = Vec::with_capacity(self.motor.points.len() + 2);
-        times.extend(self.motor.points.iter().map(|p| p.time_s));
+        let mut times = self.curve_times();
         times.push(self.burnout_s());
         times.extend(self.ejection_s());
         times
