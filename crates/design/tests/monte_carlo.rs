@@ -50,8 +50,10 @@ fn monte_carlo_statistics_match_the_full_integration() {
     let runs = [&fast, &full].map(|mc| mc.run(samples, 1, None, &|_| {}).flown());
     assert_eq!(runs[0].len(), samples);
     assert_eq!(runs[1].len(), samples);
-    let quantities: [(&str, Quantity); 4] = [
+    let quantities: [(&str, Quantity); 5] = [
         ("apogee_m", |o| Some(o.apogee_m)),
+        // Read off a step's interpolant where the step passes the peak.
+        ("max_speed_mps", |o| Some(o.max_speed_mps)),
         ("landing_distance_m", |o| o.landing_distance_m),
         ("crossrange_m", |o| Some(o.crossrange_m)),
         ("landing_speed_mps", |o| o.landing_speed_mps),

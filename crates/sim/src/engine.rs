@@ -374,6 +374,11 @@ impl<const N: usize, D: Dynamics<N>> Stepped<N> for Frozen<'_, D, N> {
     fn rising(&self, crossing: Crossing) -> bool {
         matches!(crossing, Crossing::RailExit | Crossing::Mark(_))
     }
+
+    fn ends_step(&self, crossing: Crossing) -> bool {
+        // A peak is only read off; nothing in the forces changes there.
+        !matches!(crossing, Crossing::SpeedPeak | Crossing::QPeak)
+    }
 }
 
 /// One body flown from its start to its end.
@@ -638,11 +643,34 @@ pub fn run<const N: usize, D: Dynamics<N>>(
         };
         let mut advanced = stepper.advance(t, &y.into(), target, &framed, watched);
         if let Some(frame) = &frame {
+            for (_, at, state) in &mut advanced.passed {
+                *state = plus(state, &frame.shift(*at, (t, advanced.t)).0);
+            }
             // The step's end as the step saw it (the thrust's left-hand limit there).
             let (gamma, rate) = frame.shift(advanced.t, (t, advanced.t));
             advanced.y = plus(&advanced.y, &gamma);
             advanced.f_end = plus(&advanced.f_end, &rate);
             stepper.map_kept(|f| plus(f, &rate));
+        }
+        // The peaks the step passed, read off its interpolant.
+        for &(crossing, at, state) in &advanced.passed {
+            let state = D::State::from(state);
+            let k = model.kinematics(&state);
+            match crossing {
+                Crossing::SpeedPeak if k.speed_mps() > max_speed.0 => {
+                    max_speed = (k.speed_mps(), at, k.altitude_m);
+                }
+                Crossing::QPeak => {
+                    let peak = model.evaluate(&mode, at, &state, at).sample;
+                    if peak.dynamic_pressure_pa > max_q.0 {
+                        max_q = (peak.dynamic_pressure_pa, at, k.altitude_m);
+                    }
+                    if let Some(mach) = peak.mach {
+                        max_mach = Some(max_mach.map_or(mach, |m| m.max(mach)));
+                    }
+                }
+                _ => {}
+            }
         }
 
         let earliest = advanced.event;

@@ -355,6 +355,10 @@ impl<const N: usize, S: Stepped<N>> Stepped<N> for Framed<'_, S, N> {
     fn rising(&self, event: S::Event) -> bool {
         self.inner.rising(event)
     }
+
+    fn ends_step(&self, event: S::Event) -> bool {
+        self.inner.ends_step(event)
+    }
 }
 
 /// `a + b`, element by element.

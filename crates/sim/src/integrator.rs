@@ -409,6 +409,13 @@ pub(crate) trait Stepped<const N: usize> {
 
     /// True when `event` is crossed upwards, false when downwards.
     fn rising(&self, event: Self::Event) -> bool;
+
+    /// False for an event that changes nothing where it happens (a peak): with interpolated
+    /// events, a step passes it and reports its state ([`Advanced::passed`]) instead of ending
+    /// there.
+    fn ends_step(&self, _event: Self::Event) -> bool {
+        true
+    }
 }
 
 /// Where one accepted step ended: at `target`, at the earliest state event, or after a
@@ -420,6 +427,9 @@ pub(crate) struct Advanced<const N: usize, C> {
     pub f_end: [f64; N],
     /// The event the step was cut at.
     pub event: Option<C>,
+    /// The events the step passed without ending there, before its end: each with its
+    /// instant and the interpolant's state there.
+    pub passed: Vec<(C, f64, [f64; N])>,
 }
 
 /// Steps a state through time for a flight model: step-size control, rejected steps,
@@ -542,6 +552,7 @@ impl<const N: usize, C: Copy + PartialEq> Stepper<N, C> {
         };
         self.stats.accepted += 1;
         let mut earliest: Option<(C, f64)> = None;
+        let mut passed: Vec<(C, f64, [f64; N])> = Vec::new();
         let just_found = self.last_event.filter(|&(_, at)| at == t).map(|(c, _)| c);
         for crossing in watched.filter(|&c| Some(c) != just_found) {
             let before = model.event_value(crossing, t, y, Some(&result.f_start), bounds);
@@ -563,6 +574,11 @@ impl<const N: usize, C: Copy + PartialEq> Stepper<N, C> {
                 model.event_value(crossing, t + tau, &state, Some(&rate), bounds)
             };
             let tau = find_root(at, h_step, before, after);
+            if self.control.interpolated_events && !model.ends_step(crossing) {
+                let state = dense(y, &result.f_start, &result.y, &result.f_end, h_step, tau);
+                passed.push((crossing, t + tau, state));
+                continue;
+            }
             if earliest.is_none_or(|(_, best)| tau < best) {
                 earliest = Some((crossing, tau));
             }
@@ -598,6 +614,8 @@ impl<const N: usize, C: Copy + PartialEq> Stepper<N, C> {
                 next_step_size(self.control.method, h_step, result.error)
             };
         }
+        // What the step passed after the event it ends at, the next step finds again.
+        passed.retain(|&(_, at, _)| at < t_next);
         let at_target =
             earliest.is_none() && (target - t_next).abs() <= 1e-12 * target.abs().max(1.0);
         // A breakpoint or an event starts the next step afresh, unless `keep` says otherwise.
@@ -608,6 +626,7 @@ impl<const N: usize, C: Copy + PartialEq> Stepper<N, C> {
             y: y_next,
             f_end,
             event: earliest.map(|(c, _)| c),
+            passed,
         }
     }
 }
@@ -696,6 +715,86 @@ mod tests {
             y = step(control, &f, f64::from(i) * h, &y, h, &mut stats, None).y;
         }
         y[0]
+    }
+
+    /// x'' = −x from (x, v) = (0, 1): x = sin t. Watched: the peak of x (v falls through
+    /// zero at π/2), which changes nothing, and x falling through −1/2 (at 7π/6), which ends
+    /// a step.
+    struct Oscillator;
+
+    #[derive(Debug, Clone, Copy, PartialEq)]
+    enum Watch {
+        Peak,
+        Cut,
+    }
+
+    impl Stepped<2> for Oscillator {
+        type Event = Watch;
+
+        fn derivative(&self, _t: f64, y: &[f64; 2], _bounds: (f64, f64)) -> [f64; 2] {
+            [y[1], -y[0]]
+        }
+
+        fn event_value(
+            &self,
+            event: Watch,
+            _t: f64,
+            y: &[f64; 2],
+            _f: Option<&[f64; 2]>,
+            _bounds: (f64, f64),
+        ) -> f64 {
+            match event {
+                Watch::Peak => y[1],
+                Watch::Cut => y[0] + 0.5,
+            }
+        }
+
+        fn rising(&self, _event: Watch) -> bool {
+            false
+        }
+
+        fn ends_step(&self, event: Watch) -> bool {
+            event == Watch::Cut
+        }
+    }
+
+    #[test]
+    fn an_interpolated_peak_is_passed_and_a_cut_ends_the_step() {
+        use std::f64::consts::PI;
+        let control = Control {
+            method: Method::Dp45,
+            tolerances: (1e-8, 1e-8),
+            interpolated_events: true,
+        };
+        let mut stepper = Stepper::<2, Watch>::new(control, 0.1);
+        let (mut t, mut y) = (0.0, [0.0, 1.0]);
+        let mut peaks = Vec::new();
+        let cut = loop {
+            let advanced = stepper.advance(
+                t,
+                &y,
+                10.0,
+                &Oscillator,
+                [Watch::Peak, Watch::Cut].into_iter(),
+            );
+            peaks.extend(advanced.passed.iter().map(|&(_, at, state)| (at, state)));
+            (t, y) = (advanced.t, advanced.y);
+            if advanced.event.is_some() {
+                assert_eq!(advanced.event, Some(Watch::Cut));
+                break t;
+            }
+        };
+        // One peak, at π/2 with x = 1 (the interpolant's accuracy), inside a step: no step
+        // ended there.
+        assert_eq!(peaks.len(), 1, "{peaks:?}");
+        let (at, state) = peaks[0];
+        assert!((at - PI / 2.0).abs() < 1e-6, "{at}");
+        assert!(
+            (state[0] - 1.0).abs() < 1e-6 && state[1].abs() < 1e-6,
+            "{state:?}"
+        );
+        assert!((cut - 7.0 * PI / 6.0).abs() < 1e-6, "{cut}");
+        assert!((y[0] + 0.5).abs() < 1e-6);
     }
 
     #[test]
