@@ -79,14 +79,24 @@ fn monte_carlo_statistics_match_the_full_integration() {
     }
 }
 
+/// Monte Carlo's settings for `prepared` with the flight after burnout stepped at 1e-10,
+/// with the descent's shortcut or without it: what tells them apart is the shortcut alone.
+fn shortcut_and_stepped(prepared: &thrust_design::Scenario) -> [MonteCarlo<'_>; 2] {
+    [true, false].map(|steady_descent| {
+        let mut mc = MonteCarlo::new(prepared).expect("a Monte Carlo of the example");
+        mc.settings.coast_tolerances = Some((1e-10, 1e-10));
+        mc.settings.steady_descent = steady_descent;
+        mc
+    })
+}
+
 #[test]
 fn the_steady_descent_lands_where_the_stepped_one_does() {
-    // Sample by sample at the same tolerance: the shortcut alone, landing point within 1 m
-    // (here millimetres), apogee untouched (it is flown before any canopy opens).
+    // Sample by sample: the shortcut against every step of the same flight, landing point
+    // within 1 m (here millimetres), apogee to 1e-6 (most of these samples eject before
+    // apogee, so the shortcut flies the end of the climb under the canopy too).
     let prepared = scenario("alpha_a8_dispersion.toml");
-    let shortcut = MonteCarlo::new(&prepared).expect("a Monte Carlo of the example");
-    let mut stepped = MonteCarlo::new(&prepared).expect("a Monte Carlo of the example");
-    stepped.settings.steady_descent = false;
+    let [shortcut, stepped] = shortcut_and_stepped(&prepared);
     let runs = [&shortcut, &stepped].map(|mc| mc.run(500, 7, None, &|_| {}).flown());
     for (a, b) in runs[0].iter().zip(&runs[1]) {
         assert!((a.apogee_m - b.apogee_m).abs() <= 1e-6 * b.apogee_m);
@@ -118,17 +128,17 @@ fn a_dual_deploy_descent_by_quadrature_opens_the_main_at_its_height() {
 #[test]
 fn six_dof_and_staged_descents_by_quadrature_land_where_the_stepped_ones_do() {
     // The 6-DOF model (a point mass under its canopy) and a two-stage rocket whose booster
-    // is flown on to its own landing: the shortcut against every step, same tolerance.
+    // is flown on to its own landing: the shortcut against every step of the same flight.
     for name in ["alpha_parts_c6.toml", "two_stage_c6.toml"] {
         let prepared = scenario(name);
-        let shortcut = MonteCarlo::new(&prepared).expect("a Monte Carlo of the example");
-        let mut stepped = MonteCarlo::new(&prepared).expect("a Monte Carlo of the example");
-        stepped.settings.steady_descent = false;
+        let [shortcut, stepped] = shortcut_and_stepped(&prepared);
         let runs = [&shortcut, &stepped].map(|mc| mc.run(40, 3, None, &|_| {}).flown());
         for (a, b) in runs[0].iter().zip(&runs[1]) {
             assert!(
-                (a.apogee_m - b.apogee_m).abs() <= 1e-9 * b.apogee_m,
-                "{name}"
+                (a.apogee_m - b.apogee_m).abs() <= 1e-6 * b.apogee_m,
+                "{name}: apogee {} vs {} m",
+                a.apogee_m,
+                b.apogee_m
             );
             let miss = (a.downrange_m - b.downrange_m).hypot(a.crossrange_m - b.crossrange_m);
             assert!(miss < 0.1, "{name}: landing points {miss} m apart");

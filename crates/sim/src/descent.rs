@@ -2,9 +2,10 @@
 //! descent integrated over height once the body has settled into it (the engine's
 //! `Settings::steady_descent`).
 
-use crate::engine::{Dynamics, Mode};
+use crate::engine::{Dynamics, Kinematics, Mode};
 use crate::environment::{Atmosphere, gravity_mps2};
-use crate::flight::{Environment, Settings};
+use crate::flight::{Environment, Settings, Stop};
+use crate::integrator::{dense, find_root};
 use crate::vehicle::{Deploy, Drag};
 
 /// A body's steady fall under its canopies at one height: weight and drag balanced, carried
@@ -71,14 +72,16 @@ pub(crate) fn canopy_descent_mps(
 }
 
 /// The end of a steady fall: when and where the body gets there, the drift on the way, the
-/// highest ground speed met, and the device whose deployment height it reached (`None`: the
-/// ground).
+/// highest ground speed met, the device whose deployment height it reached (`None`: the
+/// ground), and the apogee when the canopy opened on the way up: its instant and the body's
+/// motion there.
 pub(crate) struct Fell<S> {
     pub t: f64,
     pub y: S,
     pub drift_m: (f64, f64),
     pub max_speed_mps: f64,
     pub opens: Option<usize>,
+    pub apogee: Option<(f64, Kinematics)>,
 }
 
 /// Gauss–Legendre nodes and weights on [-1, 1], four points (exact for degree-7
@@ -119,6 +122,9 @@ pub(crate) fn fall_steadily<const N: usize, D: Dynamics<N>>(
 ) -> Option<Fell<D::State>> {
     let here = model.kinematics(y);
     let top = here.altitude_m;
+    if mode.apogee.is_none() && !apogee_changes_nothing(model, mode, &here, environment, settings) {
+        return None;
+    }
     let fall = model.steady_fall(mode, t, top)?;
     let steady = model.kinematics(&model.settled(y, top, &fall));
     let off = (here.vertical_velocity_mps - steady.vertical_velocity_mps)
@@ -149,9 +155,26 @@ pub(crate) fn fall_steadily<const N: usize, D: Dynamics<N>>(
             offset,
             fall,
             max_speed_mps: here.speed_mps(),
+            apogee: None,
         }
     } else {
         settle(model, mode, (t, top), offset, g_here, allowed)?
+    };
+    let apogee = match (mode.apogee, settled.apogee) {
+        (Some(_), _) => None,
+        (None, Some(crest)) => Some((
+            t + crest.after_s,
+            Kinematics {
+                downrange_m: here.downrange_m + crest.moved_m.0,
+                altitude_m: top + crest.moved_m.2,
+                horizontal_velocity_mps: crest.velocity_mps.0,
+                vertical_velocity_mps: 0.0,
+                crossrange_m: here.crossrange_m + crest.moved_m.1,
+                crossrange_velocity_mps: crest.velocity_mps.1,
+            },
+        )),
+        // Rising, yet no apogee on the way to the steady fall: left to the stepper.
+        (None, None) => return None,
     };
     let (t, fall) = (t + settled.elapsed_s, settled.fall);
     let offset = settled.offset;
@@ -215,7 +238,40 @@ pub(crate) fn fall_steadily<const N: usize, D: Dynamics<N>>(
         drift_m: drift,
         max_speed_mps: max_speed,
         opens,
+        apogee,
     })
+}
+
+/// True when passing apogee now, on the way up under an open canopy, would only be the
+/// apogee: no stage separates there, no device waits to open there (each one left opens
+/// at a height below the body), and no altitude mark lies within the body's reach
+/// (w²/2g above it, drag only shortening the climb). Never when the flight stops at apogee.
+fn apogee_changes_nothing<const N: usize, D: Dynamics<N>>(
+    model: &D,
+    mode: &Mode,
+    here: &Kinematics,
+    environment: &Environment,
+    settings: &Settings,
+) -> bool {
+    let (height, climb) = (here.altitude_m, here.vertical_velocity_mps);
+    let site = environment.site_altitude_m;
+    let g = gravity_mps2(environment.body, environment.gravity, site + height);
+    let reach = height + climb * climb / (2.0 * g);
+    settings.stop != Stop::Apogee
+        && climb > 0.0
+        && !model.acts_at_apogee()
+        && model.devices().all(|(index, device)| {
+            mode.is_deployed(index)
+                || match device.deploy {
+                    Deploy::Altitude(below) => below < height,
+                    Deploy::Ejection => true,
+                    Deploy::Apogee | Deploy::Trigger { .. } => false,
+                }
+        })
+        && model
+            .altitude_marks()
+            .iter()
+            .all(|&(_, mark)| site + height >= mark || site + reach < mark)
 }
 
 /// The next deployment on the way down from `top` m above the site: the highest altitude
@@ -245,18 +301,32 @@ fn next_deployment<const N: usize, D: Dynamics<N>>(
 }
 
 /// Where a canopy's transient leaves the body: the time it took, how far it moved (along,
-/// across, up; m), its velocity's offset from the steady fall there, that steady fall, and
-/// the highest ground speed on the way.
+/// across, up; m), its velocity's offset from the steady fall there, that steady fall, the
+/// highest ground speed on the way, and the apogee it passed, if it started rising.
 struct Settling {
     elapsed_s: f64,
     moved_m: [f64; 3],
     offset: [f64; 3],
     fall: SteadyFall,
     max_speed_mps: f64,
+    apogee: Option<Crest>,
+}
+
+/// The top of a transient that starts on the way up: when, after its start (s), how far the
+/// body had moved (along, across, up; m), and its ground velocity there (along, across; m/s).
+struct Crest {
+    after_s: f64,
+    moved_m: (f64, f64, f64),
+    velocity_mps: (f64, f64),
 }
 
 /// The most steps [`settle`] takes before it leaves the descent to the stepper.
 const SETTLE_STEPS: usize = 2000;
+
+/// The settling step while the body still climbs, as a fraction of v/g: short enough that
+/// the apogee met on the way (found on the steps' cubic interpolant) agrees with the stepped
+/// flight's to 1e-6 (a fifth of v/g left it 3e-6 off; tested).
+const CLIMB_STEP_FRACTION: f64 = 0.05;
 
 /// How far [`settle`] lets the body drop before it reads the steady fall again, m: the air's
 /// density changes by about 0.025 % over it, the descent speed by half that.
@@ -281,12 +351,16 @@ fn settle<const N: usize, D: Dynamics<N>>(
     let (mut fall, mut fall_height) = (model.steady_fall(mode, t, top)?, top);
     let mut velocity = [offset[0], offset[1], offset[2] - fall.descent_mps];
     let (mut elapsed, mut moved, mut max_speed) = (0.0, [0.0; 3], 0.0f64);
+    let mut apogee = None;
     let (floor, _) = next_deployment(model, mode, top)?;
     for _ in 0..SETTLE_STEPS {
         let v = fall.descent_mps;
         let ground = |a: [f64; 3]| [a[0] + fall.drift_mps.0, a[1] + fall.drift_mps.1, a[2]];
         let speed_of = |a: [f64; 3]| (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]).sqrt();
-        max_speed = max_speed.max(speed_of(ground(velocity)));
+        if velocity[2] < 0.0 {
+            // The descent's speed (a climb under the canopy is no descent).
+            max_speed = max_speed.max(speed_of(ground(velocity)));
+        }
         let off = (velocity[0].abs())
             .max(velocity[1].abs())
             .max((velocity[2] + v).abs());
@@ -297,10 +371,16 @@ fn settle<const N: usize, D: Dynamics<N>>(
                 offset: [velocity[0], velocity[1], velocity[2] + v],
                 fall,
                 max_speed_mps: max_speed,
+                apogee,
             });
         }
         let k = g_mps2 / (v * v);
-        let h = 0.2 * v / g_mps2 / (speed_of(velocity) / v).max(1.0);
+        let fraction = if velocity[2] > 0.0 {
+            CLIMB_STEP_FRACTION
+        } else {
+            0.2
+        };
+        let h = fraction * v / g_mps2 / (speed_of(velocity) / v).max(1.0);
         let rate = |a: [f64; 3]| {
             let drag = k * speed_of(a);
             [-drag * a[0], -drag * a[1], -g_mps2 - drag * a[2]]
@@ -313,11 +393,32 @@ fn settle<const N: usize, D: Dynamics<N>>(
         let k3 = rate(a3);
         let a4 = along(velocity, k3, h);
         let k4 = rate(a4);
+        let (moved_before, velocity_before) = (moved, velocity);
         for i in 0..3 {
             // The displacement integrates the velocity the stages met (ground: plus wind).
             let wind = [fall.drift_mps.0, fall.drift_mps.1, 0.0][i];
             moved[i] += h * ((velocity[i] + 2.0 * a2[i] + 2.0 * a3[i] + a4[i]) / 6.0 + wind);
             velocity[i] += h * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]) / 6.0;
+        }
+        if apogee.is_none() && velocity_before[2] > 0.0 && velocity[2] <= 0.0 {
+            // The climb ends inside this step: its instant and place from the cubic Hermite
+            // interpolant of (position, velocity) over the step, to 1e-10 s.
+            let wind = fall.drift_mps;
+            let pack = |m: [f64; 3], a: [f64; 3]| [m[0], m[1], m[2], a[0], a[1], a[2]];
+            let slope =
+                |a: [f64; 3], r: [f64; 3]| [a[0] + wind.0, a[1] + wind.1, a[2], r[0], r[1], r[2]];
+            let start = pack(moved_before, velocity_before);
+            let end = pack(moved, velocity);
+            let (start_rate, end_rate) =
+                (slope(velocity_before, k1), slope(velocity, rate(velocity)));
+            let at = |tau: f64| dense(&start, &start_rate, &end, &end_rate, h, tau);
+            let tau = find_root(|tau| at(tau)[5], h, velocity_before[2], velocity[2]);
+            let crest = at(tau);
+            apogee = Some(Crest {
+                after_s: elapsed + tau,
+                moved_m: (crest[0], crest[1], crest[2]),
+                velocity_mps: (crest[3] + wind.0, crest[4] + wind.1),
+            });
         }
         elapsed += h;
         let height = top + moved[2];

@@ -118,6 +118,11 @@ pub trait Dynamics<const N: usize> {
         false
     }
 
+    /// True when [`Dynamics::at_apogee`] would change something at the next apogee.
+    fn acts_at_apogee(&self) -> bool {
+        false
+    }
+
     /// When powered flight ends, s.
     fn final_burnout_s(&self) -> f64;
 
@@ -548,7 +553,6 @@ pub fn run<const N: usize, D: Dynamics<N>>(
         if settings.steady_descent
             && !settings.record
             && canopy_open
-            && mode.apogee.is_some()
             && pending.is_empty()
             && t >= model.final_burnout_s()
             && breakpoints.after(t) >= settings.max_time_s
@@ -562,6 +566,12 @@ pub fn run<const N: usize, D: Dynamics<N>>(
                 Some(max_descent.map_or(fell.max_speed_mps, |m| m.max(fell.max_speed_mps)));
             // The stepper starts afresh from the new state.
             stepper.forget();
+            if let Some((at, crest)) = fell.apogee {
+                // Passed in the canopy's transient (only where it changes nothing else).
+                track.apogee = Some((at, crest.altitude_m));
+                track.apogee_position_m = (crest.downrange_m, crest.crossrange_m);
+                reach_apogee(&mut happenings!(at, crest));
+            }
             let k = model.kinematics(&y);
             let mut happenings = happenings!(t, k);
             match fell.opens {
@@ -822,9 +832,8 @@ fn pass_apogee<const N: usize, D: Dynamics<N>>(
     y: &D::State,
     happenings: &mut Happenings,
 ) -> bool {
+    reach_apogee(happenings);
     let k = happenings.kinematics;
-    happenings.mode.apogee = Some((happenings.t, k.altitude_m));
-    happenings.event(EventKind::Apogee, None);
     let reshaped = model.at_apogee(happenings.t, y, happenings);
     let (height, vertical) = (k.altitude_m, k.vertical_velocity_mps);
     happenings.open(model.devices(), |_, device| match device.deploy {
@@ -833,6 +842,12 @@ fn pass_apogee<const N: usize, D: Dynamics<N>>(
         rule => rule.margin(height, vertical).is_some_and(|m| m <= 0.0),
     });
     reshaped
+}
+
+/// The apogee itself under `happenings`: the mode knows it, the event is recorded.
+fn reach_apogee(happenings: &mut Happenings) {
+    happenings.mode.apogee = Some((happenings.t, happenings.kinematics.altitude_m));
+    happenings.event(EventKind::Apogee, None);
 }
 
 /// Flies `model` from the pad: it rests until thrust exceeds the weight along the rail,

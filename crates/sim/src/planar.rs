@@ -362,8 +362,7 @@ impl Dynamics<4> for Planar<'_> {
 
     /// A payload released at apogee: the stage below it drops and falls on its own.
     fn at_apogee(&mut self, t: f64, y: &PlanarState, happenings: &mut Happenings) -> bool {
-        let Stack { low, high } = self.stack;
-        if !(low + 1 < high && self.stages[low].separates_at_apogee) {
+        if !self.acts_at_apogee() {
             return false;
         }
         // Its own flight passes apogee again at its start, opening its own devices there.
@@ -373,6 +372,11 @@ impl Dynamics<4> for Planar<'_> {
         };
         self.drop_lowest(t, y, mode, happenings);
         true
+    }
+
+    fn acts_at_apogee(&self) -> bool {
+        let Stack { low, high } = self.stack;
+        low + 1 < high && self.stages[low].separates_at_apogee
     }
 
     fn final_burnout_s(&self) -> f64 {

@@ -442,6 +442,19 @@ fn the_impulse_frame_flies_a_zigzag_curve_exactly_in_a_few_steps() {
     assert!(relative(planar[1].max_speed_mps, planar[2].max_speed_mps) < 1e-8);
 }
 
+/// From rest at apogee H in constant air, quadratic drag of terminal speed v: the height
+/// fallen by t is (v²/g) ln cosh(g t / v), so the ground comes (v/g) arcosh(exp(g H / v²))
+/// after apogee (to `tolerance_s`).
+fn assert_fall_from_apogee(name: &str, flight: &Flight, terminal: f64, tolerance_s: f64) {
+    let fall_s = terminal / G * (G * flight.apogee_m / (terminal * terminal)).exp().acosh();
+    let landing_s = flight.landing_time_s.unwrap();
+    assert!(
+        (landing_s - flight.apogee_time_s - fall_s).abs() < tolerance_s,
+        "{name}: lands {landing_s} s, apogee {} s + fall {fall_s} s",
+        flight.apogee_time_s
+    );
+}
+
 #[test]
 fn a_fall_from_apogee_under_a_canopy_takes_the_closed_form_time() {
     // From rest at apogee H in constant air, quadratic drag: the height fallen by t is
@@ -458,12 +471,54 @@ fn a_fall_from_apogee_under_a_canopy_takes_the_closed_form_time() {
     let air = environment(Atmosphere::Constant);
     for (name, s, tolerance_s) in [("stepped", stepped, 1e-9), ("shortcut", shortcut, 1e-4)] {
         let flight = fly(&airframe, &motor, &air, &LAUNCH, &s).unwrap();
-        let fall_s = terminal / G * (G * flight.apogee_m / (terminal * terminal)).exp().acosh();
-        let landing_s = flight.landing_time_s.unwrap();
+        assert_fall_from_apogee(name, &flight, terminal, tolerance_s);
+    }
+}
+
+#[test]
+fn a_canopy_opened_on_the_way_up_tops_out_at_the_closed_form_height() {
+    // The charge fires 3 s after burnout, still climbing at w₀: from there quadratic drag
+    // with terminal speed v (canopy and body) stops the climb after (v/g) atan(w₀/v), at
+    // (v²/2g) ln(1 + w₀²/v²) above, and the fall from that apogee takes the closed-form
+    // time above. Stepped to 1e-10, and by the Monte Carlo shortcut (the climb and the
+    // transient by the settling model), each against it.
+    let (mut airframe, mut motor, terminal) = parachute_case();
+    airframe.recovery[0].deploy = Deploy::Ejection;
+    motor.delay_s = Some(3.0);
+    let stepped = settings(Method::Dp45, 1e-3, 1e-10, Stop::Landing);
+    let shortcut = Settings {
+        steady_descent: true,
+        ..stepped
+    };
+    let air = environment(Atmosphere::Constant);
+    // (apogee, relative; apogee time, s; landing time, s)
+    let cases = [
+        ("stepped", stepped, (1e-9, 1e-9, 1e-9)),
+        ("shortcut", shortcut, (1e-7, 1e-5, 1e-4)),
+    ];
+    for (name, s, (apogee_rtol, apogee_s, tolerance_s)) in cases {
+        let flight = fly(&airframe, &motor, &air, &LAUNCH, &s).unwrap();
+        let opened = flight
+            .events
+            .iter()
+            .find(|e| e.kind == EventKind::Deployment)
+            .unwrap();
+        let climb = opened.speed_mps;
+        assert!(climb > terminal, "{name}: opens at {climb} m/s");
+        let rise_s = terminal / G * (climb / terminal).atan();
+        let rise_m = terminal * terminal / (2.0 * G) * (1.0 + (climb / terminal).powi(2)).ln();
         assert!(
-            (landing_s - flight.apogee_time_s - fall_s).abs() < tolerance_s,
-            "{name}: lands {landing_s} s, apogee {} s + fall {fall_s} s",
-            flight.apogee_time_s
+            relative(flight.apogee_m, opened.altitude_m + rise_m) < apogee_rtol,
+            "{name}: apogee {} m, opened at {} m + {rise_m} m",
+            flight.apogee_m,
+            opened.altitude_m
         );
+        assert!(
+            (flight.apogee_time_s - opened.time_s - rise_s).abs() < apogee_s,
+            "{name}: apogee at {} s, opened at {} s + {rise_s} s",
+            flight.apogee_time_s,
+            opened.time_s
+        );
+        assert_fall_from_apogee(name, &flight, terminal, tolerance_s);
     }
 }
