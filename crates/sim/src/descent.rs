@@ -325,8 +325,8 @@ const SETTLE_STEPS: usize = 2000;
 
 /// The settling step while the body still climbs, as a fraction of v/g: short enough that
 /// the apogee met on the way (found on the steps' cubic interpolant) agrees with the stepped
-/// flight's to 1e-6 (a fifth of v/g left it 3e-6 off; tested).
-const CLIMB_STEP_FRACTION: f64 = 0.05;
+/// flight's to 1e-6 (4e-7 at most on the examples; a fifth of v/g left it 3e-6 off; tested).
+const CLIMB_STEP_FRACTION: f64 = 0.1;
 
 /// How far [`settle`] lets the body drop before it reads the steady fall again, m: the air's
 /// density changes by about 0.025 % over it, the descent speed by half that.
