@@ -265,7 +265,8 @@ pub fn perturbed_vehicle(nominal: &Vehicle, p: &Perturbation) -> Result<Vehicle,
 }
 
 /// A motor with its curve scaled by the total-impulse offset of `p` (its propellant mass
-/// kept) and its delay offset; `None` when `p` changes neither.
+/// kept) and its delay offset; `None` when `p` changes neither. The sample's motor carries
+/// what flies (its curve, masses and size), not the names and comments of its file.
 fn scaled_propulsion(
     propulsion: &Propulsion,
     kind: ModelKind,
@@ -275,7 +276,16 @@ fn scaled_propulsion(
         return Ok(None);
     }
     let factor: f64 = 1.0 + p.total_impulse_percent / 100.0;
-    let mut motor = propulsion.motor.clone();
+    let nominal = &propulsion.motor;
+    let mut motor = thrust_parser::Motor {
+        designation: String::new(),
+        common_name: String::new(),
+        manufacturer: String::new(),
+        comments: String::new(),
+        delays: thrust_parser::Delays::default(),
+        points: nominal.points.clone(),
+        ..*nominal
+    };
     for point in &mut motor.points {
         point.thrust_n *= factor.max(0.0);
     }
