@@ -1,17 +1,44 @@
 //! The piecewise-linear thrust model.
 
 use crate::ThrustModel;
+use std::sync::atomic::{AtomicUsize, Ordering};
 use thrust_parser::Motor;
 
 /// Straight lines between a motor's normalised points; a step (two points at one time)
 /// switches to the later value at that instant. Impulse is the exact integral (trapezoids).
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug)]
 pub struct LinearThrust {
     times_s: Vec<f64>,
     thrusts_n: Vec<f64>,
     /// Impulse from 0 to each point, N·s.
     cumulative_ns: Vec<f64>,
+    /// The segment the last look-up fell in, where the next one starts: a flight's look-ups
+    /// move forward a little at a time. Any value is a valid start, so threads sharing a
+    /// model need no ordering between them (relaxed).
+    hint: AtomicUsize,
 }
+
+impl Clone for LinearThrust {
+    fn clone(&self) -> LinearThrust {
+        LinearThrust {
+            times_s: self.times_s.clone(),
+            thrusts_n: self.thrusts_n.clone(),
+            cumulative_ns: self.cumulative_ns.clone(),
+            hint: AtomicUsize::new(self.hint.load(Ordering::Relaxed)),
+        }
+    }
+}
+
+impl PartialEq for LinearThrust {
+    /// The same curve (where a look-up last fell does not count).
+    fn eq(&self, other: &LinearThrust) -> bool {
+        (&self.times_s, &self.thrusts_n, &self.cumulative_ns)
+            == (&other.times_s, &other.thrusts_n, &other.cumulative_ns)
+    }
+}
+
+/// How far [`LinearThrust`]'s look-up walks from its last segment before it searches.
+const HINT_WALK: usize = 4;
 
 impl LinearThrust {
     /// The model through `motor`'s points.
@@ -49,6 +76,7 @@ impl LinearThrust {
             times_s,
             thrusts_n,
             cumulative_ns,
+            hint: AtomicUsize::new(0),
         }
     }
 
@@ -69,11 +97,21 @@ impl LinearThrust {
         if !(first..=last).contains(&time_s) {
             return None;
         }
-        Some(
-            self.times_s
-                .partition_point(|&t| t <= time_s)
-                .saturating_sub(1),
-        )
+        let times = &self.times_s;
+        let mut i = self.hint.load(Ordering::Relaxed).min(times.len() - 1);
+        for _ in 0..HINT_WALK {
+            if times[i] > time_s {
+                i -= 1;
+            } else if times.get(i + 1).is_some_and(|&next| next <= time_s) {
+                i += 1;
+            } else {
+                self.hint.store(i, Ordering::Relaxed);
+                return Some(i);
+            }
+        }
+        let i = times.partition_point(|&t| t <= time_s).saturating_sub(1);
+        self.hint.store(i, Ordering::Relaxed);
+        Some(i)
     }
 
     fn thrust_in(&self, i: usize, time_s: f64) -> f64 {
@@ -160,5 +198,30 @@ mod tests {
         assert_eq!(model.thrust_n(1.0 + 1e-12), 0.0);
         assert_eq!(model.impulse_ns(5.0), 2.5);
         assert_eq!(model.impulse_ns(-1.0), 0.0);
+    }
+
+    proptest::proptest! {
+        #[test]
+        fn the_walk_from_the_last_segment_finds_what_a_search_finds(
+            gaps in proptest::collection::vec(0u8..4, 1..40),
+            queries in proptest::collection::vec(0.0f64..1.0, 1..60),
+        ) {
+            // Times with repeats (steps), looked up in any order, some outside the curve:
+            // the segment is always the last point at or before the time, as a binary
+            // search over the points says.
+            let mut t = 0.0;
+            let model = LinearThrust::from_points(gaps.iter().map(|&gap| {
+                t += f64::from(gap) * 0.25;
+                (t, 1.0)
+            }));
+            let (start, end) = (model.times_s[0], model.burn_end_s());
+            for q in queries {
+                let time = q * (end + 0.5) - 0.25;
+                let expected = (start..=end)
+                    .contains(&time)
+                    .then(|| model.times_s.partition_point(|&p| p <= time).saturating_sub(1));
+                proptest::prop_assert_eq!(model.segment(time), expected);
+            }
+        }
     }
 }
