@@ -24,7 +24,7 @@ use crate::integrator::{Breakpoints, Stepped};
 /// a(t) tabulated, with its first and second integrals at each node.
 #[derive(Debug, Clone, PartialEq)]
 pub(crate) struct PushTable {
-    /// The nodes, increasing; the last one's `start_mps2` and `end_mps2` unused.
+    /// The nodes, increasing; the last one's `start_mps2` and `slope_mps3` unused.
     nodes: Vec<Node>,
     /// The segment the last look-up fell in: steps move forward, so the next look-up
     /// starts there.
@@ -37,8 +37,8 @@ struct Node {
     time_s: f64,
     /// a at the start of the segment (its right-hand limit), m/s².
     start_mps2: f64,
-    /// a at the segment's end (its left-hand limit at the next node), m/s².
-    end_mps2: f64,
+    /// a's slope across the segment (to its left-hand limit at the next node), m/s³.
+    slope_mps3: f64,
     /// ∫a from the first node, m/s.
     velocity_mps: f64,
     /// ∫∫a from the first node, m.
@@ -62,7 +62,7 @@ impl PushTable {
                 table.push(Node {
                     time_s: t0,
                     start_mps2: 0.0,
-                    end_mps2: 0.0,
+                    slope_mps3: 0.0,
                     velocity_mps: velocity,
                     position_m: position,
                     third_m_s: third,
@@ -82,7 +82,12 @@ impl PushTable {
             table.push(Node {
                 time_s: t0,
                 start_mps2: start,
-                end_mps2: end,
+                // A segment of no width is never looked up.
+                slope_mps3: if width > 0.0 {
+                    (end - start) / width
+                } else {
+                    0.0
+                },
                 velocity_mps: velocity,
                 position_m: position,
                 third_m_s: third,
@@ -130,15 +135,20 @@ impl PushTable {
             i += 1;
         }
         self.hint.set(i);
-        let (node, width) = (&nodes[i], nodes[i + 1].time_s - nodes[i].time_s);
-        let (start, slope) = (node.start_mps2, (node.end_mps2 - node.start_mps2) / width);
+        let node = &nodes[i];
+        let (start, slope) = (node.start_mps2, node.slope_mps3);
         let s = t - node.time_s;
         let (v0, p0) = (node.velocity_mps, node.position_m);
+        // Multiplications where the divisions by constants were: a few cycles each instead
+        // of a division's latency (the last bit may differ).
+        const SIXTH: f64 = 1.0 / 6.0;
+        const TWENTY_FOURTH: f64 = 1.0 / 24.0;
         [
             start + slope * s,
             v0 + s * (start + 0.5 * slope * s),
-            p0 + s * (v0 + s * (0.5 * start + slope * s / 6.0)),
-            node.third_m_s + s * (p0 + s * (0.5 * v0 + s * (start / 6.0 + slope * s / 24.0))),
+            p0 + s * (v0 + s * (0.5 * start + slope * s * SIXTH)),
+            node.third_m_s
+                + s * (p0 + s * (0.5 * v0 + s * (start * SIXTH + slope * s * TWENTY_FOURTH))),
         ]
     }
 }
