@@ -336,10 +336,11 @@ const SETTLE_REFRESH_M: f64 = 2.0;
 /// fall there, flown to within a quarter of `allowed` of it: the air velocity a obeys
 /// a' = g − (g/v²)|a|a, v the steady descent speed, with v and the wind the model's own,
 /// read again every [`SETTLE_REFRESH_M`] of height (`g_mps2` held: the transient lasts a few
-/// v/g). Classic
-/// Runge–Kutta, steps of a fifth of the settling time v/g and shorter while the body is
-/// faster than v (|a|·h·g/v² ≤ 0.2). `None` when it reaches the ground or the next deployment
-/// ([`next_deployment`]) first, or does not settle.
+/// v/g). Classic Runge–Kutta, steps of a fifth of the settling time v/g
+/// ([`CLIMB_STEP_FRACTION`] of it while the body still climbs) and shorter while the body is
+/// faster than v (|a|·h·g/v² ≤ that fraction); a climb's end is its apogee. `None` when it
+/// reaches the ground or the next deployment ([`next_deployment`]) first, or does not
+/// settle.
 fn settle<const N: usize, D: Dynamics<N>>(
     model: &D,
     mode: &Mode,
