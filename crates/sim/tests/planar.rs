@@ -660,3 +660,43 @@ fn a_payload_released_at_apogee_and_its_booster_each_land_at_their_own_terminal_
         "{fall_s}"
     );
 }
+
+#[test]
+fn peaks_read_off_the_interpolant_match_the_steps_cut_at_them() {
+    // The C6 Alpha off a 5° tilted rail, DP45 at 1e-10: its speed and dynamic pressure peak
+    // inside the burn (the thrust falls below the drag before burnout). Stepped exactly to
+    // each peak, and with interpolated events, where a step passes a peak and reads it off
+    // its interpolant: the same maxima to the cubic interpolant's accuracy (1e-9 here), at
+    // the same instant.
+    let (_, stage) = alpha(c6());
+    let tilted = Launch {
+        elevation_deg: 85.0,
+        ..VERTICAL
+    };
+    let exact = tight(Method::Dp45, 0.001, 1e-10);
+    let interpolated = Settings {
+        interpolated_events: true,
+        ..exact
+    };
+    let [cut, passed] = [exact, interpolated].map(|settings| {
+        fly_planar(
+            std::slice::from_ref(&stage),
+            Guidance::GravityTurn,
+            &us1976(),
+            &tilted,
+            &settings,
+        )
+        .unwrap()
+    });
+    assert!(
+        cut.max_q_time_s < cut.burnout_time_s,
+        "{}",
+        cut.max_q_time_s
+    );
+    assert!(relative(passed.max_speed_mps, cut.max_speed_mps) < 1e-8);
+    assert!(relative(passed.max_q_pa, cut.max_q_pa) < 1e-8);
+    assert!((passed.max_q_time_s - cut.max_q_time_s).abs() < 1e-9);
+    assert!(relative(passed.apogee_m, cut.apogee_m) < 1e-9);
+    // Passing the peaks saves the steps that ended there.
+    assert!(passed.stats.evaluations < cut.stats.evaluations);
+}
