@@ -122,15 +122,21 @@ pub(crate) fn fall_steadily<const N: usize, D: Dynamics<N>>(
 ) -> Option<Fell<D::State>> {
     let here = model.kinematics(y);
     let top = here.altitude_m;
+    if top.is_nan() || top <= 0.0 {
+        return None;
+    }
     if mode.apogee.is_none() && !apogee_changes_nothing(model, mode, &here, environment, settings) {
         return None;
     }
     let fall = model.steady_fall(mode, t, top)?;
     let steady = model.kinematics(&model.settled(y, top, &fall));
-    let off = (here.vertical_velocity_mps - steady.vertical_velocity_mps)
-        .abs()
-        .max((here.horizontal_velocity_mps - steady.horizontal_velocity_mps).abs())
-        .max((here.crossrange_velocity_mps - steady.crossrange_velocity_mps).abs());
+    // The velocity's offset from the steady fall: (along, across, up), m/s.
+    let offset = [
+        here.horizontal_velocity_mps - steady.horizontal_velocity_mps,
+        here.crossrange_velocity_mps - steady.crossrange_velocity_mps,
+        here.vertical_velocity_mps - steady.vertical_velocity_mps,
+    ];
+    let off = offset.iter().fold(0.0f64, |worst, d| worst.max(d.abs()));
     let g_here = gravity_mps2(
         environment.body,
         environment.gravity,
@@ -139,15 +145,6 @@ pub(crate) fn fall_steadily<const N: usize, D: Dynamics<N>>(
     let allowed = (STEADY_MISS_M * g_here)
         .sqrt()
         .min(STEADY_FRACTION * fall.descent_mps);
-    if top.is_nan() || top <= 0.0 {
-        return None;
-    }
-    // The velocity's offset from the steady fall: (along, across, up), m/s.
-    let offset = [
-        here.horizontal_velocity_mps - steady.horizontal_velocity_mps,
-        here.crossrange_velocity_mps - steady.crossrange_velocity_mps,
-        here.vertical_velocity_mps - steady.vertical_velocity_mps,
-    ];
     let settled = if off <= allowed {
         Settling {
             elapsed_s: 0.0,
@@ -404,21 +401,20 @@ fn settle<const N: usize, D: Dynamics<N>>(
         if apogee.is_none() && velocity_before[2] > 0.0 && velocity[2] <= 0.0 {
             // The climb ends inside this step: its instant and place from the cubic Hermite
             // interpolant of (position, velocity) over the step, to 1e-10 s.
-            let wind = fall.drift_mps;
+            // (position, air velocity), its rate (ground velocity, the air's acceleration).
             let pack = |m: [f64; 3], a: [f64; 3]| [m[0], m[1], m[2], a[0], a[1], a[2]];
-            let slope =
-                |a: [f64; 3], r: [f64; 3]| [a[0] + wind.0, a[1] + wind.1, a[2], r[0], r[1], r[2]];
             let start = pack(moved_before, velocity_before);
             let end = pack(moved, velocity);
-            let (start_rate, end_rate) =
-                (slope(velocity_before, k1), slope(velocity, rate(velocity)));
+            let start_rate = pack(ground(velocity_before), k1);
+            let end_rate = pack(ground(velocity), rate(velocity));
             let at = |tau: f64| dense(&start, &start_rate, &end, &end_rate, h, tau);
             let tau = find_root(|tau| at(tau)[5], h, velocity_before[2], velocity[2]);
             let crest = at(tau);
+            let crest_ground = ground([crest[3], crest[4], crest[5]]);
             apogee = Some(Crest {
                 after_s: elapsed + tau,
                 moved_m: (crest[0], crest[1], crest[2]),
-                velocity_mps: (crest[3] + wind.0, crest[4] + wind.1),
+                velocity_mps: (crest_ground[0], crest_ground[1]),
             });
         }
         elapsed += h;
