@@ -15,6 +15,7 @@ use crate::flight::{
 };
 use crate::impulse_frame::{Burn, Framed, minus, plus};
 use crate::integrator::{Breakpoints, Control, StepStats, Stepped, Stepper};
+pub use crate::pad::fly_from_pad;
 use crate::vehicle::{Deploy, RecoveryDevice};
 
 /// What the engine reads off any model's state: position and velocity in the launch plane.
@@ -283,7 +284,7 @@ impl Happenings<'_> {
     }
 }
 
-fn event_at(kind: EventKind, device: Option<String>, t: f64, k: &Kinematics) -> Event {
+pub(crate) fn event_at(kind: EventKind, device: Option<String>, t: f64, k: &Kinematics) -> Event {
     Event {
         kind,
         device,
@@ -562,8 +563,7 @@ pub fn run<const N: usize, D: Dynamics<N>>(
             y = fell.y;
             track.drift_m.0 += fell.drift_m.0;
             track.drift_m.1 += fell.drift_m.1;
-            max_descent =
-                Some(max_descent.map_or(fell.max_speed_mps, |m| m.max(fell.max_speed_mps)));
+            raise(&mut max_descent, fell.max_speed_mps);
             // The stepper starts afresh from the new state.
             stepper.forget();
             if let Some((at, crest)) = fell.apogee {
@@ -667,16 +667,14 @@ pub fn run<const N: usize, D: Dynamics<N>>(
             let state = D::State::from(state);
             let k = model.kinematics(&state);
             match crossing {
-                Crossing::SpeedPeak if k.speed_mps() > max_speed.0 => {
-                    max_speed = (k.speed_mps(), at, k.altitude_m);
+                Crossing::SpeedPeak => {
+                    raise_peak(&mut max_speed, (k.speed_mps(), at, k.altitude_m))
                 }
                 Crossing::QPeak => {
                     let peak = model.evaluate(&mode, at, &state, at).sample;
-                    if peak.dynamic_pressure_pa > max_q.0 {
-                        max_q = (peak.dynamic_pressure_pa, at, k.altitude_m);
-                    }
+                    raise_peak(&mut max_q, (peak.dynamic_pressure_pa, at, k.altitude_m));
                     if let Some(mach) = peak.mach {
-                        max_mach = Some(max_mach.map_or(mach, |m| m.max(mach)));
+                        raise(&mut max_mach, mach);
                     }
                 }
                 _ => {}
@@ -711,18 +709,16 @@ pub fn run<const N: usize, D: Dynamics<N>>(
         let now = ((mode.apogee.is_none() && settings.maxima) || settings.record)
             .then(|| model.evaluate(&mode, t, &y, t));
         if mode.apogee.is_none() {
-            let speed = k.speed_mps();
-            if speed > max_speed.0 {
-                max_speed = (speed, t, k.altitude_m);
-            }
+            raise_peak(&mut max_speed, (k.speed_mps(), t, k.altitude_m));
         }
         if let (None, Some(now)) = (mode.apogee, &now) {
-            if now.sample.dynamic_pressure_pa > max_q.0 {
-                max_q = (now.sample.dynamic_pressure_pa, t, k.altitude_m);
-            }
+            raise_peak(
+                &mut max_q,
+                (now.sample.dynamic_pressure_pa, t, k.altitude_m),
+            );
             max_acceleration = max_acceleration.max(model.speed_rate(&y, &now.derivative));
             if let Some(mach) = now.sample.mach {
-                max_mach = Some(max_mach.map_or(mach, |m| m.max(mach)));
+                raise(&mut max_mach, mach);
             }
             // Off the rail, while the air speed counts (the dynamic pressure of 10 m/s).
             let air_speed = || {
@@ -740,15 +736,10 @@ pub fn run<const N: usize, D: Dynamics<N>>(
                 && !mode.on_rail
                 && air_speed() > 10.0
             {
-                track.max_angle_of_attack_deg = Some(
-                    track
-                        .max_angle_of_attack_deg
-                        .map_or(angle, |m| m.max(angle)),
-                );
+                raise(&mut track.max_angle_of_attack_deg, angle);
             }
         } else if k.vertical_velocity_mps < 0.0 {
-            let descent = k.speed_mps();
-            max_descent = Some(max_descent.map_or(descent, |m| m.max(descent)));
+            raise(&mut max_descent, k.speed_mps());
         }
         if let (true, Some(now)) = (settings.record, now) {
             track.samples.push(drifted(now.sample, track.drift_m));
@@ -844,75 +835,22 @@ fn pass_apogee<const N: usize, D: Dynamics<N>>(
     reshaped
 }
 
+/// `highest` becomes `value` if that is higher (or the first).
+fn raise(highest: &mut Option<f64>, value: f64) {
+    *highest = Some(highest.map_or(value, |h| h.max(value)));
+}
+
+/// `highest` (value, time, height) becomes `peak` if its value is higher.
+fn raise_peak(highest: &mut (f64, f64, f64), peak: (f64, f64, f64)) {
+    if peak.0 > highest.0 {
+        *highest = peak;
+    }
+}
+
 /// The apogee itself under `happenings`: the mode knows it, the event is recorded.
 fn reach_apogee(happenings: &mut Happenings) {
     happenings.mode.apogee = Some((happenings.t, happenings.kinematics.altitude_m));
     happenings.event(EventKind::Apogee, None);
-}
-
-/// Flies `model` from the pad: it rests until thrust exceeds the weight along the rail,
-/// then [`run`]s to the end.
-pub fn fly_from_pad<const N: usize, D: Dynamics<N>>(
-    model: &mut D,
-    environment: &Environment,
-    launch: &Launch,
-    settings: &Settings,
-) -> Result<(Track, f64, Vec<Event>), SimError> {
-    check_settings(settings)?;
-    let g = gravity_mps2(
-        environment.body,
-        environment.gravity,
-        environment.site_altitude_m,
-    );
-    let times = model.pad_times();
-    let sine = model.rail_sine();
-    let t0 = first_positive(
-        |t| model.pad_thrust_n(t) - model.pad_mass_kg(t) * g * sine,
-        &times,
-    )
-    .ok_or_else(|| SimError::NeverLeavesPad {
-        peak_thrust_n: peak_between(|t| model.pad_thrust_n(t), &times),
-        weight_n: model.pad_mass_kg(0.0) * g * sine,
-    })?;
-    // Held down: released then, if the thrust still lifts it.
-    let t0 = if launch.hold_down_s > t0 {
-        let release = launch.hold_down_s;
-        let (thrust, weight) = (
-            model.pad_thrust_n(release),
-            model.pad_mass_kg(release) * g * sine,
-        );
-        if thrust <= weight {
-            return Err(SimError::Input(format!(
-                "released from the hold-down at {release} s, the thrust ({thrust:.2} N) no longer lifts the rocket ({weight:.2} N)"
-            )));
-        }
-        release
-    } else {
-        t0
-    };
-    let mode = Mode {
-        deployed: 0,
-        on_rail: launch.guided_length_m > 0.0,
-        apogee: None,
-    };
-    let y0 = model.initial_state();
-    let opening = vec![
-        Event {
-            kind: EventKind::Ignition,
-            device: model.ignition_label(),
-            time_s: 0.0,
-            altitude_m: 0.0,
-            speed_mps: 0.0,
-        },
-        event_at(EventKind::Liftoff, None, t0, &model.kinematics(&y0)),
-    ];
-    let conditions = Conditions {
-        environment,
-        launch,
-        settings,
-    };
-    let track = run(model, mode, (t0, y0), &conditions, true)?;
-    Ok((track, t0, opening))
 }
 
 /// The integration settings every model needs.
@@ -1027,56 +965,6 @@ fn push_maxima(
         altitude_m: max_q.2,
         speed_mps: q_speed,
     });
-}
-
-/// The sample instants of the lift-off search: each interval of `times` in 16 parts (the
-/// spline and polynomial curves bend between points).
-fn search_grid(times: &[f64]) -> impl Iterator<Item = f64> + '_ {
-    times
-        .windows(2)
-        .flat_map(|pair| interval_grid(pair[0], pair[1], 1..=16))
-}
-
-/// The instants `parts` sixteenths of the way from `a` to `b`.
-fn interval_grid(a: f64, b: f64, parts: impl Iterator<Item = u8>) -> impl Iterator<Item = f64> {
-    parts.map(move |k| a + (b - a) * f64::from(k) / 16.0)
-}
-
-/// The first time `excess` turns positive, from 0 through `times`, by the Illinois method to
-/// 1e-13 s. An interval of `times` whose end is above zero holds one crossing (a curve less
-/// a slowly falling weight bends too little for more), bracketed at once; one whose end is
-/// not is searched on its 16 grid samples for a rise above zero inside it. `None` if it
-/// never turns positive.
-fn first_positive(excess: impl Fn(f64) -> f64, times: &[f64]) -> Option<f64> {
-    let start = excess(0.0);
-    if start > 0.0 {
-        return Some(0.0);
-    }
-    // Illinois rather than bisection: a handful of evaluations where bisection took 40.
-    let root = |(a, at_a): (f64, f64), (b, at_b): (f64, f64)| {
-        a + crate::integrator::find_root_to(|tau| excess(a + tau), b - a, at_a, at_b, 1e-13)
-    };
-    let mut before = (0.0, start);
-    for pair in times.windows(2) {
-        let end = (pair[1], excess(pair[1]));
-        if end.1 > 0.0 && end.0 > before.0 {
-            return Some(root(before, end));
-        }
-        for sample in interval_grid(pair[0], pair[1], 1..=15) {
-            let after = (sample, excess(sample));
-            if after.1 > 0.0 {
-                return Some(root(before, after));
-            }
-            before = after;
-        }
-        before = end;
-    }
-    None
-}
-
-/// The highest value of `thrust` on the lift-off search grid, N (for the error message).
-fn peak_between(thrust: impl Fn(f64) -> f64, times: &[f64]) -> f64 {
-    search_grid(times).map(thrust).fold(0.0, f64::max)
 }
 
 #[cfg(test)]
@@ -1224,15 +1112,5 @@ mod tests {
         let flight = assemble(track, 0.0, Vec::new(), 0.0, &environment);
         let names: Vec<&str> = flight.events.iter().map(|e| e.kind.name()).collect();
         assert_eq!(names, ["max_q", "max_speed", "apogee", "landing"]);
-    }
-
-    #[test]
-    fn lift_off_is_bisected_inside_the_first_positive_interval() {
-        // Thrust 10·t against a weight of 3: lift-off at 0.3 s exactly.
-        let t = first_positive(|t| 10.0 * t - 3.0, &[0.0, 1.0]).unwrap_or(f64::NAN);
-        assert!((t - 0.3).abs() < 1e-12, "{t}");
-        assert_eq!(first_positive(|_| -1.0, &[0.0, 1.0]), None);
-        assert_eq!(first_positive(|_| 1.0, &[0.0, 1.0]), Some(0.0));
-        assert_eq!(peak_between(|t| 5.0 - (t - 0.5).abs(), &[0.0, 1.0]), 5.0);
     }
 }

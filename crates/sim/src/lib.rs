@@ -22,6 +22,7 @@ mod flight;
 mod flight_log;
 mod impulse_frame;
 mod integrator;
+mod pad;
 mod planar;
 mod sixdof;
 mod sounding;
