@@ -113,6 +113,14 @@ impl Planar<'_> {
         }
     }
 
+    /// When the pitch program starts and ends its turn (a gravity turn has no such instants).
+    fn turn_times(&self) -> Option<[f64; 2]> {
+        match self.guidance {
+            Guidance::PitchProgram { start_s, end_s, .. } => Some([start_s, end_s]),
+            Guidance::GravityTurn => None,
+        }
+    }
+
     /// The wind at height `h` above the site: (in the launch plane, across it), m/s.
     fn wind_at(&self, h: f64) -> (f64, f64) {
         if self.environment.wind_varies() {
@@ -307,21 +315,18 @@ impl Dynamics<4> for Planar<'_> {
     }
 
     fn breakpoints(&self) -> Vec<f64> {
-        let turn = match self.guidance {
-            Guidance::PitchProgram { start_s, end_s, .. } => vec![start_s, end_s],
-            Guidance::GravityTurn => Vec::new(),
-        };
+        let turn = self.turn_times();
         let Stack { low, high } = self.stack;
         let mut times = Vec::with_capacity(
             (low..high)
                 .map(|j| self.stages[j].breakpoint_count())
                 .sum::<usize>()
-                + turn.len(),
+                + turn.map_or(0, |turn| turn.len()),
         );
         for j in low..high {
             self.stages[j].push_breakpoints(&self.timelines[j], j + 1 < high, &mut times);
         }
-        times.extend(turn);
+        times.extend(turn.into_iter().flatten());
         times
     }
 
@@ -389,21 +394,13 @@ impl Dynamics<4> for Planar<'_> {
     }
 
     fn continuous_at(&self, t: f64) -> bool {
-        if let Guidance::PitchProgram { start_s, end_s, .. } = self.guidance
-            && (t == start_s || t == end_s)
-        {
+        if self.turn_times().is_some_and(|turn| turn.contains(&t)) {
             return false;
         }
         let Stack { low, high } = self.stack;
         (low..high).all(|j| {
             let (stage, timeline) = (&self.stages[j], &self.timelines[j]);
-            let events = [
-                Some(timeline.ignition_s),
-                Some(timeline.burnout_s),
-                Some(timeline.separation_s),
-                timeline.ejection_s,
-            ];
-            if events.contains(&Some(t)) {
+            if timeline.event_times().any(|event| event == t) {
                 return false;
             }
             match &stage.propulsion {
@@ -421,16 +418,9 @@ impl Dynamics<4> for Planar<'_> {
         let Stack { low, high } = self.stack;
         let mut events = Vec::with_capacity(4 * (high - low) + 2);
         for timeline in &self.timelines[low..high] {
-            events.extend([
-                timeline.ignition_s,
-                timeline.burnout_s,
-                timeline.separation_s,
-            ]);
-            events.extend(timeline.ejection_s);
+            events.extend(timeline.event_times());
         }
-        if let Guidance::PitchProgram { start_s, end_s, .. } = self.guidance {
-            events.extend([start_s, end_s]);
-        }
+        events.extend(self.turn_times().into_iter().flatten());
         let mut kinks =
             Vec::with_capacity((low..high).map(|j| self.stages[j].breakpoint_count()).sum());
         for j in low..high {

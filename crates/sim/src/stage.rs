@@ -271,6 +271,16 @@ pub(crate) struct Timeline {
     pub powered: bool,
 }
 
+impl Timeline {
+    /// The instants the stage's forces jump whatever its curve: ignition, burnout,
+    /// separation, the ejection charge.
+    pub(crate) fn event_times(&self) -> impl Iterator<Item = f64> {
+        [self.ignition_s, self.burnout_s, self.separation_s]
+            .into_iter()
+            .chain(self.ejection_s)
+    }
+}
+
 impl Stage {
     pub(crate) fn thrust_n(&self, timeline: &Timeline, t: f64, pressure_pa: f64) -> f64 {
         let tau = t - timeline.ignition_s;
