@@ -309,7 +309,9 @@ impl Atmosphere {
     /// assert!((air.pressure_pa - 22_699.9).abs() < 0.5);
     /// assert!(Atmosphere::Vacuum.air(0.0).speed_of_sound_mps.is_none());
     /// ```
-    #[inline]
+    // Always inlined (the other atmospheres behind a call): where a flight model reads only
+    // the density, the speed of sound's square root is left unworked.
+    #[inline(always)]
     pub fn air(&self, altitude_asl_m: f64) -> Air {
         match *self {
             Atmosphere::Us1976 {
@@ -320,6 +322,15 @@ impl Atmosphere {
                 let (temperature, pressure) = us1976_tabulated(h);
                 gas(temperature + temperature_offset_k, pressure)
             }
+            _ => self.other_air(altitude_asl_m),
+        }
+    }
+
+    /// [`Atmosphere::air`] of every atmosphere but US 1976.
+    #[inline(never)]
+    fn other_air(&self, altitude_asl_m: f64) -> Air {
+        match *self {
+            Atmosphere::Us1976 { .. } => self.air(altitude_asl_m),
             Atmosphere::Isothermal { scale_height_m } => {
                 let factor = (-altitude_asl_m / scale_height_m).exp();
                 Air {
@@ -402,6 +413,7 @@ impl Atmosphere {
     }
 }
 
+#[inline(always)]
 fn gas(temperature_k: f64, pressure_pa: f64) -> Air {
     let temperature = temperature_k.max(1.0);
     Air {

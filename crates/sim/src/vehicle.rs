@@ -29,31 +29,36 @@ impl Drag {
     /// assert_eq!(table.cd(Some(3.0)), 0.7);
     /// assert_eq!(Drag::Constant(0.75).cd(None), 0.75);
     /// ```
+    // Inlined, so that a constant C_D leaves the Mach number (a division and the speed of
+    // sound's square root) unworked where nothing else reads it.
+    #[inline]
     pub fn cd(&self, mach: Option<f64>) -> f64 {
         match self {
             Drag::Constant(cd) => *cd,
-            Drag::MachTable(table) => {
-                let mach = mach.unwrap_or(0.0);
-                let Some(first) = table.first() else {
-                    return 0.0;
-                };
-                let Some(last) = table.last() else { return 0.0 };
-                if mach <= first.0 {
-                    return first.1;
-                }
-                if mach >= last.0 {
-                    return last.1;
-                }
-                let i = crate::table::partition_point_near(table, |p| p.0, mach, |p| p.0 <= mach)
-                    .saturating_sub(1);
-                let ((m0, c0), (m1, c1)) = (table[i], table[i + 1]);
-                if m1 == m0 {
-                    c1
-                } else {
-                    c0 + (c1 - c0) * (mach - m0) / (m1 - m0)
-                }
-            }
+            Drag::MachTable(table) => table_cd(table, mach),
         }
+    }
+}
+
+/// C_D at `mach` from a table of (Mach, C_D), clamped at its ends.
+fn table_cd(table: &[(f64, f64)], mach: Option<f64>) -> f64 {
+    let mach = mach.unwrap_or(0.0);
+    let (Some(first), Some(last)) = (table.first(), table.last()) else {
+        return 0.0;
+    };
+    if mach <= first.0 {
+        return first.1;
+    }
+    if mach >= last.0 {
+        return last.1;
+    }
+    let i =
+        crate::table::partition_point_near(table, |p| p.0, mach, |p| p.0 <= mach).saturating_sub(1);
+    let ((m0, c0), (m1, c1)) = (table[i], table[i + 1]);
+    if m1 == m0 {
+        c1
+    } else {
+        c0 + (c1 - c0) * (mach - m0) / (m1 - m0)
     }
 }
 
