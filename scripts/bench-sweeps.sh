@@ -8,10 +8,12 @@
 #   - a rocket described by its parts, flown 6-DOF (alpha_parts_c6.toml with a dispersion
 #     table: thrust misalignment, CG play, wind);
 # then the motor guide over the whole corpus as a library.
-# Usage: bash scripts/bench-sweeps.sh [SAMPLES]   (the others fly a tenth of SAMPLES)
+# Each rate is the median of REPEATS runs (5), each Monte Carlo run beside a full one.
+# Usage: bash scripts/bench-sweeps.sh [SAMPLES [REPEATS]]   (the others fly a tenth of SAMPLES)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 samples="${1:-100000}"
+repeats="${2:-5}"
 cargo build --release -q -p thrust-cli
 thrust=target/release/thrust
 work="$(mktemp -d)"
@@ -30,11 +32,25 @@ TOML
 rate() { # rocket samples threads [flags]
   "$thrust" mc "$1" --samples "$2" --threads "$3" "${@:4}" --format json 2>&1 >/dev/null | grep flights
 }
+# The median of the runs' flights/s, with the slowest and the fastest: the machine's speed
+# swings by a third from one run to the next.
+summary() { # file of `rate` lines
+  grep -o '([0-9]* flights/s' "$1" | tr -d '(' | awk '{print $1}' | sort -n | awk '
+    { v[NR] = $1 }
+    END { printf "median %d flights/s (%d runs: %d to %d)", v[int((NR + 1) / 2)], NR, v[1], v[NR] }'
+}
 run() { # label rocket samples
   for threads in 1 2; do
+    : > "$work/full"
+    : > "$work/fast"
+    # Interleaved, so both see the same moments of the machine.
+    for _ in $(seq "$repeats"); do
+      rate "$2" "$3" "$threads" --full-integration >> "$work/full"
+      rate "$2" "$3" "$threads" >> "$work/fast"
+    done
     echo "mc $1, $threads thread(s):"
-    echo "  as sim flies it: $(rate "$2" "$3" "$threads" --full-integration)"
-    echo "  Monte Carlo:     $(rate "$2" "$3" "$threads")"
+    echo "  as sim flies it: $(summary "$work/full"); $(tail -n 1 "$work/full" | grep -o '[0-9]* evaluations a flight')"
+    echo "  Monte Carlo:     $(summary "$work/fast"); $(tail -n 1 "$work/fast" | grep -o '[0-9]* evaluations a flight')"
   done
 }
 run "alpha_a8_dispersion.toml (3-DOF)" examples/alpha_a8_dispersion.toml "$samples"
