@@ -440,6 +440,12 @@ pub struct Conditions<'a> {
 /// The first step after a canopy opens, as a fraction of its fall's settling time v/g.
 const STEP_PER_SETTLING: f64 = 0.3;
 
+/// The first step of a run that starts coasting with a coast method of its own (Monte
+/// Carlo's), as a fraction of the time v/g in which gravity would take its speed away. A
+/// booster flown on after separation at 0.1: 43 → 25 evaluations (0.005 s, 0.025 s,
+/// 0.125 s... before).
+const FIRST_COAST_STEP_PER_SPEED: f64 = 0.1;
+
 /// Flies `model` from (t0, y0) under `mode` to landing (or apogee, per `settings.stop`). At
 /// the time guard: an error when `strict`, else the track so far.
 pub fn run<const N: usize, D: Dynamics<N>>(
@@ -481,6 +487,13 @@ pub fn run<const N: usize, D: Dynamics<N>>(
         settings.dt_s,
     );
     let start = model.kinematics(&y0);
+    if settings.coast_method.is_some() && coasting(t0) {
+        // Coasting from the start (a stage flown on after separation): the first step is the
+        // coast's own, not the one meant for lift-off.
+        let altitude_asl_m = environment.site_altitude_m + start.altitude_m;
+        let g = gravity_mps2(environment.body, environment.gravity, altitude_asl_m);
+        stepper.try_step(FIRST_COAST_STEP_PER_SPEED * start.speed_mps() / g);
+    }
     let mut track = Track {
         // Rail exit, burnout, ejection, apogee, a deployment, landing: room for most flights.
         events: Vec::with_capacity(8),

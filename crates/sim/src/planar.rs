@@ -571,11 +571,7 @@ impl Plan {
             device_offsets.push(offset);
             offset += stage.airframe.recovery.len();
         }
-        let final_burnout_s = timelines
-            .iter()
-            .filter(|t| t.powered)
-            .map(|t| t.burnout_s)
-            .fold(0.0, f64::max);
+        let final_burnout_s = final_burnout_s(&timelines);
         Ok(Plan {
             timelines,
             device_offsets,
@@ -608,10 +604,21 @@ impl Plan {
                 .atmosphere
                 .air(environment.site_altitude_m)
                 .pressure_pa,
-            final_burnout_s: self.final_burnout_s,
+            // A stage flown on alone after separation coasts from there: the stack's last
+            // burnout is not its own.
+            final_burnout_s: final_burnout_s(&self.timelines[stack.low..stack.high]),
             dropped: Vec::new(),
         }
     }
+}
+
+/// The last burnout among the powered stages of `timelines`, s (0 when none is powered).
+fn final_burnout_s(timelines: &[Timeline]) -> f64 {
+    timelines
+        .iter()
+        .filter(|t| t.powered)
+        .map(|t| t.burnout_s)
+        .fold(0.0, f64::max)
 }
 
 /// Flies a stack of stages in the vertical plane (3-DOF) from the launch rail to landing:

@@ -445,19 +445,45 @@ fn a_throttle_schedule_scales_impulse_and_propellant_by_its_integral() {
     }
 }
 
-#[test]
-fn staging_drops_exactly_the_spent_stage_and_the_rest_flies_on() {
-    let engine = LiquidEngine {
+/// The engine of [`liquid_booster`]: 50 kg/s.
+fn booster_engine() -> LiquidEngine {
+    LiquidEngine {
         mass_flow_kgps: 50.0,
         isp_sea_level_s: 260.0,
         isp_vacuum_s: 290.0,
         throttle: vec![],
-    };
-    let booster = Stage {
+    }
+}
+
+/// A liquid booster, 1.5 t dry with 4 t of propellant (300 kg of it kept for landing), that
+/// separates 2 s after its burnout: at [`BOOSTER_SEPARATION_S`].
+fn liquid_booster() -> Stage {
+    Stage {
         separation_delay_s: 2.0,
-        separates_at_apogee: false,
-        ..liquid("booster", 1500.0, 4000.0, 300.0, engine)
-    };
+        ..liquid("booster", 1500.0, 4000.0, 300.0, booster_engine())
+    }
+}
+
+const BOOSTER_SEPARATION_S: f64 = (4000.0 - 300.0) / 50.0 + 2.0;
+
+/// `stack` flown up from the vertical rail in US 1976 air, turning with gravity.
+fn fly_vertical(stack: &[Stage], settings: &Settings) -> Flight {
+    fly_planar(stack, Guidance::GravityTurn, &us1976(), &VERTICAL, settings).unwrap()
+}
+
+/// A recorded sample's 3-DOF state.
+fn state_of(sample: &Sample) -> PlanarState {
+    PlanarState {
+        downrange_m: sample.downrange_m,
+        altitude_m: sample.altitude_m,
+        horizontal_velocity_mps: sample.horizontal_velocity_mps,
+        vertical_velocity_mps: sample.vertical_velocity_mps,
+    }
+}
+
+#[test]
+fn staging_drops_exactly_the_spent_stage_and_the_rest_flies_on() {
+    let booster = liquid_booster();
     let capsule = unpowered(
         "capsule",
         800.0,
@@ -481,16 +507,8 @@ fn staging_drops_exactly_the_spent_stage_and_the_rest_flies_on() {
         deadline: None,
         ..tight(Method::Dp45, 0.01, 1e-13)
     };
-    let stack = [booster, capsule.clone()];
-    let flight = fly_planar(
-        &stack,
-        Guidance::GravityTurn,
-        &us1976(),
-        &VERTICAL,
-        &settings,
-    )
-    .unwrap();
-    let separation_s = (4000.0 - 300.0) / 50.0 + 2.0;
+    let flight = fly_vertical(&[booster, capsule.clone()], &settings);
+    let separation_s = BOOSTER_SEPARATION_S;
     let separation = flight
         .events
         .iter()
@@ -513,12 +531,7 @@ fn staging_drops_exactly_the_spent_stage_and_the_rest_flies_on() {
         &VERTICAL,
         &settings,
         separation_s,
-        PlanarState {
-            downrange_m: at[1].downrange_m,
-            altitude_m: at[1].altitude_m,
-            horizontal_velocity_mps: at[1].horizontal_velocity_mps,
-            vertical_velocity_mps: at[1].vertical_velocity_mps,
-        },
+        state_of(at[1]),
     )
     .unwrap();
     assert!(relative(alone.apogee_m, flight.apogee_m) < 1e-9);
@@ -539,6 +552,47 @@ fn staging_drops_exactly_the_spent_stage_and_the_rest_flies_on() {
     let booster = &flight.stages[0];
     assert_eq!(booster.separation_time_s, separation_s);
     assert!(booster.landing_time_s.unwrap() < flight.landing_time_s.unwrap());
+}
+
+#[test]
+fn a_booster_flown_on_after_separation_coasts_at_the_coast_settings() {
+    // The booster separates 2 s after its burnout while the upper stage burns on for 20 s
+    // more. From its separation the booster only coasts: the coast's method and tolerances
+    // fly it (rtol 1e-11), not the burn's (loose here), so it lands where an unpowered body
+    // of its mass flown from the same state at 1e-11 does.
+    let upper = liquid("upper", 500.0, 1000.0, 0.0, booster_engine());
+    let settings = Settings {
+        record: true,
+        coast_method: Some(Method::Dp45),
+        coast_tolerances: Some((1e-11, 1e-11)),
+        ..tight(Method::Bs23, 0.01, 1e-3)
+    };
+    let flight = fly_vertical(&[liquid_booster(), upper], &settings);
+    let separation_s = BOOSTER_SEPARATION_S;
+    let at = flight
+        .samples
+        .iter()
+        .find(|s| s.t_s == separation_s)
+        .unwrap();
+    let twin = fly_planar_from(
+        &[unpowered("booster", 1500.0 + 300.0, 0.3, vec![])],
+        Guidance::GravityTurn,
+        &us1976(),
+        &VERTICAL,
+        &tight(Method::Dp45, 0.01, 1e-11),
+        separation_s,
+        state_of(at),
+    )
+    .unwrap();
+    let booster = &flight.stages[0];
+    assert!(flight.landing_time_s.unwrap() > separation_s + 20.0);
+    let error = relative(
+        booster.landing_time_s.unwrap(),
+        twin.landing_time_s.unwrap(),
+    );
+    assert!(error < 1e-8, "{error}");
+    let apogee_error = relative(booster.apogee_m, twin.apogee_m);
+    assert!(apogee_error < 1e-8, "{apogee_error}");
 }
 
 #[test]
