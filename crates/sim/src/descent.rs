@@ -239,11 +239,11 @@ pub(crate) fn fall_steadily<const N: usize, D: Dynamics<N>>(
     })
 }
 
-/// True when passing apogee now, on the way up under an open canopy, would only be the
-/// apogee: no stage separates there, no device waits to open there (each one left opens
-/// at a height below the body), and no altitude mark lies within the body's reach
-/// (w²/2g above it, drag only shortening the climb). Never when the flight stops at apogee.
-fn apogee_changes_nothing<const N: usize, D: Dynamics<N>>(
+/// True when the apogee ahead of a body climbing now would only be the apogee: no stage
+/// separates there, no device waits to open there (each one left opens at a height below
+/// the body), and no altitude mark lies within the body's reach (w²/2g above it, drag only
+/// shortening the climb). Never when the flight stops at apogee.
+pub(crate) fn apogee_changes_nothing<const N: usize, D: Dynamics<N>>(
     model: &D,
     mode: &Mode,
     here: &Kinematics,

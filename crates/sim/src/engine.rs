@@ -6,8 +6,8 @@
 //! recording and the assembly of the [`Flight`].
 
 pub(crate) use crate::descent::canopy_descent_mps;
-use crate::descent::fall_steadily;
 pub use crate::descent::{SteadyFall, terminal_speed_mps};
+use crate::descent::{apogee_changes_nothing, fall_steadily};
 use crate::environment::gravity_mps2;
 use crate::flight::{
     Environment, Event, EventKind, Flight, Launch, Sample, Settings, SimError, Stop,
@@ -315,6 +315,10 @@ struct Frozen<'a, D, const N: usize> {
     mode: Mode,
     guided_length_m: f64,
     site_altitude_m: f64,
+    /// The apogee changes nothing but itself (see [`apogee_changes_nothing`]): with
+    /// interpolated events a step passes it, as it passes a peak, unless the step's end is
+    /// on the ground or below a device's opening height.
+    apogee_passes: bool,
 }
 
 impl<'a, const N: usize, D: Dynamics<N>> Frozen<'a, D, N> {
@@ -383,7 +387,29 @@ impl<const N: usize, D: Dynamics<N>> Stepped<N> for Frozen<'_, D, N> {
 
     fn ends_step(&self, crossing: Crossing) -> bool {
         // A peak is only read off; nothing in the forces changes there.
-        !matches!(crossing, Crossing::SpeedPeak | Crossing::QPeak)
+        match crossing {
+            Crossing::SpeedPeak | Crossing::QPeak => false,
+            Crossing::Apogee => !self.apogee_passes,
+            _ => true,
+        }
+    }
+
+    fn may_pass(&self, crossing: Crossing, _t: f64, y: &[f64; N], _bounds: (f64, f64)) -> bool {
+        if crossing != Crossing::Apogee {
+            return true;
+        }
+        // The landing and the devices are watched only after apogee: passed, it must leave
+        // them ahead.
+        let end = self.model.kinematics(&D::State::from(*y));
+        end.altitude_m > 0.0
+            && self.model.devices().all(|(index, device)| {
+                self.mode.is_deployed(index)
+                    || match device.deploy {
+                        Deploy::Altitude(height) => end.altitude_m > height,
+                        Deploy::Ejection => true,
+                        Deploy::Apogee | Deploy::Trigger { .. } => false,
+                    }
+            })
     }
 }
 
@@ -609,6 +635,10 @@ pub fn run<const N: usize, D: Dynamics<N>>(
         };
         let here = model.kinematics(&y);
         let climbing = mode.apogee.is_none() && here.vertical_velocity_mps > 0.0;
+        let apogee_passes = settings.interpolated_events
+            && climbing
+            && t >= model.final_burnout_s()
+            && apogee_changes_nothing(&*model, &mode, &here, environment, settings);
         let marks = model.altitude_marks();
         let device_crossings = model
             .devices()
@@ -644,6 +674,7 @@ pub fn run<const N: usize, D: Dynamics<N>>(
             mode,
             guided_length_m: launch.guided_length_m,
             site_altitude_m: site,
+            apogee_passes,
         };
         let frame = if burn.is_on() && t < model.final_burnout_s() {
             // The step's first derivative, which the frame's turn is read from.
@@ -675,11 +706,16 @@ pub fn run<const N: usize, D: Dynamics<N>>(
             advanced.f_end = plus(&advanced.f_end, &rate);
             stepper.map_kept(|f| plus(f, &rate));
         }
-        // The peaks the step passed, read off its interpolant.
+        // The peaks and the apogee the step passed, read off its interpolant.
         for &(crossing, at, state) in &advanced.passed {
             let state = D::State::from(state);
             let k = model.kinematics(&state);
             match crossing {
+                Crossing::Apogee => {
+                    track.apogee = Some((at, k.altitude_m));
+                    track.apogee_position_m = (k.downrange_m, k.crossrange_m);
+                    reach_apogee(&mut happenings!(at, k));
+                }
                 Crossing::SpeedPeak => {
                     raise_peak(&mut max_speed, (k.speed_mps(), at, k.altitude_m))
                 }

@@ -369,6 +369,16 @@ impl<const N: usize, S: Stepped<N>> Stepped<N> for Framed<'_, S, N> {
     fn ends_step(&self, event: S::Event) -> bool {
         self.inner.ends_step(event)
     }
+
+    fn may_pass(&self, event: S::Event, t: f64, z: &[f64; N], bounds: (f64, f64)) -> bool {
+        match self.frame {
+            None => self.inner.may_pass(event, t, z, bounds),
+            Some(frame) => {
+                let (gamma, _) = frame.shift(t, bounds);
+                self.inner.may_pass(event, t, &plus(z, &gamma), bounds)
+            }
+        }
+    }
 }
 
 /// `a + b`, element by element.

@@ -416,6 +416,12 @@ pub(crate) trait Stepped<const N: usize> {
     fn ends_step(&self, _event: Self::Event) -> bool {
         true
     }
+
+    /// False when a step that passed `event` must end there after all, seeing its end
+    /// state `y` at `t` (what follows the event is not watched before it).
+    fn may_pass(&self, _event: Self::Event, _t: f64, _y: &[f64; N], _bounds: (f64, f64)) -> bool {
+        true
+    }
 }
 
 /// Where one accepted step ended: at `target`, at the earliest state event, or after a
@@ -574,7 +580,10 @@ impl<const N: usize, C: Copy + PartialEq> Stepper<N, C> {
                 model.event_value(crossing, t + tau, &state, Some(&rate), bounds)
             };
             let tau = find_root(at, h_step, before, after);
-            if self.control.interpolated_events && !model.ends_step(crossing) {
+            if self.control.interpolated_events
+                && !model.ends_step(crossing)
+                && model.may_pass(crossing, bounds.1, &result.y, bounds)
+            {
                 let state = dense(y, &result.f_start, &result.y, &result.f_end, h_step, tau);
                 passed.push((crossing, t + tau, state));
                 continue;

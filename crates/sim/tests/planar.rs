@@ -727,7 +727,11 @@ fn peaks_read_off_the_interpolant_match_the_steps_cut_at_them() {
         elevation_deg: 85.0,
         ..VERTICAL
     };
-    let exact = tight(Method::Dp45, 0.001, 1e-10);
+    let exact = Settings {
+        // A sample at every step's end.
+        record: true,
+        ..tight(Method::Dp45, 0.001, 1e-10)
+    };
     let interpolated = Settings {
         interpolated_events: true,
         ..exact
@@ -750,7 +754,17 @@ fn peaks_read_off_the_interpolant_match_the_steps_cut_at_them() {
     assert!(relative(passed.max_speed_mps, cut.max_speed_mps) < 1e-8);
     assert!(relative(passed.max_q_pa, cut.max_q_pa) < 1e-8);
     assert!((passed.max_q_time_s - cut.max_q_time_s).abs() < 1e-9);
+    // The apogee, under the canopy opened 0.27 s before it, changes nothing either: passed
+    // and read off the interpolant too, the flight going on from the step's end (the landing
+    // within 3e-11).
+    assert!(cut.ejection_time_s.unwrap() < cut.apogee_time_s);
+    let step_ends_at = |f: &Flight, t: f64| f.samples.iter().any(|s| s.t_s == t);
+    assert!(step_ends_at(&cut, cut.apogee_time_s));
+    assert!(!step_ends_at(&passed, passed.apogee_time_s));
     assert!(relative(passed.apogee_m, cut.apogee_m) < 1e-9);
-    // Passing the peaks saves the steps that ended there.
+    assert!((passed.apogee_time_s - cut.apogee_time_s).abs() < 1e-9);
+    let landing = |f: &Flight| f.landing_time_s.unwrap();
+    assert!(relative(landing(&passed), landing(&cut)) < 1e-9);
+    // Passing the peaks and the apogee saves the steps that ended there.
     assert!(passed.stats.evaluations < cut.stats.evaluations);
 }
