@@ -257,18 +257,28 @@ pub(crate) fn apogee_changes_nothing<const N: usize, D: Dynamics<N>>(
     settings.stop != Stop::Apogee
         && climb > 0.0
         && !model.acts_at_apogee()
-        && model.devices().all(|(index, device)| {
-            mode.is_deployed(index)
-                || match device.deploy {
-                    Deploy::Altitude(below) => below < height,
-                    Deploy::Ejection => true,
-                    Deploy::Apogee | Deploy::Trigger { .. } => false,
-                }
-        })
+        && devices_wait_below(model, mode, height)
         && model
             .altitude_marks()
             .iter()
             .all(|&(_, mark)| site + height >= mark || site + reach < mark)
+}
+
+/// True when every device of `model` not yet open waits for the ejection or for a height
+/// below `height_m` (above the site) on the way down: none opens at apogee there.
+pub(crate) fn devices_wait_below<const N: usize, D: Dynamics<N>>(
+    model: &D,
+    mode: &Mode,
+    height_m: f64,
+) -> bool {
+    model.devices().all(|(index, device)| {
+        mode.is_deployed(index)
+            || match device.deploy {
+                Deploy::Altitude(below) => below < height_m,
+                Deploy::Ejection => true,
+                Deploy::Apogee | Deploy::Trigger { .. } => false,
+            }
+    })
 }
 
 /// The next deployment on the way down from `top` m above the site: the highest altitude

@@ -7,7 +7,7 @@
 
 pub(crate) use crate::descent::canopy_descent_mps;
 pub use crate::descent::{SteadyFall, terminal_speed_mps};
-use crate::descent::{apogee_changes_nothing, fall_steadily};
+use crate::descent::{apogee_changes_nothing, devices_wait_below, fall_steadily};
 use crate::environment::gravity_mps2;
 use crate::flight::{
     Environment, Event, EventKind, Flight, Launch, Sample, Settings, SimError, Stop,
@@ -400,16 +400,8 @@ impl<const N: usize, D: Dynamics<N>> Stepped<N> for Frozen<'_, D, N> {
         }
         // The landing and the devices are watched only after apogee: passed, it must leave
         // them ahead.
-        let end = self.model.kinematics(&D::State::from(*y));
-        end.altitude_m > 0.0
-            && self.model.devices().all(|(index, device)| {
-                self.mode.is_deployed(index)
-                    || match device.deploy {
-                        Deploy::Altitude(height) => end.altitude_m > height,
-                        Deploy::Ejection => true,
-                        Deploy::Apogee | Deploy::Trigger { .. } => false,
-                    }
-            })
+        let end = self.model.kinematics(&D::State::from(*y)).altitude_m;
+        end > 0.0 && devices_wait_below(self.model, &self.mode, end)
     }
 }
 
