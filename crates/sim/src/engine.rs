@@ -548,8 +548,7 @@ pub fn run<const N: usize, D: Dynamics<N>>(
     if mode.apogee.is_none() && start.vertical_velocity_mps <= 0.0 && start.altitude_m > 0.0 {
         // Falling in the air from the start (a part released at its stack's apogee): its
         // apogee is now.
-        track.apogee = Some((t, start.altitude_m));
-        track.apogee_position_m = (start.downrange_m, start.crossrange_m);
+        (track.apogee, track.apogee_position_m) = apogee_at(t, &start);
         let mut happenings = happenings!(t, start);
         pass_apogee(model, &y, &mut happenings);
     }
@@ -599,8 +598,7 @@ pub fn run<const N: usize, D: Dynamics<N>>(
             stepper.forget();
             if let Some((at, crest)) = fell.apogee {
                 // Passed in the canopy's transient (only where it changes nothing else).
-                track.apogee = Some((at, crest.altitude_m));
-                track.apogee_position_m = (crest.downrange_m, crest.crossrange_m);
+                (track.apogee, track.apogee_position_m) = apogee_at(at, &crest);
                 reach_apogee(&mut happenings!(at, crest));
             }
             let k = model.kinematics(&y);
@@ -704,8 +702,7 @@ pub fn run<const N: usize, D: Dynamics<N>>(
             let k = model.kinematics(&state);
             match crossing {
                 Crossing::Apogee => {
-                    track.apogee = Some((at, k.altitude_m));
-                    track.apogee_position_m = (k.downrange_m, k.crossrange_m);
+                    (track.apogee, track.apogee_position_m) = apogee_at(at, &k);
                     reach_apogee(&mut happenings!(at, k));
                 }
                 Crossing::SpeedPeak => {
@@ -802,8 +799,7 @@ pub fn run<const N: usize, D: Dynamics<N>>(
                 }
             }
             Some(Crossing::Apogee) => {
-                track.apogee = Some((t, k.altitude_m));
-                track.apogee_position_m = (k.downrange_m, k.crossrange_m);
+                (track.apogee, track.apogee_position_m) = apogee_at(t, &k);
                 reshaped = pass_apogee(model, &y, &mut happenings);
             }
             Some(Crossing::Deploy(index)) => {
@@ -886,6 +882,12 @@ fn raise_peak(highest: &mut (f64, f64, f64), peak: (f64, f64, f64)) {
     if peak.0 > highest.0 {
         *highest = peak;
     }
+}
+
+/// A [`Track`]'s apogee and its position (downrange, crossrange) for an apogee at `t`, the
+/// body at `k`.
+fn apogee_at(t: f64, k: &Kinematics) -> (Option<(f64, f64)>, (f64, f64)) {
+    (Some((t, k.altitude_m)), (k.downrange_m, k.crossrange_m))
 }
 
 /// The apogee itself under `happenings`: the mode knows it, the event is recorded.

@@ -544,7 +544,6 @@ impl Dynamics<4> for Planar<'_> {
 struct Plan {
     timelines: Vec<Timeline>,
     device_offsets: Vec<usize>,
-    final_burnout_s: f64,
 }
 
 impl Plan {
@@ -571,11 +570,9 @@ impl Plan {
             device_offsets.push(offset);
             offset += stage.airframe.recovery.len();
         }
-        let final_burnout_s = final_burnout_s(&timelines);
         Ok(Plan {
             timelines,
             device_offsets,
-            final_burnout_s,
         })
     }
 
@@ -737,7 +734,8 @@ fn finish(
     (track, t0, opening): (Track, f64, Vec<Event>),
 ) -> Result<Flight, SimError> {
     let (environment, launch) = (conditions.environment, conditions.launch);
-    let mut flight = engine::assemble(track, t0, opening, plan.final_burnout_s, environment);
+    let burnout_s = final_burnout_s(&plan.timelines);
+    let mut flight = engine::assemble(track, t0, opening, burnout_s, environment);
     for drop in dropped {
         let alone = Stack {
             low: drop.stage,
