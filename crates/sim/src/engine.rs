@@ -149,11 +149,8 @@ pub trait Dynamics<const N: usize> {
     /// Lift-off search: the instants bracketing the thrust curve on the pad.
     fn pad_times(&self) -> Vec<f64>;
 
-    /// Thrust on the pad at `t`, N.
-    fn pad_thrust_n(&self, t: f64) -> f64;
-
-    /// Mass on the pad at `t`, kg.
-    fn pad_mass_kg(&self, t: f64) -> f64;
+    /// Thrust (N) and mass (kg) on the pad at `t`.
+    fn pad_thrust_and_mass_kg(&self, t: f64) -> (f64, f64);
 
     /// The sine of the rail's elevation (the part of the weight along the rail).
     fn rail_sine(&self) -> f64;
@@ -921,10 +918,13 @@ fn drifted(mut sample: Sample, drift_m: (f64, f64)) -> Sample {
 pub fn assemble(
     mut track: Track,
     t0: f64,
-    mut events: Vec<Event>,
+    opening: Vec<Event>,
     burnout_s: f64,
     environment: &Environment,
 ) -> Flight {
+    // The opening events, the track's and the two maxima, in one list sized once.
+    let mut events = Vec::with_capacity(opening.len() + track.events.len() + 2);
+    events.extend(opening);
     events.append(&mut track.events);
     let (apogee_time_s, apogee_m) = track
         .apogee
@@ -1100,11 +1100,8 @@ mod tests {
         fn pad_times(&self) -> Vec<f64> {
             Vec::new()
         }
-        fn pad_thrust_n(&self, _: f64) -> f64 {
-            0.0
-        }
-        fn pad_mass_kg(&self, _: f64) -> f64 {
-            1.0
+        fn pad_thrust_and_mass_kg(&self, _: f64) -> (f64, f64) {
+            (0.0, 1.0)
         }
         fn rail_sine(&self) -> f64 {
             1.0

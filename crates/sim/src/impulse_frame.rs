@@ -263,12 +263,21 @@ impl Burn {
     /// The frame over `kinks`, taken out of `breakpoints` (they end no step now). No kinks:
     /// no frame, and `breakpoints` as they were.
     pub fn new(mut kinks: Vec<f64>, breakpoints: &mut Breakpoints) -> Burn {
-        kinks.sort_by(f64::total_cmp);
+        if !kinks.is_sorted_by(|a, b| a <= b) {
+            kinks.sort_by(f64::total_cmp);
+        }
         let nodes = if kinks.is_empty() {
             Vec::new()
         } else {
             let every = breakpoints.times().to_vec();
-            breakpoints.remove(|t| kinks.binary_search_by(|k| k.total_cmp(&t)).is_ok());
+            // Both sorted: one walk along the kinks as the breakpoints go by.
+            let mut next = 0;
+            breakpoints.remove(|t| {
+                while kinks.get(next).is_some_and(|&k| k < t) {
+                    next += 1;
+                }
+                kinks.get(next) == Some(&t)
+            });
             every
         };
         Burn {

@@ -368,8 +368,8 @@ impl Breakpoints {
         &self.times
     }
 
-    /// Drops the breakpoints `drop` picks (never the guard).
-    pub fn remove(&mut self, drop: impl Fn(f64) -> bool) {
+    /// Drops the breakpoints `drop` picks (never the guard), asked of each in order.
+    pub fn remove(&mut self, mut drop: impl FnMut(f64) -> bool) {
         let guard = self.times.pop();
         self.times.retain(|&t| !drop(t));
         self.times.extend(guard);

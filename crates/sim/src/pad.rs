@@ -21,21 +21,19 @@ pub fn fly_from_pad<const N: usize, D: Dynamics<N>>(
     );
     let times = model.pad_times();
     let sine = model.rail_sine();
-    let t0 = first_positive(
-        |t| model.pad_thrust_n(t) - model.pad_mass_kg(t) * g * sine,
-        &times,
-    )
-    .ok_or_else(|| SimError::NeverLeavesPad {
-        peak_thrust_n: peak_between(|t| model.pad_thrust_n(t), &times),
-        weight_n: model.pad_mass_kg(0.0) * g * sine,
+    let excess = |t: f64| {
+        let (thrust, mass) = model.pad_thrust_and_mass_kg(t);
+        thrust - mass * g * sine
+    };
+    let t0 = first_positive(excess, &times).ok_or_else(|| SimError::NeverLeavesPad {
+        peak_thrust_n: peak_between(|t| model.pad_thrust_and_mass_kg(t).0, &times),
+        weight_n: model.pad_thrust_and_mass_kg(0.0).1 * g * sine,
     })?;
     // Held down: released then, if the thrust still lifts it.
     let t0 = if launch.hold_down_s > t0 {
         let release = launch.hold_down_s;
-        let (thrust, weight) = (
-            model.pad_thrust_n(release),
-            model.pad_mass_kg(release) * g * sine,
-        );
+        let (thrust, mass) = model.pad_thrust_and_mass_kg(release);
+        let weight = mass * g * sine;
         if thrust <= weight {
             return Err(SimError::Input(format!(
                 "released from the hold-down at {release} s, the thrust ({thrust:.2} N) no longer lifts the rocket ({weight:.2} N)"

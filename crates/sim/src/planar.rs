@@ -523,16 +523,12 @@ impl Dynamics<4> for Planar<'_> {
         times
     }
 
-    fn pad_thrust_n(&self, t: f64) -> f64 {
-        (0..self.stages.len())
-            .map(|j| self.stages[j].thrust_n(&self.timelines[j], t, self.site_pressure_pa))
-            .sum()
-    }
-
-    fn pad_mass_kg(&self, t: f64) -> f64 {
-        (0..self.stages.len())
-            .map(|j| self.stages[j].mass_kg(&self.timelines[j], t))
-            .sum()
+    fn pad_thrust_and_mass_kg(&self, t: f64) -> (f64, f64) {
+        (0..self.stages.len()).fold((0.0, 0.0), |(thrust, mass), j| {
+            let (stage_thrust, stage_mass) =
+                self.stages[j].thrust_and_mass_kg(&self.timelines[j], t, self.site_pressure_pa);
+            (thrust + stage_thrust, mass + stage_mass)
+        })
     }
 
     fn rail_sine(&self) -> f64 {

@@ -526,12 +526,8 @@ impl Dynamics<14> for SixDof<'_> {
         self.propulsion.curve_times()
     }
 
-    fn pad_thrust_n(&self, t: f64) -> f64 {
-        self.thrust_n(t)
-    }
-
-    fn pad_mass_kg(&self, t: f64) -> f64 {
-        self.mass_at(t).mass_kg
+    fn pad_thrust_and_mass_kg(&self, t: f64) -> (f64, f64) {
+        (self.thrust_n(t), self.mass_at(t).mass_kg)
     }
 
     fn rail_sine(&self) -> f64 {

@@ -228,12 +228,9 @@ impl Dynamics<2> for Vertical<'_> {
         self.propulsion.curve_times()
     }
 
-    fn pad_thrust_n(&self, t: f64) -> f64 {
-        self.propulsion.thrust_n(t)
-    }
-
-    fn pad_mass_kg(&self, t: f64) -> f64 {
-        self.vehicle.dry_mass_kg + self.propulsion.mass_kg(t)
+    fn pad_thrust_and_mass_kg(&self, t: f64) -> (f64, f64) {
+        let (thrust, mass) = self.propulsion.thrust_and_mass_kg(t);
+        (thrust, self.vehicle.dry_mass_kg + mass)
     }
 
     fn rail_sine(&self) -> f64 {
