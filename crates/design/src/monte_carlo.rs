@@ -275,7 +275,7 @@ fn scaled_propulsion(
     if p.total_impulse_percent == 0.0 && p.delay_s == 0.0 {
         return Ok(None);
     }
-    let factor: f64 = 1.0 + p.total_impulse_percent / 100.0;
+    let factor: f64 = (1.0 + p.total_impulse_percent / 100.0).max(0.0);
     let nominal = &propulsion.motor;
     let mut motor = thrust_parser::Motor {
         designation: String::new(),
@@ -287,12 +287,13 @@ fn scaled_propulsion(
         ..*nominal
     };
     for point in &mut motor.points {
-        point.thrust_n *= factor.max(0.0);
+        point.thrust_n *= factor;
     }
-    let model = if p.total_impulse_percent != 0.0 {
-        AnyThrust::new(&motor, kind).map_err(|e| SimError::Input(e.to_string()))?
-    } else {
-        propulsion.model.clone()
+    let model = match &propulsion.model {
+        _ if p.total_impulse_percent == 0.0 => propulsion.model.clone(),
+        // The curve's own arrays scaled: no model built again from the points.
+        AnyThrust::Linear(linear) => AnyThrust::Linear(linear.scaled(factor)),
+        _ => AnyThrust::new(&motor, kind).map_err(|e| SimError::Input(e.to_string()))?,
     };
     Ok(Some(Propulsion {
         motor,

@@ -80,6 +80,22 @@ impl LinearThrust {
         }
     }
 
+    /// The same curve with every thrust times `factor` (its impulses too).
+    ///
+    /// ```
+    /// use thrust_interp::{LinearThrust, ThrustModel};
+    /// let model = LinearThrust::from_points([(0.0, 0.0), (1.0, 4.0), (2.0, 0.0)]).scaled(1.5);
+    /// assert_eq!((model.thrust_n(1.0), model.total_impulse_ns()), (6.0, 6.0));
+    /// ```
+    pub fn scaled(&self, factor: f64) -> LinearThrust {
+        LinearThrust {
+            times_s: self.times_s.clone(),
+            thrusts_n: self.thrusts_n.iter().map(|f| f * factor).collect(),
+            cumulative_ns: self.cumulative_ns.iter().map(|i| i * factor).collect(),
+            hint: AtomicUsize::new(0),
+        }
+    }
+
     /// The points' times, s.
     pub fn times_s(&self) -> &[f64] {
         &self.times_s
