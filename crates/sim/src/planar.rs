@@ -91,6 +91,9 @@ struct Planar<'a> {
     /// The air pressure at the site (what the thrust on the pad is taken at), Pa.
     site_pressure_pa: f64,
     final_burnout_s: f64,
+    /// After this instant nothing in the stack burns or drains: no thrust, and this mass (s,
+    /// kg; see [`spent`]).
+    spent: (f64, f64),
     dropped: Vec<Dropped>,
 }
 
@@ -163,6 +166,7 @@ impl Planar<'_> {
         });
         happenings.event(EventKind::StageSeparation, self.stage_label(low));
         self.stack.low += 1;
+        self.spent = spent(self.stages, self.timelines, self.stack);
         let first = self.device_offsets[low];
         for k in 0..self.stages[low].airframe.recovery.len() {
             happenings.mode().deployed &= !(1 << (first + k));
@@ -203,17 +207,19 @@ impl Dynamics<4> for Planar<'_> {
         let air = environment.atmosphere.air(altitude_asl);
         let g = gravity_mps2(environment.body, environment.gravity, altitude_asl);
         let r = self.site_radius_m + h;
-        let mut mass = 0.0;
-        let mut thrust = 0.0;
-        for j in self.stack.low..self.stack.high {
-            let (stage, timeline) = (&self.stages[j], &self.timelines[j]);
+        let (thrust, mass) = if thrust_time_s > self.spent.0 {
+            (0.0, self.spent.1)
+        } else {
             // The mass is continuous: taken where the thrust is (a step's end seen from
             // inside), the curve is looked up once.
-            let (stage_thrust, stage_mass) =
-                stage.thrust_and_mass_kg(timeline, thrust_time_s, air.pressure_pa);
-            mass += stage_mass;
-            thrust += stage_thrust;
-        }
+            stack_thrust_and_mass_kg(
+                self.stages,
+                self.timelines,
+                self.stack,
+                thrust_time_s,
+                air.pressure_pa,
+            )
+        };
         let (u_air, w_air) = (u - self.wind_at(h).0, w);
         let v_air = (u_air * u_air + w_air * w_air).sqrt();
         let mach = air.speed_of_sound_mps.map(|a| v_air / a);
@@ -431,13 +437,8 @@ impl Dynamics<4> for Planar<'_> {
     }
 
     fn thrust_acceleration_mps2(&self, t: f64, pressure_pa: f64) -> f64 {
-        let (mut thrust, mut mass) = (0.0, 0.0);
-        for j in self.stack.low..self.stack.high {
-            let (stage_thrust, stage_mass) =
-                self.stages[j].thrust_and_mass_kg(&self.timelines[j], t, pressure_pa);
-            thrust += stage_thrust;
-            mass += stage_mass;
-        }
+        let (thrust, mass) =
+            stack_thrust_and_mass_kg(self.stages, self.timelines, self.stack, t, pressure_pa);
         thrust / mass
     }
 
@@ -472,9 +473,13 @@ impl Dynamics<4> for Planar<'_> {
 
     fn steady_fall(&self, mode: &Mode, t: f64, altitude_m: f64) -> Option<SteadyFall> {
         let Stack { low, high } = self.stack;
-        let mass: f64 = (low..high)
-            .map(|j| self.stages[j].mass_kg(&self.timelines[j], t))
-            .sum();
+        let mass: f64 = if t > self.spent.0 {
+            self.spent.1
+        } else {
+            (low..high)
+                .map(|j| self.stages[j].mass_kg(&self.timelines[j], t))
+                .sum()
+        };
         let canopies: f64 = self
             .devices()
             .filter(|(index, _)| mode.is_deployed(*index))
@@ -524,11 +529,17 @@ impl Dynamics<4> for Planar<'_> {
     }
 
     fn pad_thrust_and_mass_kg(&self, t: f64) -> (f64, f64) {
-        (0..self.stages.len()).fold((0.0, 0.0), |(thrust, mass), j| {
-            let (stage_thrust, stage_mass) =
-                self.stages[j].thrust_and_mass_kg(&self.timelines[j], t, self.site_pressure_pa);
-            (thrust + stage_thrust, mass + stage_mass)
-        })
+        let everything = Stack {
+            low: 0,
+            high: self.stages.len(),
+        };
+        stack_thrust_and_mass_kg(
+            self.stages,
+            self.timelines,
+            everything,
+            t,
+            self.site_pressure_pa,
+        )
     }
 
     fn rail_sine(&self) -> f64 {
@@ -600,9 +611,47 @@ impl Plan {
             // A stage flown on alone after separation coasts from there: the stack's last
             // burnout is not its own.
             final_burnout_s: final_burnout_s(&self.timelines[stack.low..stack.high]),
+            spent: spent(stages, &self.timelines, stack),
             dropped: Vec::new(),
         }
     }
+}
+
+/// The thrust (N) and mass (kg) of `stack` at `t`, the air's pressure `pressure_pa` there.
+fn stack_thrust_and_mass_kg(
+    stages: &[Stage],
+    timelines: &[Timeline],
+    Stack { low, high }: Stack,
+    t: f64,
+    pressure_pa: f64,
+) -> (f64, f64) {
+    let (mut thrust, mut mass) = (0.0, 0.0);
+    for j in low..high {
+        let (stage_thrust, stage_mass) =
+            stages[j].thrust_and_mass_kg(&timelines[j], t, pressure_pa);
+        mass += stage_mass;
+        thrust += stage_thrust;
+    }
+    (thrust, mass)
+}
+
+/// The instant after which no stage of `stack` burns or drains any more (a motor's curve
+/// ended and a hybrid's tank empty, a liquid engine cut off), s, and the stack's mass from
+/// then on, kg: what a coasting evaluation takes without looking anything up.
+fn spent(stages: &[Stage], timelines: &[Timeline], stack: Stack) -> (f64, f64) {
+    let after_s = (stack.low..stack.high)
+        .map(|j| match &stages[j].propulsion {
+            StagePropulsion::Motors { propulsion, .. } => {
+                timelines[j].ignition_s + propulsion.spent_s()
+            }
+            StagePropulsion::Liquid { .. } => timelines[j].burnout_s,
+            StagePropulsion::Unpowered => f64::NEG_INFINITY,
+        })
+        .fold(f64::NEG_INFINITY, f64::max);
+    // Any instant past it gives the same values.
+    let (_, mass_kg) =
+        stack_thrust_and_mass_kg(stages, timelines, stack, after_s.max(0.0) + 1.0, 0.0);
+    (after_s, mass_kg)
 }
 
 /// The last burnout among the powered stages of `timelines`, s (0 when none is powered).
@@ -767,4 +816,73 @@ fn finish(
         });
     }
     Ok(flight)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::vehicle::{Drag, MassFlow, Propulsion, Vehicle};
+    use thrust_interp::{AnyThrust, ModelKind};
+
+    /// A stage on a triangle curve (10 N at 1 s, out at 2 s: 10 N·s) of `mass_flow`.
+    fn stage(name: &str, mass_flow: MassFlow, ignition_delay_s: f64) -> Result<Stage, String> {
+        let text = "X 24 70 0 0.3 0.4 T\n1 10\n2 0\n";
+        let motor = thrust_parser::read_eng(text)
+            .map_err(|e| e.to_string())?
+            .remove(0)
+            .value;
+        let model = AnyThrust::new(&motor, ModelKind::Linear).map_err(|e| e.to_string())?;
+        let airframe = Vehicle {
+            dry_mass_kg: 0.5,
+            reference_area_m2: 1e-3,
+            drag: Drag::Constant(0.5),
+            power_on_drag: None,
+            recovery: Vec::new(),
+        };
+        let propulsion = Propulsion {
+            motor,
+            model,
+            delay_s: None,
+            mass_flow,
+        };
+        Ok(Stage {
+            ignition_delay_s,
+            ..Stage::single_owned(name, airframe, propulsion)
+        })
+    }
+
+    #[test]
+    fn past_the_spent_instant_a_stack_neither_pushes_nor_drains() -> Result<(), String> {
+        // A hybrid booster whose tank drains until 3 s (its curve ends at 2 s), under an
+        // upper stage lit 0.5 s after the booster's curve ends: 2.5 + 2 = 4.5 s.
+        let hybrid = MassFlow::Hybrid {
+            oxidizer_kg: 0.2,
+            tank_time_s: 3.0,
+            grain_kg: 0.1,
+        };
+        let stages = [
+            stage("booster", hybrid, 0.0)?,
+            stage("upper", MassFlow::Impulse, 0.5)?,
+        ];
+        let plan = Plan::new(&stages, 0.0).map_err(|e| e.to_string())?;
+        let both = Stack { low: 0, high: 2 };
+        let (after_s, mass_kg) = spent(&stages, &plan.timelines, both);
+        assert_eq!(after_s, plan.timelines[1].ignition_s + 2.0);
+        // Both spent: dry masses and motor cases, 2 · (0.5 + 0.4 − 0.3) kg.
+        assert!((mass_kg - 1.2).abs() < 1e-12, "{mass_kg}");
+        for t in [after_s + 1e-9, after_s + 1.0, after_s + 1e4] {
+            let looked_up = stack_thrust_and_mass_kg(&stages, &plan.timelines, both, t, 1e5);
+            assert_eq!(looked_up, (0.0, mass_kg), "at {t} s");
+        }
+        let burning = stack_thrust_and_mass_kg(&stages, &plan.timelines, both, after_s - 0.1, 1e5);
+        assert!(burning.0 > 0.0 && burning.1 > mass_kg, "{burning:?}");
+        // The booster alone is spent when its tank is empty, not at its curve's end.
+        let booster = Stack { low: 0, high: 1 };
+        let (booster_after_s, booster_kg) = spent(&stages, &plan.timelines, booster);
+        assert_eq!(booster_after_s, 3.0);
+        let draining = stack_thrust_and_mass_kg(&stages, &plan.timelines, booster, 2.5, 1e5);
+        assert_eq!(draining.0, 0.0);
+        assert!(draining.1 > booster_kg + 0.01, "{draining:?} {booster_kg}");
+        Ok(())
+    }
 }
