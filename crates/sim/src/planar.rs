@@ -647,6 +647,8 @@ fn spent(stages: &[Stage], timelines: &[Timeline], stack: Stack) -> (f64, f64) {
             StagePropulsion::Liquid { .. } => timelines[j].burnout_s,
             StagePropulsion::Unpowered => f64::NEG_INFINITY,
         })
+        // An instant that is no number never passes: no shortcut then.
+        .map(|t| if t.is_nan() { f64::INFINITY } else { t })
         .fold(f64::NEG_INFINITY, f64::max);
     // Any instant past it gives the same values.
     let (_, mass_kg) =
