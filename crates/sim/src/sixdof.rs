@@ -146,18 +146,50 @@ pub fn attitude_along(d: V3) -> [f64; 4] {
 /// The two figures of (Mach, a, b) rows at `mach`: linear between rows, held beyond the
 /// ends; `None` without rows.
 fn interpolated(rows: &[(f64, f64, f64)], mach: f64) -> Option<(f64, f64)> {
+    mach_cell(rows, mach).and_then(|cell| read_cell(rows, cell))
+}
+
+/// Where a Mach number falls among rows of (Mach, a, b): at or before the first row, between
+/// rows i − 1 and i at this fraction of the way, or past the last.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum MachCell {
+    First,
+    Between(usize, f64),
+    Last,
+}
+
+/// The cell of `mach` in `rows`; `None` without rows.
+fn mach_cell(rows: &[(f64, f64, f64)], mach: f64) -> Option<MachCell> {
     let first = rows.first()?;
     if mach <= first.0 {
-        return Some((first.1, first.2));
+        return Some(MachCell::First);
     }
     let i = crate::table::partition_point_near(rows, |r| r.0, mach, |r| r.0 < mach);
-    match (rows.get(i.wrapping_sub(1)), rows.get(i)) {
-        (Some(a), Some(b)) if b.0 > a.0 => {
-            let f = (mach - a.0) / (b.0 - a.0);
-            Some((a.1 + f * (b.1 - a.1), a.2 + f * (b.2 - a.2)))
-        }
-        _ => rows.last().map(|r| (r.1, r.2)),
+    Some(match (rows.get(i.wrapping_sub(1)), rows.get(i)) {
+        (Some(a), Some(b)) if b.0 > a.0 => MachCell::Between(i, (mach - a.0) / (b.0 - a.0)),
+        _ => MachCell::Last,
+    })
+}
+
+/// The two figures of `rows` in `cell` (found in these rows, or in rows of the same Machs).
+fn read_cell(rows: &[(f64, f64, f64)], cell: MachCell) -> Option<(f64, f64)> {
+    let held = |row: Option<&(f64, f64, f64)>| row.map(|r| (r.1, r.2));
+    match cell {
+        MachCell::First => held(rows.first()),
+        MachCell::Between(i, f) => match (rows.get(i.wrapping_sub(1)), rows.get(i)) {
+            (Some(a), Some(b)) => Some((a.1 + f * (b.1 - a.1), a.2 + f * (b.2 - a.2))),
+            _ => held(rows.last()),
+        },
+        MachCell::Last => held(rows.last()),
     }
+}
+
+/// True when every table of `tables` has the Machs of the first: one look-up serves all.
+fn same_machs<'t>(mut tables: impl Iterator<Item = &'t [(f64, f64, f64)]>) -> bool {
+    let Some(first) = tables.next() else {
+        return true;
+    };
+    tables.all(|rows| rows.len() == first.len() && rows.iter().zip(first).all(|(r, f)| r.0 == f.0))
 }
 
 /// The rail's direction (east, north, up) for `launch`.
@@ -186,6 +218,9 @@ struct SixDof<'a> {
     steady_wind: Option<V3>,
     /// The rocket once its propellant is gone, and from when.
     burnt_out: (f64, MassProperties),
+    /// Every part's normal-force table is against the same Machs (the airframe's are): each
+    /// evaluation finds its Mach's place once, in the first.
+    parts_share_machs: bool,
 }
 
 impl<'a> SixDof<'a> {
@@ -213,6 +248,7 @@ impl<'a> SixDof<'a> {
                 propulsion.spent_s(),
                 MassProperties::combine(&[rocket.dry, rocket.propellant.scaled(0.0)]),
             ),
+            parts_share_machs: same_machs(rocket.parts.iter().map(|p| p.rows.as_slice())),
         }
     }
 
@@ -343,8 +379,15 @@ impl Dynamics<14> for SixDof<'_> {
             }
             let omega_world = times(&turn_matrix, w);
             let mach_now = mach.unwrap_or(0.0);
+            let shared_cell = match self.rocket.parts.first() {
+                Some(first) if self.parts_share_machs => mach_cell(&first.rows, mach_now),
+                _ => None,
+            };
             for part in &self.rocket.parts {
-                let (cna, cp) = part.at(mach_now);
+                let (cna, cp) = match shared_cell {
+                    Some(cell) => read_cell(&part.rows, cell).unwrap_or((0.0, 0.0)),
+                    None => part.at(mach_now),
+                };
                 // The part's CP relative to the CG (aft of the CG is against the axis).
                 let r = scale(axis, -(cp - body.cg_m));
                 let local = add(air_velocity, cross(omega_world, r));
@@ -582,6 +625,32 @@ pub fn fly_six_dof(
 mod tests {
     use super::*;
     use crate::environment::{Atmosphere, Body, GravityModel};
+
+    #[test]
+    fn one_mach_look_up_reads_every_table_on_the_same_machs() {
+        // A nose's and a fin set's (Mach, C_Nα, CP) rows on one grid, as the airframe builds.
+        let nose = [(0.0, 2.0, 0.02), (0.5, 2.1, 0.021), (1.0, 2.4, 0.025)];
+        let fins = [(0.0, 9.0, 0.30), (0.5, 9.6, 0.31), (1.0, 7.5, 0.29)];
+        assert!(same_machs([&nose[..], &fins[..]].into_iter()));
+        for mach in [-0.1, 0.0, 0.2, 0.5, 0.75, 1.0, 1.4] {
+            let cell = mach_cell(&nose, mach);
+            for rows in [&nose[..], &fins[..]] {
+                let shared = cell.and_then(|c| read_cell(rows, c));
+                let own = interpolated(rows, mach);
+                assert_eq!(shared, own, "Mach {mach}");
+            }
+        }
+        // By hand, a quarter of the way from Mach 0.5 to 1: the fins' C_Nα 9.6 − 0.25 · 2.1.
+        let quarter = mach_cell(&nose, 0.625).and_then(|c| read_cell(&fins, c));
+        assert_eq!(quarter.map(|(cna, _)| cna), Some(9.6 - 0.25 * 2.1));
+        // Another grid, or another length: each table looks up its own.
+        let coarse = [(0.0, 9.0, 0.30), (1.0, 7.5, 0.29)];
+        let shifted = [(0.0, 9.0, 0.30), (0.6, 9.6, 0.31), (1.0, 7.5, 0.29)];
+        assert!(!same_machs([&nose[..], &coarse[..]].into_iter()));
+        assert!(!same_machs([&nose[..], &shifted[..]].into_iter()));
+        assert!(same_machs(std::iter::empty()));
+        assert_eq!(mach_cell(&[], 0.3), None);
+    }
 
     // The quaternion's own rotation, to check the matrix against.
     /// `v` (body) in the world, by the unit quaternion `q`.
