@@ -22,12 +22,6 @@ pub struct NormalForce {
     pub rows: Vec<(f64, f64, f64)>,
 }
 
-impl NormalForce {
-    fn at(&self, mach: f64) -> (f64, f64) {
-        interpolated(&self.rows, mach).unwrap_or((0.0, 0.0))
-    }
-}
-
 /// A rigid rocket for the 6-DOF model: its aerodynamics and its mass.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RigidRocket {
@@ -384,10 +378,10 @@ impl Dynamics<14> for SixDof<'_> {
                 _ => None,
             };
             for part in &self.rocket.parts {
-                let (cna, cp) = match shared_cell {
-                    Some(cell) => read_cell(&part.rows, cell).unwrap_or((0.0, 0.0)),
-                    None => part.at(mach_now),
-                };
+                let cell = shared_cell.or_else(|| mach_cell(&part.rows, mach_now));
+                let (cna, cp) = cell
+                    .and_then(|cell| read_cell(&part.rows, cell))
+                    .unwrap_or((0.0, 0.0));
                 // The part's CP relative to the CG (aft of the CG is against the axis).
                 let r = scale(axis, -(cp - body.cg_m));
                 let local = add(air_velocity, cross(omega_world, r));
